@@ -81,7 +81,9 @@ done
 echo "job submit-to-start latency (ms, idle worker): ${latencies[*]}"
 
 # A long sweep keeps one worker busy while wrk runs.
-socs=$(python3 -c "print([round(30 + 40 * i / 2000, 3) for i in range(2000)])")
+# 5000 SOCs x 4 cycles: far longer than both wrk runs, so the worker stays busy throughout
+# (the script cancels it at the end).
+socs=$(python3 -c "print([round(30 + 40 * i / 5000, 4) for i in range(5000)])")
 sweep=$(as "$engineer" -d "{\"type\":\"sweep\",\"calibrations\":[{\"name\":\"bench\",\"version\":1}],\"cycles\":[\"eec2\",\"udds\",\"hwfet\",\"us06\"],\"initial_soc_pct\":$socs}" \
   "$api/jobs" | json_field "['id']")
 sleep 0.5
