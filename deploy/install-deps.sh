@@ -14,7 +14,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev wrk curl ca-certificates
   octave libpugixml-dev  # export tests: GNU Octave runs the .m export, pugixml reads CDFX and SVG
   # tools
-  sqlite3
+  sqlite3 jq  # jq: the README tour reads job results with it
   # web page: npm installs its libraries from package-lock.json; the browser test drives chromium
   nodejs npm chromium
 )
