@@ -41,6 +41,12 @@ Result<BatteryModel> BatteryModel::Create(BatterySpec spec) {
   return b;
 }
 
+Status BatteryModel::CheckInWindow(double soc, std::string_view pointer) const {
+  if (soc >= spec_.soc_min && soc <= spec_.soc_max) return Status::Ok();
+  return Status::FieldError(pointer, "must lie within the battery's window " + FormatNumber(spec_.soc_min * 100) +
+                                         ".." + FormatNumber(spec_.soc_max * 100) + " %");
+}
+
 std::optional<double> BatteryModel::CurrentForPower(double p_w, double soc) const {
   const double ocv = Ocv(soc);
   const double r = Resistance(soc, p_w);

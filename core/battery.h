@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/status.h"
@@ -57,6 +58,9 @@ class BatteryModel {
   double nominal_v() const { return spec_.nominal_v; }
   double soc_min() const { return spec_.soc_min; }
   double soc_max() const { return spec_.soc_max; }
+  // OK when soc lies in [soc_min, soc_max]; else a field error at `pointer` naming the
+  // window in percent ("must lie within the battery's window 20..80 %").
+  Status CheckInWindow(double soc, std::string_view pointer) const;
   double max_discharge_a() const { return spec_.max_discharge_a; }
   double max_charge_a() const { return spec_.max_charge_a; }
   // Means over the table's breakpoints (used by the offline PL_EV table, MODEL.md §4).

@@ -70,8 +70,8 @@ Result<ResolvedComposite> ResolveComposite(const CompositeCycle& c, const CycleL
         const double end = std::isinf(p.end_s) ? src.time_s().back() : p.end_s + src.time_s().front();
         if (end > src.time_s().back() + 1e-9) {
           return Status::InvalidArgument("composite '" + c.name + "': cycle '" + p.cycle + "' ends at " +
-                                         std::to_string(src.duration_s()) + " s, before the piece's end " +
-                                         std::to_string(p.end_s) + " s");
+                                         FormatNumber(src.duration_s()) + " s, before the piece's end " +
+                                         FormatNumber(p.end_s) + " s");
         }
         HEVCAL_ASSIGN_OR_RETURN(DriveCycle piece, src.Slice(start, end, p.cycle));
         const double offset = first ? 0.0 : r.cycle.time_s().back();

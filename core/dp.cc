@@ -265,7 +265,7 @@ void StepBoundaries(const Powertrain& pt, const StepInput& s, const StepCandidat
 }
 
 std::string StepContext(size_t t, const StepInput& s) {
-  return "step " + std::to_string(t + 1) + " (t=" + std::to_string(s.t_end_s) + " s)";
+  return "step " + std::to_string(t + 1) + " (t=" + FormatNumber(s.t_end_s) + " s)";
 }
 
 // The forward pass of the header comment; fills res->run, votes and objective.
@@ -342,7 +342,7 @@ Status RunForward(const Powertrain& pt, const std::vector<StepInput>& steps, con
     }
     if (best_k < 0) {
       if (fallback_k < 0) {
-        return Status::Internal(StepContext(t, s) + ": no feasible control at SOC " + std::to_string(soc * 100) +
+        return Status::Internal(StepContext(t, s) + ": no feasible control at SOC " + FormatNumber(soc * 100) +
                                 " % on the optimal trajectory");
       }
       ++res->forward_fallback_steps;
@@ -384,11 +384,7 @@ Status RunForward(const Powertrain& pt, const std::vector<StepInput>& steps, con
 
 Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle) {
   const BatteryModel& bat = vehicle.battery();
-  if (!(p.initial_soc >= bat.soc_min() && p.initial_soc <= bat.soc_max())) {
-    return Status::FieldError("/initial_soc_pct", "must lie within the battery's window " +
-                                                      std::to_string(bat.soc_min() * 100) + ".." +
-                                                      std::to_string(bat.soc_max() * 100) + " %");
-  }
+  HEVCAL_RETURN_IF_ERROR(bat.CheckInWindow(p.initial_soc, "/initial_soc_pct"));
   if (!(p.soc_step > 0 && p.soc_step <= 0.05)) return Status::FieldError("/soc_step_pct", "must be > 0 and <= 5 %");
   if (!(p.soc_window >= 0 && p.soc_window <= 1)) return Status::FieldError("/soc_window_pct", "must be from 0 to 100 %");
   if (p.motor_torque_levels < 2 || p.motor_torque_levels > 401) {
@@ -512,8 +508,8 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
     const StepInput& s = steps[t];
     const StepDemand d = pt.Demand(s.v_start_mps, s.v_end_mps, s.dt_s);
     return Status::FailedPrecondition(StepContext(t, s) + ": no gear, engine state and motor torque meets the " +
-                                      std::to_string(d.wheel_torque_nm) + " N·m the trace needs at the wheels at " +
-                                      std::to_string(d.v_mps * 3.6) + " kph (the DP follows the trace exactly)");
+                                      FormatNumber(d.wheel_torque_nm) + " N·m the trace needs at the wheels at " +
+                                      FormatNumber(d.v_mps * 3.6) + " kph (the DP follows the trace exactly)");
   }
   // Phase 2: backward over the steps, each worker its share of the SOC grid, one barrier
   // per step. Worker 0 also computes step t's boundaries (from V_{t+1}, complete since the
@@ -630,8 +626,8 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
       }
     }
     return Status::FailedPrecondition("no control sequence ends the cycle at SOC >= " +
-                                      std::to_string(res.final_soc_min * 100) + " % within the SOC window " +
-                                      std::to_string(soc_lo * 100) + ".." + std::to_string(res.soc_hi * 100) + " %" +
+                                      FormatNumber(res.final_soc_min * 100) + " % within the SOC window " +
+                                      FormatNumber(soc_lo * 100) + ".." + FormatNumber(res.soc_hi * 100) + " %" +
                                       where);
   }
 

@@ -90,11 +90,7 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
   const Powertrain& pt = split_.powertrain();
   const Vehicle& veh = pt.vehicle();
   const BatteryModel& bat = veh.battery();
-  if (!(opt.initial_soc >= bat.soc_min() && opt.initial_soc <= bat.soc_max())) {
-    return Status::FieldError("/initial_soc_pct", "must lie within the battery's window " +
-                                                      std::to_string(bat.soc_min() * 100) + ".." +
-                                                      std::to_string(bat.soc_max() * 100) + " %");
-  }
+  HEVCAL_RETURN_IF_ERROR(bat.CheckInWindow(opt.initial_soc, "/initial_soc_pct"));
   if (!(opt.max_step_s > 0) || !std::isfinite(opt.max_step_s)) return Status::FieldError("/max_step_s", "must be > 0");
   const int gears = veh.gear_count();
   if (opt.initial_gear < 1 || opt.initial_gear > gears) {
@@ -150,7 +146,7 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
     for (int sub = 0; sub < nsub; ++sub) {
       ++step;
       if (opt.cancel != nullptr && step % kCancelCheckSteps == 0 && opt.cancel->load(std::memory_order_relaxed)) {
-        return Status::Cancelled("simulation cancelled at t=" + std::to_string(t0) + " s");
+        return Status::Cancelled("simulation cancelled at t=" + FormatNumber(t0) + " s");
       }
       if (opt.progress && opt.progress_interval_steps > 0 && step % opt.progress_interval_steps == 0) {
         opt.progress(static_cast<double>(i - 1) / static_cast<double>(n - 1));

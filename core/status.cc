@@ -1,5 +1,8 @@
 #include "core/status.h"
 
+#include <charconv>
+#include <system_error>
+
 namespace hevcal {
 
 std::string_view StatusCodeName(StatusCode code) {
@@ -67,6 +70,12 @@ std::string Status::Reason() const {
   if (message_.empty() || message_[0] != '/') return message_;
   const auto colon = message_.find(": ");
   return colon == std::string::npos ? std::string() : message_.substr(colon + 2);
+}
+
+std::string FormatNumber(double value) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 6);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
 }
 
 }  // namespace hevcal

@@ -109,6 +109,10 @@ class [[nodiscard]] Result {
   std::variant<T, Status> v_;
 };
 
+// `value` for a message: at most 6 significant digits, no trailing zeros ("20", "35.17",
+// "1e-07"), locale-independent. Messages use it instead of std::to_string(double).
+std::string FormatNumber(double value);
+
 }  // namespace hevcal
 
 // Evaluates an expression returning Status; returns it from the caller when not OK.

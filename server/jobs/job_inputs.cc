@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/composite_cycle.h"
+#include "core/units.h"
 #include "server/api/catalog.h"
 #include "server/codec/calibration_json.h"
 #include "server/codec/model_json.h"
@@ -204,6 +205,19 @@ Result<Json> InitialSocPctList(const Json& request) {
     }
   }
   return list;
+}
+
+Status CheckInitialSocWindow(storage::Database& db, const Json& resolved_vehicle, const Json& soc_pct) {
+  HEVCAL_ASSIGN_OR_RETURN(const LoadedVehicle loaded, LoadVehicle(db, resolved_vehicle));
+  const BatteryModel& battery = loaded.vehicle->battery();
+  if (!soc_pct.is_array()) {
+    return battery.CheckInWindow(units::PctToFraction(soc_pct.get<double>()), "/initial_soc_pct");
+  }
+  for (std::size_t i = 0; i < soc_pct.size(); ++i) {
+    HEVCAL_RETURN_IF_ERROR(battery.CheckInWindow(units::PctToFraction(soc_pct[i].get<double>()),
+                                                 "/initial_soc_pct/" + std::to_string(i)));
+  }
+  return Status::Ok();
 }
 
 Result<SweepCycle> LoadCycle(storage::Database& db, const Json& resolved) {

@@ -66,6 +66,12 @@ Result<Json> CalibrationSourceVehicle(storage::Database& db, const Json& resolve
 // numbers in (0, 100); the list as given.
 Result<Json> InitialSocPctList(const Json& request);
 
+// OK when every initial SOC (`soc_pct`, percent: a number, or an array as
+// InitialSocPctList returns) lies inside the battery window of the resolved vehicle; else
+// a field error at /initial_soc_pct[/i] naming the window, so that a run that cannot start
+// is refused at submit (400) instead of becoming a failed job.
+Status CheckInitialSocWindow(storage::Database& db, const Json& resolved_vehicle, const Json& soc_pct);
+
 // Stores a calibration JSON document as the next version of `name`, made by job `job_id`
 // (its source is the document's "source"); returns {"name", "version", "sha256", "state",
 // "created"} (created = false when that content was already stored).

@@ -76,6 +76,7 @@ class SimulateRunner final : public JobRunner {
     }
     HEVCAL_ASSIGN_OR_RETURN(const Json vehicle, ResolveVehicleRef(db, vehicle_reference, "/vehicle"));
     HEVCAL_ASSIGN_OR_RETURN(const Json cycle, ResolveCycleRef(db, request["cycle"], "/cycle"));
+    HEVCAL_RETURN_IF_ERROR(CheckInitialSocWindow(db, vehicle, soc_pct));
     return Json{{"vehicle", vehicle}, {"calibration", calibration}, {"cycle", cycle}, {"initial_soc_pct", soc_pct}};
   }
 

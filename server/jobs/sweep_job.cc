@@ -86,6 +86,7 @@ class SweepRunner final : public JobRunner {
       vehicle_reference.erase("sha256");
     }
     HEVCAL_ASSIGN_OR_RETURN(const Json vehicle, ResolveVehicleRef(db, vehicle_reference, "/vehicle"));
+    HEVCAL_RETURN_IF_ERROR(CheckInitialSocWindow(db, vehicle, socs));
     return Json{{"vehicle", vehicle},
                 {"calibrations", calibrations},
                 {"cycles", cycles},

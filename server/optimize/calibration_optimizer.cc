@@ -325,9 +325,7 @@ Status ValidateOptimizeSpec(const OptimizeSpec& spec) {
   if (spec.initial_socs.empty()) return Status::FieldError("/initial_soc_pct", "needs at least one initial SOC");
   const BatteryModel& bat = spec.vehicle->battery();
   for (size_t i = 0; i < spec.initial_socs.size(); ++i) {
-    if (!(spec.initial_socs[i] >= bat.soc_min() && spec.initial_socs[i] <= bat.soc_max())) {
-      return Status::FieldError("/initial_soc_pct/" + std::to_string(i), "must lie within the battery's window");
-    }
+    HEVCAL_RETURN_IF_ERROR(bat.CheckInWindow(spec.initial_socs[i], "/initial_soc_pct/" + std::to_string(i)));
   }
   std::set<std::string> names;
   for (size_t i = 0; i < spec.parameters.size(); ++i) {

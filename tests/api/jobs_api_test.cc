@@ -99,6 +99,31 @@ TEST_F(JobsApiTest, SubmitValidatesAndResolvesEveryInputToAVersion) {
   EXPECT_EQ(server().Get("/api/v1/jobs/999").status, 404);
 }
 
+// An initial SOC outside the vehicle's battery window (20..80 % on the demo pack) cannot
+// run: refused at submit with the window named, no job stored.
+TEST_F(JobsApiTest, AnInitialSocOutsideTheBatteryWindowIsRefusedAtSubmit) {
+  ASSERT_EQ(GenerateCalibration(server(), kCal, false), 1);
+  const std::size_t jobs_before = server().Get("/api/v1/jobs").Json()["jobs"].size();
+  const HttpResult low = server().Post(
+      "/api/v1/jobs", R"({"type":"simulate","calibration":"cal","cycle":"udds","initial_soc_pct":5})",
+      "application/json");
+  EXPECT_EQ(low.status, 400) << low.body;
+  ASSERT_TRUE(low.IsProblem());
+  EXPECT_EQ(low.Json()["errors"][0]["pointer"], "/initial_soc_pct");
+  EXPECT_EQ(low.Json()["errors"][0]["detail"], "must lie within the battery's window 20..80 %") << low.body;
+  const HttpResult sweep = server().Post(
+      "/api/v1/jobs",
+      R"({"type":"sweep","calibrations":["cal"],"cycles":["udds"],"initial_soc_pct":[35,85]})",
+      "application/json");
+  EXPECT_EQ(sweep.status, 400) << sweep.body;
+  EXPECT_EQ(sweep.Json()["errors"][0]["pointer"], "/initial_soc_pct/1") << sweep.body;
+  EXPECT_EQ(server().Get("/api/v1/jobs").Json()["jobs"].size(), jobs_before);
+  // The window's edges themselves are allowed.
+  const std::int64_t id = SubmitJob(
+      server(), {{"type", "simulate"}, {"calibration", kCal}, {"cycle", "udds"}, {"initial_soc_pct", 80}});
+  EXPECT_EQ(WaitForJob(server(), id)["status"], "succeeded");
+}
+
 TEST_F(JobsApiTest, CompositeCyclesNameTheMissingStoredCycle) {
   TestServer bare;
   bare.Start();

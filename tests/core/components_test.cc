@@ -108,6 +108,29 @@ TEST(BatteryModel, RejectsAnInvertedSocWindow) {
   EXPECT_EQ(BatteryModel::Create(s).status().message(), "/soc_max_pct: must be > soc_min_pct");
 }
 
+TEST(BatteryModel, CheckInWindowAcceptsTheEdgesAndNamesTheWindow) {
+  BatterySpec s = ToyBatterySpec();
+  s.soc_min = 0.2;
+  s.soc_max = 0.8;
+  auto b = BatteryModel::Create(s);
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  EXPECT_TRUE(b->CheckInWindow(0.2, "/x").ok());
+  EXPECT_TRUE(b->CheckInWindow(0.8, "/x").ok());
+  const Status low = b->CheckInWindow(0.05, "/initial_soc_pct");
+  EXPECT_EQ(low.Pointer(), "/initial_soc_pct");
+  EXPECT_EQ(low.message(), "/initial_soc_pct: must lie within the battery's window 20..80 %");
+  EXPECT_FALSE(b->CheckInWindow(0.8000001, "/x").ok());
+}
+
+TEST(FormatNumber, SixSignificantDigitsWithoutTrailingZeros) {
+  EXPECT_EQ(FormatNumber(20.0), "20");
+  EXPECT_EQ(FormatNumber(0.35 * 100), "35");  // 35.00000000000001
+  EXPECT_EQ(FormatNumber(35.17), "35.17");
+  EXPECT_EQ(FormatNumber(-3.125), "-3.125");
+  EXPECT_EQ(FormatNumber(1234567.0), "1.23457e+06");
+  EXPECT_EQ(FormatNumber(1e-7), "1e-07");
+}
+
 TEST(Vehicle, KinematicsAndRoadLoad) {
   auto v = Vehicle::Create(ToyVehicleSpec());
   ASSERT_TRUE(v.ok()) << v.status().ToString();
