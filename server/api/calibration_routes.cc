@@ -71,7 +71,7 @@ Result<std::optional<double>> SocParam(const RequestContext& context) {
   return std::optional<double>(value);
 }
 
-// Serves cached bytes: 304 when If-None-Match matches, else the body.
+// Serves cached bytes: 304 when If-None-Match matches, else the body (shared, not copied).
 Response BytesResponse(const RequestContext& context, const CachedBytes& entry, std::int64_t version,
                        std::string_view cache_control) {
   const std::string_view if_none_match = http::HeaderValue(context.request(), field::if_none_match);
@@ -81,7 +81,7 @@ Response BytesResponse(const RequestContext& context, const CachedBytes& entry, 
     response.set(field::cache_control, cache_control);
     return response;
   }
-  Response response = http::MakeResponse(http::HttpStatus::ok, entry.bytes, entry.content_type);
+  Response response = http::MakeSharedResponse(http::HttpStatus::ok, entry.bytes, entry.content_type);
   response.set(field::etag, entry.etag);
   response.set(field::cache_control, cache_control);
   response.set("X-Hevcal-Version", std::to_string(version));
@@ -130,12 +130,9 @@ struct Shared {
                        exports::CalibrationExportFromJson(Json::parse(record.content), record.info.name,
                                                           static_cast<int>(record.info.version)));
                    HEVCAL_ASSIGN_OR_RETURN(std::string bytes, exports::Export(input, format));
-                   CachedBytes entry;
-                   entry.etag = QuotedSha256(bytes);
-                   entry.bytes = std::move(bytes);
-                   entry.content_type = std::string(exports::ExportContentType(format));
-                   entry.file_name = exports::FileName(record.info.name, static_cast<int>(record.info.version), format);
-                   return entry;
+                   return MakeCachedBytes(
+                       std::move(bytes), std::string(exports::ExportContentType(format)),
+                       exports::FileName(record.info.name, static_cast<int>(record.info.version), format));
                  });
   }
 
@@ -185,11 +182,7 @@ Result<Response> PlotResponse(const RequestContext& context, Shared& shared, con
         HEVCAL_ASSIGN_OR_RETURN(std::string svg, kind == "shift-lines"
                                                      ? exports::ShiftLinesSvg(document.calibration.schedule, options)
                                                      : exports::GearMapSvg(document.calibration.schedule, options));
-        CachedBytes built;
-        built.etag = QuotedSha256(svg);
-        built.bytes = std::move(svg);
-        built.content_type = "image/svg+xml";
-        return built;
+        return MakeCachedBytes(std::move(svg), "image/svg+xml");
       }));
   return BytesResponse(context, *entry, version, kImmutable);
 }

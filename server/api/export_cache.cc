@@ -45,6 +45,15 @@ void ExportCache::SetReleased(std::string_view name, std::int64_t version) {
   released_[std::string(name)] = ReleasedEntry{version, std::chrono::steady_clock::now() + released_ttl_};
 }
 
+CachedBytes MakeCachedBytes(std::string bytes, std::string content_type, std::string file_name) {
+  CachedBytes entry;
+  entry.etag = QuotedSha256(bytes);
+  entry.bytes = std::make_shared<const std::string>(std::move(bytes));
+  entry.content_type = std::move(content_type);
+  entry.file_name = std::move(file_name);
+  return entry;
+}
+
 std::string QuotedSha256(std::string_view bytes) {
   std::string etag = "\"";
   etag += util::Sha256Hex(bytes);

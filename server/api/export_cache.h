@@ -24,13 +24,18 @@
 
 namespace hevcal::api {
 
+// The bytes served for one (name, version, what), shared, never copied, by the responses
+// that send them.
 struct CachedBytes {
-  std::string bytes;
-  std::string etag;          // "\"<sha256 of bytes>\""
+  std::shared_ptr<const std::string> bytes;  // never null
+  std::string etag;                          // "\"<sha256 of bytes>\""
   std::string content_type;
   std::string file_name;     // for Content-Disposition; empty for plots
   bool released = false;     // the version's state when cached
 };
+
+// CachedBytes of `bytes`, with their ETag.
+CachedBytes MakeCachedBytes(std::string bytes, std::string content_type, std::string file_name = "");
 
 class ExportCache {
  public:

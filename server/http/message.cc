@@ -5,12 +5,36 @@
 
 namespace hevcal::http {
 
-Response MakeResponse(HttpStatus status, std::string body, std::string_view content_type) {
+BodyBytes BodyBytes::Shared(std::shared_ptr<const std::string> bytes) {
+  BodyBytes body;
+  body.shared_ = std::move(bytes);
+  return body;
+}
+
+void BodyBytes::clear() {
+  owned_.clear();
+  shared_.reset();
+}
+
+namespace {
+
+Response WithBody(HttpStatus status, BodyBytes body, std::string_view content_type) {
   Response response(status, 11);
   response.set(beast_http::field::content_type, content_type);
   response.body() = std::move(body);
   response.prepare_payload();
   return response;
+}
+
+}  // namespace
+
+Response MakeResponse(HttpStatus status, std::string body, std::string_view content_type) {
+  return WithBody(status, BodyBytes(std::move(body)), content_type);
+}
+
+Response MakeSharedResponse(HttpStatus status, std::shared_ptr<const std::string> body,
+                            std::string_view content_type) {
+  return WithBody(status, BodyBytes::Shared(std::move(body)), content_type);
 }
 
 Response JsonResponse(HttpStatus status, const nlohmann::json& body) {

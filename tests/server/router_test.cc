@@ -56,7 +56,7 @@ TEST_F(RouterTest, MatchesTemplatesAndDecodesParameters) {
   const Response response = router_.Handle(
       MakeRequest(Verb::get, "/api/v1/things/engine/a%2Db?q=x%20y+z&flag", "Bearer viewer"));
   ASSERT_EQ(response.result(), HttpStatus::ok) << response.body();
-  const Json body = Json::parse(response.body());
+  const Json body = Json::parse(response.body().view());
   EXPECT_EQ(body["kind"], "engine");
   EXPECT_EQ(body["name"], "a-b");
   EXPECT_EQ(body["q"], "x y z");
@@ -75,7 +75,7 @@ TEST_F(RouterTest, AuthenticatesAndChecksRoles) {
             HttpStatus::forbidden);
   const Response invalid = router_.Handle(MakeRequest(Verb::post, "/api/v1/things/a/b", "Bearer engineer"));
   EXPECT_EQ(invalid.result(), HttpStatus::bad_request);
-  const Json problem = Json::parse(invalid.body());
+  const Json problem = Json::parse(invalid.body().view());
   EXPECT_EQ(problem["status"], 400);
   EXPECT_EQ(problem["detail"], "/mass_kg: must be > 0");
   EXPECT_EQ(problem["errors"], Json::parse(R"([{"pointer":"/mass_kg","detail":"must be > 0"}])"));
