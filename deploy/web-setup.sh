@@ -8,6 +8,11 @@ cd "$(dirname "$0")/.."
 
 stamp=node_modules/.hevcal-package-lock.json
 if ! cmp -s package-lock.json "$stamp"; then
+  # Node trusts its own CA list; add the system's, so that a CA installed in
+  # /usr/local/share/ca-certificates (a company's TLS proxy) is trusted too.
+  if [[ -z ${NODE_EXTRA_CA_CERTS:-} && -r /etc/ssl/certs/ca-certificates.crt ]]; then
+    export NODE_EXTRA_CA_CERTS=/etc/ssl/certs/ca-certificates.crt
+  fi
   npm ci --no-audit --no-fund --loglevel=error >/dev/null
   cp package-lock.json "$stamp"
 fi
