@@ -9,7 +9,7 @@ PACKAGES=(
   # build
   cmake ninja-build g++ pkg-config
   # libraries (Boost 1.81: Debian's default 1.74 lacks http::message_generator)
-  libboost1.81-dev nlohmann-json3-dev libsqlite3-dev libssl-dev libnlopt-cxx-dev
+  libboost1.81-dev nlohmann-json3-dev libsqlite3-dev libssl-dev libnlopt-cxx-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev wrk curl ca-certificates
   octave libpugixml-dev  # export tests: GNU Octave runs the .m export, pugixml reads CDFX and SVG

@@ -3,6 +3,8 @@ find_package(Boost 1.81 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)
+# zlib (Debian zlib1g-dev) for Content-Encoding: gzip of cached downloads (server/util/gzip.h).
+find_package(ZLIB REQUIRED)
 # NLopt (Debian libnlopt-cxx-dev) for the calibration optimizer in server/optimize/.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
@@ -30,7 +32,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   target_compile_options(hevcal_server PUBLIC -Wno-restrict)
 endif()
 target_link_libraries(hevcal_server PUBLIC hevcal_core Boost::headers nlohmann_json::nlohmann_json
-  SQLite::SQLite3 OpenSSL::Crypto Threads::Threads PkgConfig::NLOPT)
+  SQLite::SQLite3 OpenSSL::Crypto ZLIB::ZLIB Threads::Threads PkgConfig::NLOPT)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
   add_executable(hevcal ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)

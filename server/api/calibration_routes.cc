@@ -1,7 +1,7 @@
 // /api/v1/calibrations: immutable numbered calibration versions (made by generate jobs or
 // uploaded), the draft -> released workflow, the vehicle's download of the newest released
-// version, exports (json csv m h dcm cdfx, server/export) with ETag = SHA-256 of the bytes,
-// SVG plots and the diff of two versions. Vehicle tokens read released versions only.
+// version, exports (json csv m h dcm cdfx, server/export) with ETag = SHA-256 of the bytes
+// (gzip when Accept-Encoding allows it, ETag "<sha256>-gzip"), SVG plots and the diff of two versions. Vehicle tokens read released versions only.
 #include <charconv>
 #include <cmath>
 #include <memory>
@@ -71,19 +71,39 @@ Result<std::optional<double>> SocParam(const RequestContext& context) {
   return std::optional<double>(value);
 }
 
-// Serves cached bytes: 304 when If-None-Match matches, else the body (shared, not copied).
+// Serves cached bytes, gzip when the entry has it and Accept-Encoding allows it (else
+// identity). 304 when If-None-Match matches the ETag of a representation the request
+// accepts: the gzip one, or the identity one (the client has those bytes already), each
+// answered with the ETag that matched.
 Response BytesResponse(const RequestContext& context, const CachedBytes& entry, std::int64_t version,
                        std::string_view cache_control) {
-  const std::string_view if_none_match = http::HeaderValue(context.request(), field::if_none_match);
-  if (!if_none_match.empty() && IfNoneMatchMatches(if_none_match, entry.etag)) {
-    Response response(http::HttpStatus::not_modified, 11);
-    response.set(field::etag, entry.etag);
+  const std::string_view accept_encoding = http::HeaderValue(context.request(), field::accept_encoding);
+  const bool negotiated = entry.gzip_bytes != nullptr;
+  const bool gzip = negotiated && http::AcceptEncodingQuality(accept_encoding, "gzip") > 0;
+  const auto set_common = [&](Response& response, const std::string& etag) {
+    response.set(field::etag, etag);
     response.set(field::cache_control, cache_control);
-    return response;
+    if (negotiated) response.set(field::vary, "Accept-Encoding");
+  };
+  const std::string_view if_none_match = http::HeaderValue(context.request(), field::if_none_match);
+  if (!if_none_match.empty()) {
+    const std::string* matched = nullptr;
+    if (gzip && IfNoneMatchMatches(if_none_match, entry.gzip_etag)) {
+      matched = &entry.gzip_etag;
+    } else if ((!gzip || http::AcceptEncodingQuality(accept_encoding, "identity") > 0) &&
+               IfNoneMatchMatches(if_none_match, entry.etag)) {
+      matched = &entry.etag;
+    }
+    if (matched != nullptr) {
+      Response response(http::HttpStatus::not_modified, 11);
+      set_common(response, *matched);
+      return response;
+    }
   }
-  Response response = http::MakeSharedResponse(http::HttpStatus::ok, entry.bytes, entry.content_type);
-  response.set(field::etag, entry.etag);
-  response.set(field::cache_control, cache_control);
+  Response response =
+      http::MakeSharedResponse(http::HttpStatus::ok, gzip ? entry.gzip_bytes : entry.bytes, entry.content_type);
+  set_common(response, gzip ? entry.gzip_etag : entry.etag);
+  if (gzip) response.set(field::content_encoding, "gzip");
   response.set("X-Hevcal-Version", std::to_string(version));
   if (!entry.file_name.empty()) {
     response.set(field::content_disposition, "attachment; filename=\"" + entry.file_name + "\"");
@@ -188,17 +208,45 @@ Result<Response> PlotResponse(const RequestContext& context, Shared& shared, con
 }
 
 Json ExportOperationParameters() {
-  return Json::array({openapi::QueryParameter("format", "json (default), csv, m, h, dcm or cdfx",
-                                              Json{{"enum", {"json", "csv", "m", "h", "dcm", "cdfx"}}})});
+  return Json::array(
+      {openapi::QueryParameter("format", "json (default), csv, m, h, dcm or cdfx",
+                               Json{{"enum", {"json", "csv", "m", "h", "dcm", "cdfx"}}}),
+       Json{{"name", "Accept-Encoding"},
+            {"in", "header"},
+            {"required", false},
+            {"description",
+             "gzip (q > 0, or * without a gzip entry) gets the gzip representation, compressed once per "
+             "version and format; anything else, or none, gets the identity bytes"},
+            {"schema", {{"type", "string"}}}},
+       Json{{"name", "If-None-Match"},
+            {"in", "header"},
+            {"required", false},
+            {"description",
+             "304 when it lists the ETag of the gzip representation (gzip requests) or of the identity "
+             "one (unless identity;q=0); the 304 carries the ETag that matched"},
+            {"schema", {{"type", "string"}}}}});
 }
 
 Json ExportResponses(std::string_view not_found) {
+  const auto header = [](std::string_view description) {
+    return Json{{"description", description}, {"schema", {{"type", "string"}}}};
+  };
+  const Json etag = header(
+      "Identity: the quoted SHA-256 of the bytes, \"<sha256>\"; gzip: \"<sha256>-gzip\" (the same hash of the "
+      "identity bytes, a different validator per content coding)");
+  const Json vary = header("Accept-Encoding (the representation depends on it)");
   return Json{{"200",
                {{"description",
-                 "The bytes; ETag is the quoted SHA-256 of the bytes, Content-Disposition names the file "
-                 "<name>_v<version>.<ext>"},
+                 "The bytes, gzip-compressed (Content-Encoding: gzip) when Accept-Encoding allows it; "
+                 "Content-Disposition names the file <name>_v<version>.<ext>"},
+                {"headers",
+                 {{"ETag", etag},
+                  {"Vary", vary},
+                  {"Content-Encoding", header("gzip for the gzip representation, absent for identity")}}},
                 {"content", {{"application/octet-stream", {{"schema", {{"type", "string"}}}}}}}}},
-              {"304", {{"description", "If-None-Match matched the ETag"}}},
+              {"304",
+               {{"description", "If-None-Match matched the ETag of an acceptable representation"},
+                {"headers", {{"ETag", etag}, {"Vary", vary}}}}},
               {"400", openapi::ProblemResponse("Unknown format")},
               {"404", openapi::ProblemResponse(not_found)}};
 }

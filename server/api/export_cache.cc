@@ -2,6 +2,8 @@
 
 #include <mutex>
 
+#include "server/util/gzip.h"
+#include "server/util/log.h"
 #include "server/util/sha256.h"
 
 namespace hevcal::api {
@@ -48,10 +50,23 @@ void ExportCache::SetReleased(std::string_view name, std::int64_t version) {
 CachedBytes MakeCachedBytes(std::string bytes, std::string content_type, std::string file_name) {
   CachedBytes entry;
   entry.etag = QuotedSha256(bytes);
+  Result<std::string> gzip = util::GzipCompress(bytes);
+  if (!gzip.ok()) {
+    util::LogWarning("serving " + entry.etag + " without gzip: " + gzip.status().ToString());
+  } else if (gzip->size() < bytes.size()) {
+    entry.gzip_bytes = std::make_shared<const std::string>(std::move(gzip).value());
+    entry.gzip_etag = GzipEtag(entry.etag);
+  }
   entry.bytes = std::make_shared<const std::string>(std::move(bytes));
   entry.content_type = std::move(content_type);
   entry.file_name = std::move(file_name);
   return entry;
+}
+
+std::string GzipEtag(std::string_view identity_etag) {
+  std::string etag(identity_etag.substr(0, identity_etag.size() - (identity_etag.ends_with('"') ? 1 : 0)));
+  etag += "-gzip\"";
+  return etag;
 }
 
 std::string QuotedSha256(std::string_view bytes) {

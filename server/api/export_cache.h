@@ -24,17 +24,20 @@
 
 namespace hevcal::api {
 
-// The bytes served for one (name, version, what), shared, never copied, by the responses
-// that send them.
+// The bytes served for one (name, version, what), in two representations: identity and,
+// when it is smaller, gzip (Content-Encoding: gzip), each compressed once when cached and
+// shared, never copied, by the responses that send them.
 struct CachedBytes {
-  std::shared_ptr<const std::string> bytes;  // never null
-  std::string etag;                          // "\"<sha256 of bytes>\""
+  std::shared_ptr<const std::string> bytes;       // identity; never null
+  std::string etag;                               // "\"<sha256 of bytes>\""
+  std::shared_ptr<const std::string> gzip_bytes;  // gzip of bytes; null when not smaller
+  std::string gzip_etag;                          // "\"<sha256 of bytes>-gzip\""; empty without gzip_bytes
   std::string content_type;
   std::string file_name;     // for Content-Disposition; empty for plots
   bool released = false;     // the version's state when cached
 };
 
-// CachedBytes of `bytes`, with their ETag.
+// CachedBytes of `bytes`: the ETags and the gzip representation.
 CachedBytes MakeCachedBytes(std::string bytes, std::string content_type, std::string file_name = "");
 
 class ExportCache {
@@ -67,6 +70,10 @@ class ExportCache {
 
 // "\"<hex>\"" for the bytes.
 std::string QuotedSha256(std::string_view bytes);
+// The ETag of the gzip representation of the bytes whose ETag is `identity_etag`:
+// "\"<hex>\"" -> "\"<hex>-gzip\"" (a strong validator differs per content coding,
+// RFC 9110 section 8.8.3).
+std::string GzipEtag(std::string_view identity_etag);
 // True when an If-None-Match header value ("\"a\", W/\"b\"" or "*") matches `etag`.
 bool IfNoneMatchMatches(std::string_view header, std::string_view etag);
 

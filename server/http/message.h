@@ -88,6 +88,13 @@ Response JsonResponse(HttpStatus status, const nlohmann::json& body);
 // application/json from bytes that already are JSON (e.g. stored canonical content).
 Response RawJsonResponse(HttpStatus status, std::string json_bytes);
 
+// The quality value (0..1) that Accept-Encoding header value `header` gives content coding
+// `coding` ("gzip", "identity"; RFC 9110 section 12.5.3): the coding's own entry, else
+// that of "*", else 1 for identity and 0 for the rest. Names compare case-insensitively,
+// "x-gzip" counts as "gzip", and a malformed q gives 0. An empty header (or none) accepts
+// identity only.
+double AcceptEncodingQuality(std::string_view header, std::string_view coding);
+
 // The value of header `name`, or empty.
 std::string_view HeaderValue(const Request& request, beast_http::field name);
 // The media type of Content-Type without parameters, lower-cased ("multipart/form-data").

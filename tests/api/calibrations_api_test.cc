@@ -2,14 +2,15 @@
 // release -> the vehicle's download of every export, each checked by the export checkers
 // (tests/export/export_checks.h): DCM read back, CDFX parsed as XML, the .h compiled by the
 // C compiler and the .m evaluated by GNU Octave, all compared with the calibration JSON;
-// ETag/304, Content-Disposition, the vehicle token's limits, the release rules, upload,
-// diff and plots.
+// ETag/304, Content-Encoding: gzip negotiation, Content-Disposition, the vehicle token's
+// limits, the release rules, upload, diff and plots.
 #include <map>
 
 #include <gtest/gtest.h>
 
 #include "server/export/calibration_export.h"
 #include "server/export/export_input.h"
+#include "server/util/gzip.h"
 #include "server/util/sha256.h"
 #include "tests/api/job_helpers.h"
 #include "tests/api/server_fixture.h"
@@ -140,6 +141,108 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   const HttpResult bad_format = server().Get(released_export + "xls", "vehicle");
   EXPECT_EQ(bad_format.status, 400);
   EXPECT_TRUE(bad_format.IsProblem());
+}
+
+TEST_F(CalibrationApiTest, DownloadsAreGzipWhenAcceptEncodingAllowsItWithTheirOwnETag) {
+  ASSERT_EQ(GenerateCalibration(server(), kCal, /*soc_dependent=*/false), 1);
+  ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"gzip"})", "application/json", "releaser").status, 200);
+  const std::string url = std::string("/api/v1/calibrations/") + kCal + "/released/export?format=dcm";
+  const auto get = [&](std::vector<std::pair<std::string, std::string>> headers) {
+    return GetWithHeaders(server(), url, "vehicle", std::move(headers));
+  };
+
+  // Without Accept-Encoding: identity, its ETag the SHA-256 of the bytes, as before.
+  const HttpResult identity = get({});
+  ASSERT_EQ(identity.status, 200) << identity.body;
+  EXPECT_EQ(identity.Header("content-encoding"), "");
+  const std::string identity_etag = "\"" + util::Sha256Hex(identity.body) + "\"";
+  EXPECT_EQ(identity.Header("etag"), identity_etag);
+  EXPECT_EQ(identity.Header("vary"), "Accept-Encoding");
+
+  // With gzip: the same bytes compressed, the same headers otherwise, a different ETag.
+  const HttpResult gzip = get({{"Accept-Encoding", "gzip, deflate, br"}});
+  ASSERT_EQ(gzip.status, 200) << gzip.body;
+  EXPECT_EQ(gzip.Header("content-encoding"), "gzip");
+  EXPECT_EQ(gzip.Header("vary"), "Accept-Encoding");
+  EXPECT_EQ(gzip.Header("content-type"), identity.Header("content-type"));
+  EXPECT_EQ(gzip.Header("content-disposition"), identity.Header("content-disposition"));
+  EXPECT_EQ(gzip.Header("x-hevcal-version"), "1");
+  EXPECT_EQ(gzip.Header("content-length"), std::to_string(gzip.body.size()));
+  EXPECT_LT(gzip.body.size(), identity.body.size() / 4);
+  const Result<std::string> decompressed = util::GzipDecompress(gzip.body);
+  ASSERT_TRUE(decompressed.ok()) << decompressed.status().ToString();
+  EXPECT_EQ(*decompressed, identity.body);
+  const std::string gzip_etag = "\"" + util::Sha256Hex(identity.body) + "-gzip\"";
+  EXPECT_EQ(gzip.Header("etag"), gzip_etag);
+
+  // What counts as accepting gzip (RFC 9110 section 12.5.3).
+  for (const char* accept : {"gzip;q=0", "identity", "deflate, br", "*;q=0, identity", "gzip;q=0, *", ""}) {
+    SCOPED_TRACE(accept);
+    const HttpResult r = get({{"Accept-Encoding", accept}});
+    ASSERT_EQ(r.status, 200);
+    EXPECT_EQ(r.Header("content-encoding"), "");
+    EXPECT_EQ(r.body, identity.body);
+    EXPECT_EQ(r.Header("etag"), identity_etag);
+  }
+  for (const char* accept : {"GZIP", "x-gzip", "br;q=1.0, gzip;q=0.5", "*", "identity;q=0.5, gzip; q=0.001"}) {
+    SCOPED_TRACE(accept);
+    const HttpResult r = get({{"Accept-Encoding", accept}});
+    ASSERT_EQ(r.status, 200);
+    EXPECT_EQ(r.Header("content-encoding"), "gzip");
+    EXPECT_EQ(r.body, gzip.body);
+  }
+
+  // 304 for the representation the client has, with that representation's ETag.
+  const HttpResult gzip_304 = get({{"Accept-Encoding", "gzip"}, {"If-None-Match", gzip_etag}});
+  EXPECT_EQ(gzip_304.status, 304);
+  EXPECT_TRUE(gzip_304.body.empty());
+  EXPECT_EQ(gzip_304.Header("etag"), gzip_etag);
+  EXPECT_EQ(gzip_304.Header("vary"), "Accept-Encoding");
+  const HttpResult identity_304 = get({{"If-None-Match", identity_etag}});
+  EXPECT_EQ(identity_304.status, 304);
+  EXPECT_EQ(identity_304.Header("etag"), identity_etag);
+  // A gzip-capable client that holds the identity bytes keeps them.
+  const HttpResult kept = get({{"Accept-Encoding", "gzip"}, {"If-None-Match", identity_etag}});
+  EXPECT_EQ(kept.status, 304);
+  EXPECT_EQ(kept.Header("etag"), identity_etag);
+  // Both held: the gzip one is the answer to a gzip request, the identity one otherwise.
+  EXPECT_EQ(get({{"Accept-Encoding", "gzip"}, {"If-None-Match", identity_etag + ", " + gzip_etag}}).Header("etag"),
+            gzip_etag);
+  EXPECT_EQ(get({{"If-None-Match", gzip_etag + ", " + identity_etag}}).Header("etag"), identity_etag);
+  // The gzip ETag does not validate for a client that does not accept gzip, and the
+  // identity one not for a client that refuses identity.
+  const HttpResult not_gzip = get({{"If-None-Match", gzip_etag}});
+  EXPECT_EQ(not_gzip.status, 200);
+  EXPECT_EQ(not_gzip.body, identity.body);
+  const HttpResult no_identity = get({{"Accept-Encoding", "gzip, identity;q=0"}, {"If-None-Match", identity_etag}});
+  EXPECT_EQ(no_identity.status, 200);
+  EXPECT_EQ(no_identity.Header("content-encoding"), "gzip");
+  EXPECT_EQ(no_identity.Header("etag"), gzip_etag);
+  // "*" matches whichever representation is selected.
+  EXPECT_EQ(get({{"Accept-Encoding", "gzip"}, {"If-None-Match", "*"}}).Header("etag"), gzip_etag);
+  EXPECT_EQ(get({{"If-None-Match", "*"}}).Header("etag"), identity_etag);
+
+  // HEAD announces the length of the representation GET would send.
+  HttpRequestSpec head;
+  head.method = "HEAD";
+  head.target = url;
+  head.headers = {{"Authorization", "Bearer " + server().Token("vehicle")}, {"Accept-Encoding", "gzip"}};
+  const HttpResult head_gzip = server().Request(head);
+  EXPECT_EQ(head_gzip.status, 200);
+  EXPECT_EQ(head_gzip.Header("content-encoding"), "gzip");
+  EXPECT_EQ(head_gzip.Header("content-length"), std::to_string(gzip.body.size()));
+
+  // The version's own export and the plots negotiate the same way.
+  const HttpResult version_gzip =
+      GetWithHeaders(server(), Base(1) + "/export?format=dcm", "vehicle", {{"Accept-Encoding", "gzip"}});
+  EXPECT_EQ(version_gzip.Header("content-encoding"), "gzip");
+  EXPECT_EQ(version_gzip.Header("etag"), gzip_etag);
+  EXPECT_EQ(version_gzip.body, gzip.body);
+  const HttpResult plot = server().Get(Base(1) + "/plots/gear-map.svg");
+  const HttpResult plot_gzip = GetWithHeaders(server(), Base(1) + "/plots/gear-map.svg", "viewer", {{"Accept-Encoding", "gzip"}});
+  EXPECT_EQ(plot_gzip.Header("content-encoding"), "gzip");
+  EXPECT_EQ(*util::GzipDecompress(plot_gzip.body), plot.body);
+  EXPECT_NE(plot_gzip.Header("etag"), plot.Header("etag"));
 }
 
 TEST_F(CalibrationApiTest, VehicleTokensCannotUploadOrReadDrafts) {

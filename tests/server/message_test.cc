@@ -9,6 +9,35 @@
 namespace hevcal::http {
 namespace {
 
+TEST(AcceptEncodingQuality, NamesQualitiesAndTheWildcard) {
+  EXPECT_EQ(AcceptEncodingQuality("", "gzip"), 0);
+  EXPECT_EQ(AcceptEncodingQuality("", "identity"), 1);
+  EXPECT_EQ(AcceptEncodingQuality("gzip", "gzip"), 1);
+  EXPECT_EQ(AcceptEncodingQuality("Gzip", "gzip"), 1);
+  EXPECT_EQ(AcceptEncodingQuality("x-gzip", "gzip"), 1);
+  EXPECT_EQ(AcceptEncodingQuality("deflate, gzip;q=0.5", "gzip"), 0.5);
+  EXPECT_EQ(AcceptEncodingQuality("gzip ; Q=0.25 , br", "gzip"), 0.25);
+  EXPECT_EQ(AcceptEncodingQuality("gzip;q=0", "gzip"), 0);
+  EXPECT_EQ(AcceptEncodingQuality("gzip;q=0.000", "gzip"), 0);
+  EXPECT_EQ(AcceptEncodingQuality("br", "gzip"), 0);
+  EXPECT_EQ(AcceptEncodingQuality("*", "gzip"), 1);
+  EXPECT_EQ(AcceptEncodingQuality("*;q=0.3", "gzip"), 0.3);
+  // The coding's own entry wins over "*", in either order.
+  EXPECT_EQ(AcceptEncodingQuality("gzip;q=0, *", "gzip"), 0);
+  EXPECT_EQ(AcceptEncodingQuality("*;q=0, gzip", "gzip"), 1);
+  // identity is acceptable unless refused by name or by "*;q=0".
+  EXPECT_EQ(AcceptEncodingQuality("gzip", "identity"), 1);
+  EXPECT_EQ(AcceptEncodingQuality("gzip, identity;q=0", "identity"), 0);
+  EXPECT_EQ(AcceptEncodingQuality("gzip, *;q=0", "identity"), 0);
+  EXPECT_EQ(AcceptEncodingQuality("*;q=0, identity", "identity"), 1);
+}
+
+TEST(AcceptEncodingQuality, MalformedQualitiesRefuse) {
+  for (const char* header : {"gzip;q=", "gzip;q=abc", "gzip;q=1.5", "gzip;q=-1", "gzip;q=0.5x"}) {
+    EXPECT_EQ(AcceptEncodingQuality(header, "gzip"), 0) << header;
+  }
+}
+
 std::string Serialized(const Response& response) {
   std::ostringstream out;
   out << response;
