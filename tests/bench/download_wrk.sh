@@ -5,6 +5,8 @@
 # sweep job that keeps one job worker busy, then runs wrk on loopback as the vehicle:
 #   1. GET .../released/export?format=dcm with If-None-Match (the 304 path)
 #   2. the same without it (the full body)
+#   3. and 4. the same two with Accept-Encoding: gzip (the gzip ETag; the gzip body, checked
+#      once to decompress to exactly the identity bytes)
 # and reports the job submit-to-start latency (wait_ms) of jobs submitted to an idle worker.
 # Target on 2 cores: >= 10 000 requests/s with p99 < 10 ms at 64 connections; submit-to-start
 # under 50 ms.
@@ -80,27 +82,55 @@ for _ in 1 2 3 4 5; do
 done
 echo "job submit-to-start latency (ms, idle worker): ${latencies[*]}"
 
-# A long sweep keeps one worker busy while wrk runs.
-# 5000 SOCs x 4 cycles: far longer than both wrk runs, so the worker stays busy throughout
-# (the script cancels it at the end).
+# A long sweep keeps one worker busy during each wrk run: a fresh one per run (the previous one
+# cancelled), 5000 SOCs x 4 cycles (the most columns a sweep takes), far longer than one run;
+# after each run the script says whether it was still running.
 socs=$(python3 -c "print([round(30 + 40 * i / 5000, 4) for i in range(5000)])")
-sweep=$(as "$engineer" -d "{\"type\":\"sweep\",\"calibrations\":[{\"name\":\"bench\",\"version\":1}],\"cycles\":[\"eec2\",\"udds\",\"hwfet\",\"us06\"],\"initial_soc_pct\":$socs}" \
-  "$api/jobs" | json_field "['id']")
-sleep 0.5
-echo "sweep job $sweep: $(as "$engineer" "$api/jobs/$sweep" | json_field "['status']")"
+sweep=
+start_sweep() {
+  if [[ -n $sweep ]]; then
+    as "$engineer" -X DELETE "$api/jobs/$sweep" >/dev/null || true
+    wait_job "$sweep" >/dev/null  # cancelled: only the new sweep keeps a worker busy
+  fi
+  sweep=$(as "$engineer" -d "{\"type\":\"sweep\",\"calibrations\":[{\"name\":\"bench\",\"version\":1}],\"cycles\":[\"eec2\",\"udds\",\"hwfet\",\"us06\"],\"initial_soc_pct\":$socs}" \
+    "$api/jobs" | json_field "['id']")
+  sleep 0.5
+}
+sweep_status() {
+  local job
+  job=$(as "$engineer" "$api/jobs/$sweep")
+  echo "sweep job $sweep after the run: $(json_field "['status']" <<<"$job"), progress $(json_field "['progress']" <<<"$job")"
+}
+# run_wrk TITLE [wrk header arguments...]
+run_wrk() {
+  local title=$1
+  shift
+  start_sweep
+  echo
+  echo "== $title: wrk $connections connections, ${duration}s, GET $url"
+  wrk -t "${WRK_THREADS:-2}" -c "$connections" -d "${duration}s" --latency -H "Authorization: Bearer $vehicle" "$@" "$url"
+  sweep_status
+}
 
 url="$api/calibrations/bench/released/export?format=$format"
 etag=$(curl -fsS -D - -o "$work/body" -H "Authorization: Bearer $vehicle" "$url" | tr -d '\r' |
   sed -n 's/^[Ee][Tt][Aa][Gg]: //p')
 echo "download: $(wc -c <"$work/body") bytes, ETag $etag"
+curl -fsS -D "$work/gzip_headers" -o "$work/body.gz" -H "Authorization: Bearer $vehicle" -H 'Accept-Encoding: gzip' "$url"
+gzip_etag=
+if tr -d '\r' <"$work/gzip_headers" | grep -qi '^content-encoding: gzip$'; then
+  gzip_etag=$(tr -d '\r' <"$work/gzip_headers" | sed -n 's/^[Ee][Tt][Aa][Gg]: //p')
+  gzip -dc "$work/body.gz" | cmp -s - "$work/body" || { echo "the gzip download does not decompress to the identity bytes"; exit 1; }
+  echo "gzip download: $(wc -c <"$work/body.gz") bytes, ETag $gzip_etag"
+else
+  echo "gzip download: the server answered without Content-Encoding: gzip (no gzip runs)"
+fi
 
-echo
-echo "== 304 path: wrk $connections connections, ${duration}s, If-None-Match, GET $url"
-wrk -t "${WRK_THREADS:-2}" -c "$connections" -d "${duration}s" --latency \
-  -H "Authorization: Bearer $vehicle" -H "If-None-Match: $etag" "$url"
-echo
-echo "== full body: wrk $connections connections, ${duration}s, GET $url"
-wrk -t "${WRK_THREADS:-2}" -c "$connections" -d "${duration}s" --latency -H "Authorization: Bearer $vehicle" "$url"
-echo
-echo "sweep job $sweep after the runs: $(as "$engineer" "$api/jobs/$sweep" | json_field "['status']"), progress $(as "$engineer" "$api/jobs/$sweep" | json_field "['progress']")"
-as "$engineer" -X DELETE "$api/jobs/$sweep" >/dev/null
+run_wrk "304 path (If-None-Match)" -H "If-None-Match: $etag"
+run_wrk "full body"
+if [[ -n $gzip_etag ]]; then
+  run_wrk "304 path, gzip (Accept-Encoding: gzip, If-None-Match: the gzip ETag)" -H 'Accept-Encoding: gzip' \
+    -H "If-None-Match: $gzip_etag"
+  run_wrk "full body, gzip (Accept-Encoding: gzip)" -H 'Accept-Encoding: gzip'
+fi
+as "$engineer" -X DELETE "$api/jobs/$sweep" >/dev/null || true
