@@ -71,15 +71,15 @@ Result<std::unique_ptr<StaticFiles>> StaticFiles::Load(const std::string& dir,
     content << in.rdbuf();
     if (!in.good() && !in.eof()) return Status::Unavailable("cannot read " + path.string());
     File file;
-    file.content = content.str();
-    total_bytes += file.content.size();
+    file.content = std::make_shared<const std::string>(std::move(content).str());
+    total_bytes += file.content->size();
     if (total_bytes > max_total_bytes) {
       return Status::ResourceExhausted("web directory " + dir + " holds more than " +
                                        std::to_string(max_total_bytes) + " bytes");
     }
     file.content_type = std::string(ContentTypeFor(path.filename().string()));
     file.etag.push_back('"');
-    file.etag += util::Sha256Hex(file.content);
+    file.etag += util::Sha256Hex(*file.content);
     file.etag.push_back('"');
     std::string url(1, '/');
     url += fs::relative(path, dir).generic_string();
@@ -104,7 +104,7 @@ Response StaticFiles::Serve(const Request& request, std::string_view url_path) c
     response.set(beast_http::field::etag, file->etag);
     return response;
   }
-  Response response = MakeResponse(HttpStatus::ok, file->content, file->content_type);
+  Response response = MakeSharedResponse(HttpStatus::ok, file->content, file->content_type);
   response.set(beast_http::field::etag, file->etag);
   response.set(beast_http::field::cache_control, "no-cache");
   return response;

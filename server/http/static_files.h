@@ -30,7 +30,7 @@ std::string_view ContentTypeFor(std::string_view file_name);
 class StaticFiles {
  public:
   struct File {
-    std::string content;
+    std::shared_ptr<const std::string> content;  // shared with the responses, never copied
     std::string content_type;
     std::string etag;  // "\"<sha256>\""
   };

@@ -78,7 +78,13 @@ TEST(StaticFiles, AllowListOfTheFolder) {
   ASSERT_TRUE(files.ok());
   EXPECT_EQ((*files)->size(), 2u);
   ASSERT_NE((*files)->Find("/"), nullptr);
-  EXPECT_EQ((*files)->Find("/")->content, "<p>hi</p>");
+  EXPECT_EQ(*(*files)->Find("/")->content, "<p>hi</p>");
+  // Served from the loaded bytes, not a copy of them.
+  http::Request get(http::Verb::get, "/", 11);
+  const http::Response served = (*files)->Serve(get, "/");
+  EXPECT_EQ(served.result(), http::HttpStatus::ok);
+  EXPECT_TRUE(served.body().is_shared());
+  EXPECT_EQ(served.body().view().data(), (*files)->Find("/")->content->data());
   EXPECT_EQ((*files)->Find("/vendor/lib/x.mjs")->content_type, "text/javascript; charset=utf-8");
   EXPECT_EQ((*files)->Find("/.git/config"), nullptr);
   EXPECT_EQ((*files)->Find("/vendor/lib/../../index.html"), nullptr);
