@@ -21,3 +21,6 @@ add_test(NAME web.browser
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # Long jobs (generation, two eec2 runs) run inside; keep it off the other tests' cores.
 set_tests_properties(web.browser PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# The lock file's packages must run on Debian 12's own Node.js (a newer one here would hide it).
+add_test(NAME web.lock_engines
+         COMMAND ${HEVCAL_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/lock_engines_test.mjs ${PROJECT_SOURCE_DIR}/package-lock.json)
