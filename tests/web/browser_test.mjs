@@ -391,7 +391,8 @@ async function main() {
     });
 
     await run('jobs list with status and progress; cancel a job', async () => {
-      // A sweep (303 runs) is long enough to be cancelled; the page has no sweep form,
+      // A sweep of 6 000 runs (about 10 s; 303 runs took under half a second, a race with the
+      // clicks below) is long enough to be cancelled; the page has no sweep form,
       // so it is submitted with the signed-in token, then cancelled on the Jobs page.
       await page.goto(`${base}/#/jobs`);
       await page.locator('[data-testid=jobs] tr[data-job]').first().waitFor();
@@ -399,7 +400,7 @@ async function main() {
         const response = await fetch('/api/v1/jobs', {method: 'POST', headers: {'Content-Type': 'application/json',
           Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}, body: JSON.stringify({type: 'sweep',
           vehicle: {name: 'p3-camaro-demo'}, calibrations: [{name: 'p3-web', version: 1}], cycles: ['eec2', 'eec', 'udds'],
-          initial_soc_pct: Array.from({length: 101}, (_, i) => 30 + i * 0.1), reference: 0})});
+          initial_soc_pct: Array.from({length: 2000}, (_, i) => 30 + i * 0.005), reference: 0})});
         return {status: response.status, body: await response.json()};
       });
       check(sweep.status === 202, `sweep accepted (${sweep.status} ${JSON.stringify(sweep.body)})`);
