@@ -16,6 +16,7 @@
 #include "server/cli/generate_command.h"
 #include "server/cli/optimize_command.h"
 #include "server/cli/run_inputs.h"
+#include "tests/cli/command_test.h"
 #include "tests/testing/shared_data.h"
 
 namespace hevcal::cli {
@@ -24,33 +25,15 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-class DpOptimizeCommands : public ::testing::Test {
+class DpOptimizeCommands : public CommandTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hevcal-dp-cli-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-    vehicle_ = testing::SharedPath("data/json/vehicles/p3-camaro-demo.json");
-    cycles_ = testing::SharedPath("data/cycles");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string Write(const std::string& name, const std::string& text) {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
-  }
   int Dp(std::vector<std::string> args) {
-    out_.str("");
-    err_.str("");
     args.insert(args.end(), {"--cycles-dir", cycles_});
-    return RunDpCommand(args, out_, err_);
+    return Capture(RunDpCommand, args);
   }
   int Optimize(std::vector<std::string> args) {
-    out_.str("");
-    err_.str("");
     args.insert(args.end(), {"--cycles-dir", cycles_});
-    return RunOptimizeCommand(args, out_, err_);
+    return Capture(RunOptimizeCommand, args);
   }
   // The stderr text, which must be exactly one line.
   std::string OneLine() const {
@@ -58,12 +41,6 @@ class DpOptimizeCommands : public ::testing::Test {
     EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
     return e;
   }
-
-  fs::path dir_;
-  std::string vehicle_;
-  std::string cycles_;
-  std::ostringstream out_;
-  std::ostringstream err_;
 };
 
 TEST_F(DpOptimizeCommands, DpWritesTheSummaryTheDerivedScheduleAndTheTimeSeries) {

@@ -15,6 +15,7 @@
 #include "tests/testing/require.h"
 #include <nlohmann/json.hpp>
 
+#include "tests/cli/command_test.h"
 #include "tests/testing/shared_data.h"
 
 namespace hevcal::cli {
@@ -25,31 +26,10 @@ using Json = nlohmann::json;
 
 const char kCamaro[] = "data/json/vehicles/p3-camaro-demo.json";
 
-class GenerateCommand : public ::testing::Test {
+class GenerateCommand : public CommandTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hevcal-generate-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path) << text;
-    return path;
-  }
-  std::string Out() const { return (dir_ / "schedule.json").string(); }
-
-  int Run(const std::vector<std::string>& args) {
-    out_.str("");
-    err_.str("");
-    return RunGenerate(args, out_, err_);
-  }
-
-  fs::path dir_;
-  std::ostringstream out_;
-  std::ostringstream err_;
+  std::string Out() const { return Path("schedule.json"); }
+  int Run(const std::vector<std::string>& args) { return Capture(RunGenerate, args); }
 };
 
 TEST_F(GenerateCommand, WritesAContractScheduleForTheDemoCamaro) {

@@ -16,6 +16,7 @@
 #include "server/codec/calibration_json.h"
 #include "server/codec/model_json.h"
 #include "server/codec/schedule_json.h"
+#include "tests/cli/command_test.h"
 #include "tests/testing/shared_data.h"
 
 namespace hevcal::cli {
@@ -24,22 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-class SimulateCommand : public ::testing::Test {
+class SimulateCommand : public CommandTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hevcal-simulate-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-    vehicle_ = testing::SharedPath("data/json/vehicles/p3-camaro-demo.json");
-    cycles_ = testing::SharedPath("data/cycles");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string Write(const std::string& name, const std::string& text) {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
-  }
   static Json Read(const std::string& path) { return Json::parse(testing::ReadFile(path)); }
 
   // A generated schedule file (what `hevcal generate` writes).
@@ -49,22 +36,8 @@ class SimulateCommand : public ::testing::Test {
     return Write(soc_dependent ? "3d.json" : "2d.json", codec::ScheduleToJson(*s).dump());
   }
 
-  int Simulate(const std::vector<std::string>& args) {
-    out_.str("");
-    err_.str("");
-    return RunSimulate(args, out_, err_);
-  }
-  int Sweep(const std::vector<std::string>& args) {
-    out_.str("");
-    err_.str("");
-    return RunSweepCommand(args, out_, err_);
-  }
-
-  fs::path dir_;
-  std::string vehicle_;
-  std::string cycles_;
-  std::ostringstream out_;
-  std::ostringstream err_;
+  int Simulate(const std::vector<std::string>& args) { return Capture(RunSimulate, args); }
+  int Sweep(const std::vector<std::string>& args) { return Capture(RunSweepCommand, args); }
 };
 
 TEST_F(SimulateCommand, WritesTheSummaryAndTimeSeriesForACycleFile) {
