@@ -27,28 +27,14 @@ command -v wrk >/dev/null || { echo "download_wrk.sh: wrk is missing (deploy/ins
 command -v curl >/dev/null || { echo "download_wrk.sh: curl is missing" >&2; exit 1; }
 [[ -x $bin ]] || { echo "download_wrk.sh: $bin not built (deploy/build.sh)" >&2; exit 1; }
 
-work=$(mktemp -d)
-server_pid=
-cleanup() {
-  if [[ -n $server_pid ]]; then kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
+# shellcheck source=tests/bench/bench_server.sh
+source tests/bench/bench_server.sh
 
 engineer=$("$bin" token create --db "$work/bench.db" --role engineer --name bench-engineer)
 releaser=$("$bin" token create --db "$work/bench.db" --role releaser --name bench-releaser)
 vehicle=$("$bin" token create --db "$work/bench.db" --role vehicle --name bench-vehicle)
-mkdir -p "$work/web"
 # shellcheck disable=SC2086
-"$bin" serve --db "$work/bench.db" --listen 127.0.0.1:0 --web "$work/web" --log-level warning \
-  ${HEVCAL_SERVE_ARGS:---job-workers 2} >"$work/stdout" 2>"$work/stderr" &
-server_pid=$!
-for _ in $(seq 100); do
-  grep -q "listening on" "$work/stdout" 2>/dev/null && break
-  sleep 0.05
-done
-port=$(sed -n 's/.*listening on http:\/\/127.0.0.1:\([0-9]*\).*/\1/p' "$work/stdout")
-[[ -n $port ]] || { echo "server did not start:"; cat "$work/stderr"; exit 1; }
+bench_serve ${HEVCAL_SERVE_ARGS:---job-workers 2}
 api="http://127.0.0.1:$port/api/v1"
 as() { local token=$1; shift; curl -fsS -H "Authorization: Bearer $token" "$@"; }
 json_field() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval('d' + sys.argv[1]))" "$1"; }

@@ -16,13 +16,8 @@ shared=${HEVCAL_SHARED_DIR:-../shared}
 command -v wrk >/dev/null || { echo "http_wrk.sh: wrk is missing (deploy/install-deps.sh installs it)" >&2; exit 1; }
 [[ -x $bin ]] || { echo "http_wrk.sh: $bin not built (deploy/build.sh)" >&2; exit 1; }
 
-work=$(mktemp -d)
-server_pid=
-cleanup() {
-  if [[ -n $server_pid ]]; then kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
+# shellcheck source=tests/bench/bench_server.sh
+source tests/bench/bench_server.sh
 
 mkdir -p "$work/data/json/maps"
 cp "$shared/data/json/maps/engine-saturn-1p9l.json" "$work/data/json/maps/"
@@ -30,15 +25,7 @@ cp "$shared/data/json/maps/engine-saturn-1p9l.json" "$work/data/json/maps/"
 token=$("$bin" token create --db "$work/bench.db" --role viewer --name bench)
 
 # shellcheck disable=SC2086
-"$bin" serve --db "$work/bench.db" --listen 127.0.0.1:0 --web "$work/web" --log-level warning \
-  ${HEVCAL_SERVE_ARGS:-} >"$work/stdout" 2>"$work/stderr" &
-server_pid=$!
-for _ in $(seq 100); do
-  grep -q "listening on" "$work/stdout" 2>/dev/null && break
-  sleep 0.05
-done
-port=$(sed -n 's/.*listening on http:\/\/127.0.0.1:\([0-9]*\).*/\1/p' "$work/stdout")
-[[ -n $port ]] || { echo "server did not start:"; cat "$work/stderr"; exit 1; }
+bench_serve ${HEVCAL_SERVE_ARGS:-}
 url="http://127.0.0.1:$port/api/v1/maps/engine/saturn-1p9l/versions/1"
 curl -fsS -o /dev/null -H "Authorization: Bearer $token" "$url"
 
