@@ -178,7 +178,7 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
         o = pt.Complete(d, g, b, pt.Mechanical(d, g, pt.RegenTorque(d, b), ctrl.engine_on && g.engine_speed_valid));
       }
       const bool started = o.mech.engine_on && !ctrl.engine_on;
-      split_.Commit(o.mech, h, &ctrl);
+      split_.Commit(d, o, &ctrl);
       soc = o.soc_end;
       v = d.v_end_mps;
 

@@ -63,6 +63,14 @@ struct EcmsCost {
   }
 };
 
+// SOC_ref of the adaptive ECMS at the start of step d.
+double AdaptiveReference(const AdaptiveEcmsParams& a, const TorqueSplitParams& params, const Powertrain& pt,
+                         const StepDemand& d) {
+  const Vehicle& v = pt.vehicle();
+  return SocReference(a, params.soc_target, d.v_start_mps, v.effective_mass_kg(), v.battery().capacity_as(),
+                      v.battery().nominal_v());
+}
+
 // Builds the step's cost functor for the configured strategy and hands it to fn (one
 // std::visit-like branch per step, none per candidate).
 template <typename Fn>
@@ -75,6 +83,10 @@ auto WithCost(const TorqueSplitParams& params, const LossTables& tables, const P
                           : 0.0;
     return fn(CostFunctionCost{&tables, cf, cs, state.previous_engine_torque_nm});
   }
+  if (const auto* a = std::get_if<AdaptiveEcmsParams>(&params.strategy)) {
+    const double s = EquivalenceFactor(*a, state.equivalence, b.soc, AdaptiveReference(*a, params, pt, d));
+    return fn(EcmsCost{s / pt.vehicle().engine().lhv_j_per_g(), 1.0});
+  }
   const auto& e = std::get<EcmsParams>(params.strategy);
   const double x = (b.soc - params.soc_target) / ((e.soc_max - e.soc_min) / 2.0);
   return fn(EcmsCost{e.equivalence_factor / pt.vehicle().engine().lhv_j_per_g(), 1.0 - IntPow(x, e.penalty_exponent)});
@@ -83,7 +95,9 @@ auto WithCost(const TorqueSplitParams& params, const LossTables& tables, const P
 }  // namespace
 
 std::string_view StrategyName(const StrategyParams& s) {
-  return std::holds_alternative<CostFunctionParams>(s) ? "cost_function" : "ecms";
+  if (std::holds_alternative<CostFunctionParams>(s)) return "cost_function";
+  if (std::holds_alternative<AdaptiveEcmsParams>(s)) return "adaptive_ecms";
+  return "ecms";
 }
 
 Status ValidateTorqueSplitParams(const TorqueSplitParams& p) {
@@ -102,6 +116,8 @@ Status ValidateTorqueSplitParams(const TorqueSplitParams& p) {
     HEVCAL_RETURN_IF_ERROR(CheckScalar("/cost_function/trns_k_sat_nm", cf->trns_k_sat_nm, 0, 1e5, false, true));
     HEVCAL_RETURN_IF_ERROR(CheckScalar("/cost_function/trns_k_norm_per_nm", cf->trns_k_norm_per_nm, 0, 1e3));
     HEVCAL_RETURN_IF_ERROR(CheckFinite("/cost_function/engine_off_cost", cf->engine_off_cost));
+  } else if (const auto* a = std::get_if<AdaptiveEcmsParams>(&p.strategy)) {
+    HEVCAL_RETURN_IF_ERROR(ValidateAdaptiveEcmsParams(*a));
   } else {
     const auto& e = std::get<EcmsParams>(p.strategy);
     HEVCAL_RETURN_IF_ERROR(CheckScalar("/ecms/equivalence_factor", e.equivalence_factor, 0, 100));
@@ -221,10 +237,23 @@ SplitDecision TorqueSplit::Search(const StepDemand& d, const GearPoint& g, const
 template <typename CostFn>
 SplitDecision TorqueSplit::DecideWith(const StepDemand& d, const GearPoint& g, const BatteryPoint& b,
                                       const ControllerState& state, const CostFn& cost) const {
-  const bool locked = state.engine_state_time_s < params_.min_engine_state_s;
-  SplitDecision r = Search(d, g, b, !locked || state.engine_on, !locked || !state.engine_on, cost);
-  if (!r.found && locked) r = Search(d, g, b, true, true, cost);
-  return r;
+  const auto* adaptive = std::get_if<AdaptiveEcmsParams>(&params_.strategy);
+  if (adaptive == nullptr) {
+    const bool locked = state.engine_state_time_s < params_.min_engine_state_s;
+    SplitDecision r = Search(d, g, b, !locked || state.engine_on, !locked || !state.engine_on, cost);
+    if (!r.found && locked) r = Search(d, g, b, true, true, cost);
+    return r;
+  }
+  // Adaptive ECMS: each state's cheapest candidate, then the on/off rule with its
+  // thresholds; the dwell holds the current state while either is feasible.
+  const double dwell_s = state.engine_on ? std::max(params_.min_engine_state_s, adaptive->min_engine_on_s)
+                                         : params_.min_engine_state_s;
+  const SplitDecision on = Search(d, g, b, true, false, cost);
+  const SplitDecision off = Search(d, g, b, false, true, cost);
+  const SplitDecision& current = state.engine_on ? on : off;
+  if (state.engine_state_time_s < dwell_s && current.found) return current;
+  const bool run = ChooseEngineOn(*adaptive, state.engine_on, on.found ? on.cost : kInf, off.found ? off.cost : kInf);
+  return run ? on : off;
 }
 
 SplitDecision TorqueSplit::Decide(const StepDemand& d, const GearPoint& g, const BatteryPoint& b,
@@ -238,7 +267,27 @@ double TorqueSplit::Cost(const StepDemand& d, const GearPoint& g, const BatteryP
   return WithCost(params_, tables_, powertrain_, d, b, state, [&](const auto& cost) { return cost(d, g, b, m); });
 }
 
-void TorqueSplit::Commit(const MechanicalPoint& chosen, double dt_s, ControllerState* state) const {
+double TorqueSplit::SocReferenceAt(const StepDemand& d) const {
+  if (const auto* a = std::get_if<AdaptiveEcmsParams>(&params_.strategy)) {
+    return AdaptiveReference(*a, params_, powertrain_, d);
+  }
+  return params_.soc_target;
+}
+
+double TorqueSplit::EquivalenceFactorAt(const StepDemand& d, const ControllerState& state, double soc) const {
+  if (const auto* a = std::get_if<AdaptiveEcmsParams>(&params_.strategy)) {
+    return EquivalenceFactor(*a, state.equivalence, soc, AdaptiveReference(*a, params_, powertrain_, d));
+  }
+  return 0.0;
+}
+
+void TorqueSplit::Commit(const StepDemand& d, const StepOutcome& outcome, ControllerState* state) const {
+  const MechanicalPoint& chosen = outcome.mech;
+  const double dt_s = d.dt_s;
+  if (const auto* a = std::get_if<AdaptiveEcmsParams>(&params_.strategy)) {
+    AdvanceEquivalence(*a, outcome.soc_start, AdaptiveReference(*a, params_, powertrain_, d), dt_s,
+                       &state->equivalence);
+  }
   if (chosen.engine_on != state->engine_on) {
     state->engine_on = chosen.engine_on;
     state->engine_state_time_s = dt_s;

@@ -41,6 +41,13 @@
 // (defaults 30/40 %, the paper's sensitivity range), a odd (default 3) so that p > 1 below
 // target (battery energy dear) and p < 1 above it (battery energy cheap).
 //
+// Adaptive ECMS (core/adaptive_ecms.h): the ECMS cost with p(SOC) = 1 and an equivalence
+// factor s(t) adapted from the SOC error (PI with a cubic term); the engine state is chosen
+// by comparing the cheapest engine-on and engine-off costs with start/stop thresholds, and
+// the engine stays on for at least min_engine_on_s after a start (off: min_engine_state_s).
+// The adaptation's integral lives in ControllerState and advances in Commit, with the SOC
+// the step started from.
+//
 // TorqueSplit is immutable after Create(); safe to share across threads. The per-run
 // state (ControllerState) belongs to the caller.
 #ifndef HEVCAL_CORE_TORQUE_SPLIT_H_
@@ -50,6 +57,7 @@
 #include <string_view>
 #include <variant>
 
+#include "core/adaptive_ecms.h"
 #include "core/powertrain_step.h"
 #include "core/status.h"
 #include "core/table.h"
@@ -78,8 +86,8 @@ struct EcmsParams {
   int penalty_exponent = 3;            // a of Eq 2, odd, ≥ 1
 };
 
-using StrategyParams = std::variant<CostFunctionParams, EcmsParams>;
-// "cost_function" | "ecms".
+using StrategyParams = std::variant<CostFunctionParams, EcmsParams, AdaptiveEcmsParams>;
+// "cost_function" | "ecms" | "adaptive_ecms".
 std::string_view StrategyName(const StrategyParams& s);
 
 struct TorqueSplitParams {
@@ -121,6 +129,7 @@ struct ControllerState {
   bool engine_on = false;
   double engine_state_time_s = std::numeric_limits<double>::infinity();  // since last change
   double previous_engine_torque_nm = 0.0;
+  EquivalenceState equivalence;            // adaptive ECMS only
 };
 
 struct SplitDecision {
@@ -136,8 +145,13 @@ class TorqueSplit {
 
   SplitDecision Decide(const StepDemand& d, const GearPoint& g, const BatteryPoint& b,
                        const ControllerState& state) const;
-  // Advances the dwell clock and remembers the engine torque after a step with `chosen`.
-  void Commit(const MechanicalPoint& chosen, double dt_s, ControllerState* state) const;
+  // After the step `d` that ran `outcome` (its mech and soc_start are read): advances the
+  // dwell clock, remembers the engine torque and advances the adaptive ECMS's integral.
+  void Commit(const StepDemand& d, const StepOutcome& outcome, ControllerState* state) const;
+  // The adaptive ECMS's SOC reference and equivalence factor s(t) at the start of step d
+  // from SOC `soc` (for reports and tests; the target and 0 for the other strategies).
+  double SocReferenceAt(const StepDemand& d) const;
+  double EquivalenceFactorAt(const StepDemand& d, const ControllerState& state, double soc) const;
 
   // The cost of one operating point under the configured strategy (what Decide minimizes).
   double Cost(const StepDemand& d, const GearPoint& g, const BatteryPoint& b, const ControllerState& state,

@@ -29,7 +29,36 @@ void ReadEcms(ObjectReader& r, EcmsParams* p) {
   p->penalty_exponent = r.OptInteger("penalty_exponent").value_or(p->penalty_exponent);
 }
 
+void ReadAdaptiveEcms(ObjectReader& r, AdaptiveEcmsParams* p) {
+  p->equivalence_factor = r.NumberOr("equivalence_factor", p->equivalence_factor);
+  p->kp_per_pct = r.NumberOr("kp_per_pct", p->kp_per_pct);
+  p->k3_per_pct3 = r.NumberOr("k3_per_pct3", p->k3_per_pct3);
+  p->ki_per_pct_s = r.NumberOr("ki_per_pct_s", p->ki_per_pct_s);
+  p->s_min = r.NumberOr("s_min", p->s_min);
+  p->s_max = r.NumberOr("s_max", p->s_max);
+  p->start_threshold_gps = r.NumberOr("start_threshold_gps", p->start_threshold_gps);
+  p->stop_threshold_gps = r.NumberOr("stop_threshold_gps", p->stop_threshold_gps);
+  p->min_engine_on_s = r.NumberOr("min_engine_on_s", p->min_engine_on_s);
+  p->kinetic_energy_share = r.NumberOr("kinetic_energy_share", p->kinetic_energy_share);
+}
+
+// The strategies' JSON names and objects, in StrategyParams order.
+constexpr const char* kStrategyObjects[] = {"cost_function", "ecms", "adaptive_ecms"};
+
 }  // namespace
+
+Json AdaptiveEcmsParamsToJson(const AdaptiveEcmsParams& a) {
+  return {{"equivalence_factor", a.equivalence_factor},
+          {"kp_per_pct", a.kp_per_pct},
+          {"k3_per_pct3", a.k3_per_pct3},
+          {"ki_per_pct_s", a.ki_per_pct_s},
+          {"s_min", a.s_min},
+          {"s_max", a.s_max},
+          {"start_threshold_gps", a.start_threshold_gps},
+          {"stop_threshold_gps", a.stop_threshold_gps},
+          {"min_engine_on_s", a.min_engine_on_s},
+          {"kinetic_energy_share", a.kinetic_energy_share}};
+}
 
 Json TorqueSplitParamsToJson(const TorqueSplitParams& p) {
   Json j = {{"strategy", std::string(StrategyName(p.strategy))},
@@ -46,6 +75,8 @@ Json TorqueSplitParamsToJson(const TorqueSplitParams& p) {
                           {"trns_k_sat_nm", cf->trns_k_sat_nm},
                           {"trns_k_norm_per_nm", cf->trns_k_norm_per_nm},
                           {"engine_off_cost", cf->engine_off_cost}};
+  } else if (const auto* a = std::get_if<AdaptiveEcmsParams>(&p.strategy)) {
+    j["adaptive_ecms"] = AdaptiveEcmsParamsToJson(*a);
   } else {
     const auto& e = std::get<EcmsParams>(p.strategy);
     j["ecms"] = {{"equivalence_factor", e.equivalence_factor},
@@ -69,15 +100,21 @@ Result<TorqueSplitParams> TorqueSplitParamsFromJson(const Json& j, const std::st
   if (strategy == "cost_function") {
     CostFunctionParams cf;
     r.Object("cost_function", false, [&](ObjectReader& o) { ReadCostFunction(o, &cf); });
-    if (r.Has("ecms")) r.Fail("ecms", "given with strategy \"cost_function\"");
     p.strategy = cf;
   } else if (strategy == "ecms") {
     EcmsParams e;
     r.Object("ecms", false, [&](ObjectReader& o) { ReadEcms(o, &e); });
-    if (r.Has("cost_function")) r.Fail("cost_function", "given with strategy \"ecms\"");
     p.strategy = e;
+  } else if (strategy == "adaptive_ecms") {
+    AdaptiveEcmsParams a;
+    r.Object("adaptive_ecms", false, [&](ObjectReader& o) { ReadAdaptiveEcms(o, &a); });
+    p.strategy = a;
   } else {
-    r.Fail("strategy", "must be \"cost_function\" or \"ecms\", got \"" + strategy + "\"");
+    r.Fail("strategy",
+           "must be \"cost_function\", \"ecms\" or \"adaptive_ecms\", got \"" + strategy + "\"");
+  }
+  for (const char* other : kStrategyObjects) {
+    if (other != strategy && r.Has(other)) r.Fail(other, "given with strategy \"" + strategy + "\"");
   }
   HEVCAL_RETURN_IF_ERROR(r.Finish());
   const Status valid = ValidateTorqueSplitParams(p);

@@ -2,16 +2,21 @@
 // "Calibration JSON").
 //
 // Torque-split params JSON (every field optional; defaults of core/torque_split.h):
-//   {"strategy": "cost_function" | "ecms",          default "cost_function"
+//   {"strategy": "cost_function" | "ecms" | "adaptive_ecms",   default "cost_function"
 //    "soc_target_pct": 35, "motor_torque_candidates": 41, "min_engine_state_s": 3,
 //    "cost_function": {"w1_ev_loss": 1, "w2_ic_loss": 1, "w3_charge_sustaining": 2,
 //                      "w4_transient": 0.05, "cs_k_norm": 20, "cs_k_exp": 3,
 //                      "trns_k_sat_nm": 50, "trns_k_norm_per_nm": 0.02,
 //                      "engine_off_cost": 0},
 //    "ecms": {"equivalence_factor": 3.75, "soc_min_pct": 30, "soc_max_pct": 40,
-//             "penalty_exponent": 3}}
+//             "penalty_exponent": 3},
+//    "adaptive_ecms": {"equivalence_factor": 3.5, "kp_per_pct": 1, "k3_per_pct3": 0,
+//                      "ki_per_pct_s": 0.0005, "s_min": 0, "s_max": 10,
+//                      "start_threshold_gps": 0.1, "stop_threshold_gps": 0.05,
+//                      "min_engine_on_s": 5, "kinetic_energy_share": 0.5}}
+//                                                                (core/adaptive_ecms.h)
 // Only the object of the chosen strategy may be given. Writing emits every field of the
-// chosen strategy.
+// chosen strategy. Documents written before "adaptive_ecms" existed read unchanged.
 //
 // Calibration JSON:
 //   {"kind": "calibration", "name": "...",             name optional ("" by default)
@@ -41,6 +46,8 @@ namespace hevcal::codec {
 using Json = nlohmann::json;
 
 Json TorqueSplitParamsToJson(const TorqueSplitParams& p);
+// The "adaptive_ecms" object alone (also the calibrate report's parameter echo).
+Json AdaptiveEcmsParamsToJson(const AdaptiveEcmsParams& p);
 // `pointer` is where the object sits in its document ("" at the root).
 Result<TorqueSplitParams> TorqueSplitParamsFromJson(const Json& j, const std::string& pointer = "");
 

@@ -63,6 +63,70 @@ TEST(CalibrationJson, RoundTripsEveryParameter) {
   EXPECT_EQ(e.penalty_exponent, 5);
 }
 
+TEST(CalibrationJson, RoundTripsTheAdaptiveEcms) {
+  Calibration c;
+  c.name = "aecms";
+  c.schedule = TwoGear();
+  AdaptiveEcmsParams a;
+  a.equivalence_factor = 2.8;
+  a.kp_per_pct = 0.7;
+  a.k3_per_pct3 = 0.02;
+  a.ki_per_pct_s = 0.0003;
+  a.s_min = 0.5;
+  a.s_max = 9;
+  a.start_threshold_gps = 0.12;
+  a.stop_threshold_gps = 0.03;
+  a.min_engine_on_s = 6;
+  a.kinetic_energy_share = 0.4;
+  c.torque_split.strategy = a;
+  const Json j = CalibrationToJson(c);
+  EXPECT_EQ(j["torque_split"]["strategy"], "adaptive_ecms");
+  EXPECT_EQ(j["torque_split"]["adaptive_ecms"].size(), 10u);
+  auto back = CalibrationDocumentFromJson(Json::parse(j.dump()));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  const auto& b = std::get<AdaptiveEcmsParams>(back->calibration.torque_split.strategy);
+  EXPECT_DOUBLE_EQ(b.equivalence_factor, 2.8);
+  EXPECT_DOUBLE_EQ(b.kp_per_pct, 0.7);
+  EXPECT_DOUBLE_EQ(b.k3_per_pct3, 0.02);
+  EXPECT_DOUBLE_EQ(b.ki_per_pct_s, 0.0003);
+  EXPECT_DOUBLE_EQ(b.s_min, 0.5);
+  EXPECT_DOUBLE_EQ(b.s_max, 9);
+  EXPECT_DOUBLE_EQ(b.start_threshold_gps, 0.12);
+  EXPECT_DOUBLE_EQ(b.stop_threshold_gps, 0.03);
+  EXPECT_DOUBLE_EQ(b.min_engine_on_s, 6);
+  EXPECT_DOUBLE_EQ(b.kinetic_energy_share, 0.4);
+  // Omitted fields take the defaults; another strategy's object is refused; bad values
+  // point into the object.
+  auto defaults = TorqueSplitParamsFromJson(Json::parse(R"({"strategy": "adaptive_ecms"})"));
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_DOUBLE_EQ(std::get<AdaptiveEcmsParams>(defaults->strategy).kp_per_pct, AdaptiveEcmsParams{}.kp_per_pct);
+  EXPECT_EQ(TorqueSplitParamsFromJson(Json::parse(R"({"strategy": "adaptive_ecms", "ecms": {}})")).status().Pointer(),
+            "/ecms");
+  EXPECT_EQ(TorqueSplitParamsFromJson(Json::parse(R"({"strategy": "ecms", "adaptive_ecms": {}})")).status().Pointer(),
+            "/adaptive_ecms");
+  EXPECT_EQ(TorqueSplitParamsFromJson(
+                Json::parse(R"({"strategy": "adaptive_ecms", "adaptive_ecms": {"s_min": 4, "s_max": 3}})"),
+                "/torque_split")
+                .status()
+                .Pointer(),
+            "/torque_split/adaptive_ecms/s_max");
+}
+
+// A document written before the adaptive ECMS existed (no strategy object at all, or the
+// cost function's without engine_off_cost) reads as it did.
+TEST(CalibrationJson, OlderDocumentsStayReadable) {
+  const Json old = Json::parse(R"({"strategy": "cost_function", "soc_target_pct": 35,
+      "motor_torque_candidates": 41, "min_engine_state_s": 3,
+      "cost_function": {"w1_ev_loss": 1, "w2_ic_loss": 1, "w3_charge_sustaining": 2, "w4_transient": 0.05,
+                        "cs_k_norm": 20, "cs_k_exp": 3, "trns_k_sat_nm": 50, "trns_k_norm_per_nm": 0.02}})");
+  auto p = TorqueSplitParamsFromJson(old);
+  ASSERT_TRUE(p.ok()) << p.status().ToString();
+  EXPECT_DOUBLE_EQ(std::get<CostFunctionParams>(p->strategy).engine_off_cost, 0.0);
+  auto e = TorqueSplitParamsFromJson(Json::parse(R"({"strategy": "ecms", "ecms": {"equivalence_factor": 3.75}})"));
+  ASSERT_TRUE(e.ok());
+  EXPECT_DOUBLE_EQ(std::get<EcmsParams>(e->strategy).equivalence_factor, 3.75);
+}
+
 TEST(CalibrationJson, AScheduleIsACalibrationWithDefaults) {
   auto d = CalibrationDocumentFromJson(ScheduleToJson(TwoGear(), {{"weight_efficiency", 0.5}}, {{"generator", "x"}}));
   ASSERT_TRUE(d.ok()) << d.status().ToString();

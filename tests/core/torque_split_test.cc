@@ -125,7 +125,9 @@ TEST(TorqueSplit, EngineKeepsItsStateForTheDwellUnlessItMustStart) {
   ASSERT_TRUE(dec.found);
   EXPECT_TRUE(dec.mech.engine_on);
   // Commit restarts the clock on a change and remembers the engine torque.
-  split.Commit(dec.mech, 1.0, &off);
+  StepOutcome outcome;
+  outcome.mech = dec.mech;
+  split.Commit(hard, outcome, &off);
   EXPECT_TRUE(off.engine_on);
   EXPECT_DOUBLE_EQ(off.engine_state_time_s, 1.0);
   EXPECT_DOUBLE_EQ(off.previous_engine_torque_nm, dec.mech.engine_torque_nm);

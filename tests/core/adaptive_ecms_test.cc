@@ -1,0 +1,205 @@
+// The adaptive ECMS (core/adaptive_ecms.h) and its place in the torque split on the toy
+// vehicle: the equivalence-factor law (PI, cubic term, clamps, anti-windup), the kinetic
+// energy reference, the on/off rule with its thresholds and dwell times, and that with no
+// adaptation it decides exactly as ECMS at the target.
+#include "core/adaptive_ecms.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "core/torque_split.h"
+#include "tests/testing/toy_vehicle.h"
+
+namespace hevcal {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Powertrain ToyPowertrain() {
+  auto v = Vehicle::Create(testing::ToyVehicleSpec());
+  return std::move(Powertrain::Create(std::move(v).value())).value();
+}
+
+TorqueSplit Split(const AdaptiveEcmsParams& a, double soc_target = 0.5) {
+  TorqueSplitParams p;
+  p.strategy = a;
+  p.soc_target = soc_target;
+  auto s = TorqueSplit::Create(ToyPowertrain(), p);
+  EXPECT_TRUE(s.ok()) << s.status().ToString();
+  return std::move(s).value();
+}
+
+TEST(AdaptiveEcms, EquivalenceFactorIsPiPlusCubicAroundS0) {
+  AdaptiveEcmsParams p;
+  p.equivalence_factor = 3.0;
+  p.kp_per_pct = 0.5;
+  p.k3_per_pct3 = 0.01;
+  p.ki_per_pct_s = 0.001;
+  EquivalenceState st;
+  st.soc_error_integral_pct_s = 200.0;
+  // 2 % below the reference: 3 + 0.5·2 + 0.01·8 + 0.001·200.
+  EXPECT_NEAR(EquivalenceFactor(p, st, 0.33, 0.35), 3.0 + 1.0 + 0.08 + 0.2, 1e-12);
+  // Above it the factor falls: battery energy is cheap.
+  EXPECT_NEAR(EquivalenceFactor(p, st, 0.37, 0.35), 3.0 - 1.0 - 0.08 + 0.2, 1e-12);
+  // Clamped to [s_min, s_max].
+  EXPECT_DOUBLE_EQ(EquivalenceFactor(p, st, 0.05, 0.35), p.s_max);
+  EXPECT_DOUBLE_EQ(EquivalenceFactor(p, st, 0.95, 0.35), p.s_min);
+}
+
+TEST(AdaptiveEcms, IntegralWindsOnlyWhileTheClampAllows) {
+  AdaptiveEcmsParams p;
+  p.equivalence_factor = 3.0;
+  p.kp_per_pct = 0.0;
+  p.ki_per_pct_s = 0.01;
+  p.s_max = 4.0;
+  EquivalenceState st;
+  AdvanceEquivalence(p, 0.34, 0.35, 10.0, &st);  // 1 % below for 10 s
+  EXPECT_NEAR(st.soc_error_integral_pct_s, 10.0, 1e-12);
+  // Far below for long: the integral stops where K_i·E reaches s_max − s0 = 1.
+  for (int i = 0; i < 1000; ++i) AdvanceEquivalence(p, 0.30, 0.35, 1.0, &st);
+  EXPECT_NEAR(st.soc_error_integral_pct_s, 100.0, 1e-9);
+  EXPECT_DOUBLE_EQ(EquivalenceFactor(p, st, 0.30, 0.35), 4.0);
+  // Back above the reference it unwinds at once (no stored excess to burn first).
+  AdvanceEquivalence(p, 0.36, 0.35, 1.0, &st);
+  EXPECT_NEAR(st.soc_error_integral_pct_s, 99.0, 1e-9);
+  // Without K_i nothing accumulates.
+  EquivalenceState none;
+  p.ki_per_pct_s = 0.0;
+  AdvanceEquivalence(p, 0.30, 0.35, 100.0, &none);
+  EXPECT_EQ(none.soc_error_integral_pct_s, 0.0);
+}
+
+TEST(AdaptiveEcms, ReferenceMakesRoomForTheKineticEnergy) {
+  AdaptiveEcmsParams p;
+  p.kinetic_energy_share = 0.5;
+  // ½·2000 kg·(27.78 m/s)² = 771.6 kJ; half of it into a 40 Ah · 350 V pack: 1.53 % SOC.
+  const double v = 100.0 / 3.6;
+  const double expected = 0.5 * 0.5 * 2000.0 * v * v / (40.0 * 3600.0 * 350.0);
+  EXPECT_NEAR(SocReference(p, 0.35, v, 2000.0, 40.0 * 3600.0, 350.0), 0.35 - expected, 1e-12);
+  EXPECT_DOUBLE_EQ(SocReference(p, 0.35, 0.0, 2000.0, 40.0 * 3600.0, 350.0), 0.35);
+}
+
+TEST(AdaptiveEcms, EngineStateChangesOnlyWhenItSavesMoreThanTheThreshold) {
+  AdaptiveEcmsParams p;
+  p.start_threshold_gps = 0.1;
+  p.stop_threshold_gps = 0.05;
+  // Off: starts only when on is cheaper by more than 0.1 g/s.
+  EXPECT_FALSE(ChooseEngineOn(p, false, 1.95, 2.0));
+  EXPECT_TRUE(ChooseEngineOn(p, false, 1.85, 2.0));
+  // On: stops only when off is cheaper by more than 0.05 g/s.
+  EXPECT_TRUE(ChooseEngineOn(p, true, 2.0, 1.97));
+  EXPECT_FALSE(ChooseEngineOn(p, true, 2.0, 1.9));
+  // The only feasible state wins whatever the thresholds.
+  EXPECT_TRUE(ChooseEngineOn(p, false, 5.0, kInf));
+  EXPECT_FALSE(ChooseEngineOn(p, true, kInf, 5.0));
+}
+
+TEST(AdaptiveEcms, RejectsBadParametersWithTheirJsonNames) {
+  AdaptiveEcmsParams p;
+  p.s_min = 5.0;
+  p.s_max = 4.0;
+  EXPECT_EQ(ValidateAdaptiveEcmsParams(p).Pointer(), "/adaptive_ecms/s_max");
+  p = {};
+  p.equivalence_factor = 20.0;
+  EXPECT_EQ(ValidateAdaptiveEcmsParams(p).Pointer(), "/adaptive_ecms/equivalence_factor");
+  p = {};
+  p.kinetic_energy_share = 1.5;
+  EXPECT_EQ(ValidateAdaptiveEcmsParams(p).Pointer(), "/adaptive_ecms/kinetic_energy_share");
+  p = {};
+  p.min_engine_on_s = -1.0;
+  EXPECT_EQ(ValidateAdaptiveEcmsParams(p).Pointer(), "/adaptive_ecms/min_engine_on_s");
+  TorqueSplitParams ts;
+  ts.strategy = p;
+  EXPECT_FALSE(TorqueSplit::Create(ToyPowertrain(), ts).ok());
+}
+
+// With no adaptation, no thresholds and the same dwell, the adaptive ECMS at the target is
+// ECMS with p(SOC) = 1: the same candidate every time.
+TEST(AdaptiveEcms, WithoutAdaptationDecidesAsEcmsAtTheTarget) {
+  AdaptiveEcmsParams a;
+  a.equivalence_factor = 2.5;
+  a.kp_per_pct = 0.0;
+  a.ki_per_pct_s = 0.0;
+  a.start_threshold_gps = 0.0;
+  a.stop_threshold_gps = 0.0;
+  a.min_engine_on_s = 0.0;
+  a.kinetic_energy_share = 0.0;
+  const TorqueSplit adaptive = Split(a);
+  TorqueSplitParams ep;
+  ep.strategy = EcmsParams{2.5, 0.3, 0.7, 3};
+  ep.soc_target = 0.5;
+  const TorqueSplit ecms = std::move(TorqueSplit::Create(ToyPowertrain(), ep)).value();
+  const Powertrain& pt = adaptive.powertrain();
+  const BatteryPoint b = pt.Battery(0.5, 1.0);
+  int compared = 0;
+  for (double v0 : {3.0, 8.0, 15.0, 25.0}) {
+    for (double dv : {-1.5, 0.0, 0.5, 1.5, 3.0}) {
+      const StepDemand d = pt.Demand(v0, v0 + dv, 1.0);
+      const GearPoint g = pt.AtGear(d, 2);
+      const SplitDecision x = adaptive.Decide(d, g, b, ControllerState{});
+      const SplitDecision y = ecms.Decide(d, g, b, ControllerState{});
+      ASSERT_EQ(x.found, y.found);
+      if (!x.found) continue;
+      EXPECT_EQ(x.mech.engine_on, y.mech.engine_on) << v0 << " " << dv;
+      EXPECT_DOUBLE_EQ(x.mech.motor_torque_nm, y.mech.motor_torque_nm) << v0 << " " << dv;
+      EXPECT_NEAR(x.cost, y.cost, 1e-12);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 15);
+}
+
+TEST(AdaptiveEcms, BelowTheReferenceTheEngineChargesMore) {
+  AdaptiveEcmsParams a;
+  a.kinetic_energy_share = 0.0;
+  const TorqueSplit split = Split(a);
+  const Powertrain& pt = split.powertrain();
+  const StepDemand d = pt.Demand(10.0, 10.5, 1.0);
+  const GearPoint g = pt.AtGear(d, 2);
+  ControllerState on;
+  on.engine_on = true;
+  const SplitDecision low = split.Decide(d, g, pt.Battery(0.45, 1.0), on);
+  const SplitDecision high = split.Decide(d, g, pt.Battery(0.55, 1.0), on);
+  ASSERT_TRUE(low.found && high.found);
+  EXPECT_TRUE(low.mech.engine_on);
+  EXPECT_LT(low.mech.battery_power_w, 0.0);  // charging
+  EXPECT_LT(low.mech.battery_power_w, high.mech.battery_power_w);
+  EXPECT_GT(split.EquivalenceFactorAt(d, on, 0.45), split.EquivalenceFactorAt(d, on, 0.55));
+}
+
+TEST(AdaptiveEcms, EngineRunsAtLeastMinOnTimeAfterAStart) {
+  AdaptiveEcmsParams a;
+  a.min_engine_on_s = 5.0;
+  a.equivalence_factor = 0.0;  // battery free: off is always cheaper while the motor can drive
+  a.kp_per_pct = 0.0;
+  a.ki_per_pct_s = 0.0;
+  TorqueSplitParams p;
+  p.strategy = a;
+  p.min_engine_state_s = 2.0;
+  const TorqueSplit split = std::move(TorqueSplit::Create(ToyPowertrain(), p)).value();
+  const Powertrain& pt = split.powertrain();
+  const StepDemand d = pt.Demand(10.0, 10.5, 1.0);
+  const GearPoint g = pt.AtGear(d, 2);
+  const BatteryPoint b = pt.Battery(0.5, 1.0);
+  ControllerState st;
+  st.engine_on = true;
+  st.engine_state_time_s = 4.0;  // past min_engine_state_s, not past min_engine_on_s
+  EXPECT_TRUE(split.Decide(d, g, b, st).mech.engine_on);
+  st.engine_state_time_s = 5.0;
+  EXPECT_FALSE(split.Decide(d, g, b, st).mech.engine_on);
+  // Commit advances the integral with the step's start SOC and its reference.
+  AdaptiveEcmsParams ai = a;
+  ai.ki_per_pct_s = 0.001;
+  ai.kinetic_energy_share = 0.0;
+  const TorqueSplit integrating = Split(ai);
+  StepOutcome o;
+  o.soc_start = 0.48;
+  ControllerState s2;
+  integrating.Commit(d, o, &s2);
+  EXPECT_NEAR(s2.equivalence.soc_error_integral_pct_s, 2.0, 1e-9);  // 2 % · 1 s
+}
+
+}  // namespace
+}  // namespace hevcal
