@@ -79,4 +79,25 @@ Result<std::optional<double>> Args::GetDouble(std::string_view flag) const {
   return std::optional<double>(number);
 }
 
+Result<std::vector<double>> Args::GetNumberList(std::string_view flag, std::vector<double> fallback) const {
+  const auto value = Get(flag);
+  if (!value) return fallback;
+  std::vector<double> out;
+  size_t start = 0;
+  while (start <= value->size()) {
+    const size_t end = std::min(value->find(',', start), value->size());
+    const std::string item = value->substr(start, end - start);
+    start = end + 1;
+    if (item.empty()) continue;
+    double v = 0;
+    const auto [last, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (ec != std::errc() || last != item.data() + item.size() || !std::isfinite(v)) {
+      return Status::InvalidArgument("--" + std::string(flag) + ": '" + item + "' is not a number");
+    }
+    out.push_back(v);
+  }
+  if (out.empty()) return Status::InvalidArgument("--" + std::string(flag) + ": needs at least one value");
+  return out;
+}
+
 }  // namespace hevcal::cli

@@ -32,6 +32,10 @@ class Args {
   Result<std::optional<long long>> GetInt(std::string_view flag) const;
   // A number flag; kInvalidArgument when not a finite number.
   Result<std::optional<double>> GetDouble(std::string_view flag) const;
+  // A comma list of finite numbers ("--initial-soc-pct 30,35,40"; empty items skipped);
+  // `fallback` when the flag is absent; kInvalidArgument naming the flag and the item
+  // otherwise, or when the list is empty.
+  Result<std::vector<double>> GetNumberList(std::string_view flag, std::vector<double> fallback) const;
   const std::vector<std::string>& positional() const { return positional_; }
 
  private:

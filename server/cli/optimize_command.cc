@@ -1,6 +1,5 @@
 #include "server/cli/optimize_command.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -26,23 +25,6 @@ constexpr const char* kUsage =
 int Fail(const Status& s, std::ostream& err) { return ReportStatus(s, err); }
 int Usage(const std::string& message, std::ostream& err) { return ReportUsage(kWhere, message, err); }
 
-// A comma list of numbers ("--initial-soc-pct 30,35,40").
-Result<std::vector<double>> NumberList(const Args& args, std::string_view flag, std::vector<double> fallback) {
-  const auto value = args.Get(flag);
-  if (!value) return fallback;
-  std::vector<double> out;
-  for (const std::string& item : SplitCommaList(*value)) {
-    double v = 0;
-    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
-    if (ec != std::errc() || end != item.data() + item.size() || !std::isfinite(v)) {
-      return Status::InvalidArgument("--" + std::string(flag) + ": '" + item + "' is not a number");
-    }
-    out.push_back(v);
-  }
-  if (out.empty()) return Status::InvalidArgument("--" + std::string(flag) + ": needs at least one value");
-  return out;
-}
-
 // The flags over the options file.
 Status ApplyFlags(const Args& args, optimize::OptimizeSpec* spec) {
   if (auto a = args.Get("algorithm")) spec->algorithm = *a;
@@ -51,7 +33,7 @@ Status ApplyFlags(const Args& args, optimize::OptimizeSpec* spec) {
   HEVCAL_ASSIGN_OR_RETURN(auto threads, args.GetInt("threads"));
   if (threads) spec->threads = static_cast<int>(std::clamp<long long>(*threads, -1, 1024));
   if (args.Has("k-exp")) {
-    HEVCAL_ASSIGN_OR_RETURN(std::vector<double> ks, NumberList(args, "k-exp", {}));
+    HEVCAL_ASSIGN_OR_RETURN(std::vector<double> ks, args.GetNumberList("k-exp", {}));
     spec->k_exp_values.clear();
     for (double k : ks) {
       if (k != static_cast<int>(k)) return Status::InvalidArgument("--k-exp: values must be odd integers");
@@ -99,7 +81,7 @@ int RunOptimizeCommand(const std::vector<std::string>& argv, std::ostream& out, 
   for (const char* required : {"vehicle", "calibration", "cycles", "out"}) {
     if (!args->Has(required)) return Usage(std::string("--") + required + " is required (" + kUsage + ")", err);
   }
-  auto socs = NumberList(*args, "initial-soc-pct", {35.0});
+  auto socs = args->GetNumberList("initial-soc-pct", {35.0});
   if (!socs.ok()) return Usage(socs.status().message(), err);
 
   optimize::OptimizeSpec spec;

@@ -9,128 +9,29 @@
 #include <thread>
 #include <variant>
 
-#include <nlopt.hpp>
-
 #include "core/dp.h"
 #include "core/table.h"
+#include "server/optimize/local_search.h"
+#include "server/optimize/search_parameters.h"
 
 namespace hevcal::optimize {
 namespace {
 
-enum class Param { kW1, kW2, kW3, kW4, kKNorm, kISat, kSigma, kShare, kEngineOffCost };
-
-struct ParamName {
-  Param param;
-  const char* name;
-};
-constexpr ParamName kParamNames[] = {
-    {Param::kW1, "w1_ev_loss"},
-    {Param::kW2, "w2_ic_loss"},
-    {Param::kW3, "w3_charge_sustaining"},
-    {Param::kW4, "w4_transient"},
-    {Param::kKNorm, "cs_k_norm"},
-    {Param::kISat, "current_saturation_a"},
-    {Param::kSigma, "soc_sigma_pct"},
-    {Param::kShare, "weight_efficiency_share"},
-    {Param::kEngineOffCost, "engine_off_cost"},
+// The optimizer's nine parameters (DefaultOptimizeParameters); ValidateOptimizeSpec admits
+// no others.
+constexpr const char* kOptimizerParameters[] = {
+    "w1_ev_loss",   "w2_ic_loss",    "w3_charge_sustaining",    "w4_transient",   "cs_k_norm",
+    "current_saturation_a", "soc_sigma_pct", "weight_efficiency_share", "engine_off_cost",
 };
 
-bool FindParam(const std::string& name, Param* out) {
-  for (const ParamName& p : kParamNames) {
-    if (name == p.name) {
-      *out = p.param;
-      return true;
-    }
+bool IsOptimizerParameter(const std::string& name) {
+  for (const char* p : kOptimizerParameters) {
+    if (name == p) return true;
   }
   return false;
 }
 
-Param ParamOf(const OptimizeParameter& p) {
-  Param out = Param::kW1;
-  FindParam(p.name, &out);  // validated before use
-  return out;
-}
-
-double StartValue(const OptimizeSpec& spec, Param p) {
-  const auto& cf = std::get<CostFunctionParams>(spec.start.torque_split.strategy);
-  const GenerationParams& g = spec.generation;
-  switch (p) {
-    case Param::kW1: return cf.w1_ev_loss;
-    case Param::kW2: return cf.w2_ic_loss;
-    case Param::kW3: return cf.w3_charge_sustaining;
-    case Param::kW4: return cf.w4_transient;
-    case Param::kKNorm: return cf.cs_k_norm;
-    case Param::kISat: return g.current_saturation_a;
-    case Param::kSigma: return g.soc_sigma * 100.0;
-    case Param::kShare: {
-      const double sum = g.weight_efficiency + g.weight_power_loss;
-      return sum > 0 ? g.weight_efficiency / sum : 0.5;
-    }
-    case Param::kEngineOffCost: return cf.engine_off_cost;
-  }
-  return 0.0;
-}
-
-void SetValue(CalibrationPoint* pt, Param p, double v) {
-  auto& cf = std::get<CostFunctionParams>(pt->calibration.torque_split.strategy);
-  GenerationParams& g = pt->generation;
-  switch (p) {
-    case Param::kW1: cf.w1_ev_loss = v; break;
-    case Param::kW2: cf.w2_ic_loss = v; break;
-    case Param::kW3: cf.w3_charge_sustaining = v; break;
-    case Param::kW4: cf.w4_transient = v; break;
-    case Param::kKNorm: cf.cs_k_norm = v; break;
-    case Param::kISat: g.current_saturation_a = v; break;
-    case Param::kSigma: g.soc_sigma = v / 100.0; break;
-    case Param::kShare: {
-      double sum = g.weight_efficiency + g.weight_power_loss;
-      if (!(sum > 0)) sum = 1.0;
-      g.weight_efficiency = v * sum;
-      g.weight_power_loss = (1.0 - v) * sum;
-      break;
-    }
-    case Param::kEngineOffCost: cf.engine_off_cost = v; break;
-  }
-}
-
-double ToUnit(const OptimizeParameter& p, double v) {
-  v = std::clamp(v, p.lo, p.hi);
-  if (p.log_scale) return (std::log(v) - std::log(p.lo)) / (std::log(p.hi) - std::log(p.lo));
-  return (v - p.lo) / (p.hi - p.lo);
-}
-
-double FromUnit(const OptimizeParameter& p, double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  if (p.log_scale) return std::exp(std::log(p.lo) + u * (std::log(p.hi) - std::log(p.lo)));
-  return p.lo + u * (p.hi - p.lo);
-}
-
-std::string ResultName(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
-    default: return "FAILURE";
-  }
-}
-
-bool AlgorithmFor(const std::string& name, nlopt::algorithm* out) {
-  if (name == "sbplx") {
-    *out = nlopt::LN_SBPLX;
-  } else if (name == "neldermead") {
-    *out = nlopt::LN_NELDERMEAD;
-  } else if (name == "bobyqa") {
-    *out = nlopt::LN_BOBYQA;
-  } else if (name == "cobyla") {
-    *out = nlopt::LN_COBYLA;
-  } else {
-    return false;
-  }
-  return true;
-}
+SearchBounds BoundsOf(const OptimizeParameter& p) { return {p.lo, p.hi, p.log_scale}; }
 
 // What one evaluation found.
 struct Outcome {
@@ -196,85 +97,6 @@ class Evaluator {
   SweepSpec sweep_;
 };
 
-// State shared by the searches.
-struct Shared {
-  const OptimizeSpec* spec = nullptr;
-  std::vector<size_t> enabled;           // indices into spec->parameters
-  std::mutex mu;
-  std::vector<std::pair<std::pair<int, int>, Outcome>> outcomes;  // ((search, local index), outcome)
-  Status first_error;
-  std::atomic<bool> failed{false};
-  std::atomic<int> done{0};
-  int total = 0;
-  Outcome start;                         // evaluation 0
-
-  void Record(int search, int local, const Outcome& o) {
-    std::lock_guard<std::mutex> lock(mu);
-    outcomes.push_back({{search, local}, o});
-    const int d = ++done;
-    if (spec->progress) spec->progress(d, total);
-  }
-  void Fail(const Status& s) {
-    std::lock_guard<std::mutex> lock(mu);
-    if (first_error.ok()) first_error = s;
-    failed = true;
-  }
-};
-
-// One local search (one K_exp value).
-struct Search {
-  Shared* shared = nullptr;
-  Evaluator* evaluator = nullptr;
-  nlopt::opt* opt = nullptr;
-  int id = 0;
-  int k_exp = 3;
-  int local = 0;
-  std::vector<double> x0;                // the start point, scaled
-  std::vector<double> last_x;
-  Outcome last;
-  bool has_last = false;
-
-  std::vector<double> Values(const double* x) const {
-    std::vector<double> values = StartValues(*shared->spec);
-    for (size_t i = 0; i < shared->enabled.size(); ++i) {
-      const size_t p = shared->enabled[i];
-      values[p] = FromUnit(shared->spec->parameters[p], x[i]);
-    }
-    return values;
-  }
-
-  // Evaluates x once (NLopt asks COBYLA's constraint at the point it just evaluated).
-  const Outcome* At(unsigned n, const double* x) {
-    if (has_last && std::equal(x, x + n, last_x.begin(), last_x.end())) return &last;
-    const OptimizeSpec& spec = *shared->spec;
-    if (shared->failed.load() || (spec.cancel != nullptr && spec.cancel->load(std::memory_order_relaxed))) {
-      if (opt != nullptr) opt->force_stop();
-      return nullptr;
-    }
-    const bool at_start = k_exp == shared->start.eval.k_exp && std::equal(x, x + n, x0.begin(), x0.end());
-    Result<Outcome> o = at_start ? Result<Outcome>(shared->start) : evaluator->Evaluate(Values(x), k_exp);
-    if (!o.ok()) {
-      if (o.status().code() != StatusCode::kCancelled) shared->Fail(o.status());
-      if (opt != nullptr) opt->force_stop();
-      return nullptr;
-    }
-    last_x.assign(x, x + n);
-    last = std::move(o).value();
-    has_last = true;
-    shared->Record(id, local++, last);
-    return &last;
-  }
-
-  static double Objective(unsigned n, const double* x, double* /*grad*/, void* data) {
-    const Outcome* o = static_cast<Search*>(data)->At(n, x);
-    return o != nullptr ? o->eval.objective : std::numeric_limits<double>::max();
-  }
-  static double Constraint(unsigned n, const double* x, double* /*grad*/, void* data) {
-    const Outcome* o = static_cast<Search*>(data)->At(n, x);
-    return o != nullptr ? o->constraint_pct : 0.0;
-  }
-};
-
 bool Better(const Evaluation& a, const Evaluation& b) {
   if (a.feasible != b.feasible) return a.feasible;
   return a.objective < b.objective;
@@ -297,9 +119,13 @@ std::vector<OptimizeParameter> DefaultOptimizeParameters() {
 }
 
 std::vector<double> StartValues(const OptimizeSpec& spec) {
+  CalibrationPoint start{spec.start, spec.generation};
   std::vector<double> v;
   v.reserve(spec.parameters.size());
-  for (const OptimizeParameter& p : spec.parameters) v.push_back(StartValue(spec, ParamOf(p)));
+  for (const OptimizeParameter& p : spec.parameters) {
+    const Result<double> value = GetSearchParameter(start, p.name);
+    v.push_back(value.ok() ? *value : 0.0);
+  }
   return v;
 }
 
@@ -309,7 +135,8 @@ CalibrationPoint ApplyParameters(const OptimizeSpec& spec, const std::vector<dou
   pt.generation = spec.generation;
   std::get<CostFunctionParams>(pt.calibration.torque_split.strategy).cs_k_exp = k_exp;
   for (size_t i = 0; i < spec.parameters.size() && i < values.size(); ++i) {
-    if (spec.parameters[i].enabled) SetValue(&pt, ParamOf(spec.parameters[i]), values[i]);
+    // Validated names of the cost function and the generation: setting cannot fail.
+    if (spec.parameters[i].enabled) (void)SetSearchParameter(&pt, spec.parameters[i].name, values[i]);
   }
   return pt;
 }
@@ -331,8 +158,7 @@ Status ValidateOptimizeSpec(const OptimizeSpec& spec) {
   for (size_t i = 0; i < spec.parameters.size(); ++i) {
     const OptimizeParameter& p = spec.parameters[i];
     const std::string at = "/parameters/" + p.name;
-    Param unused;
-    if (!FindParam(p.name, &unused)) return Status::FieldError("/parameters/" + std::to_string(i), "unknown parameter '" + p.name + "'");
+    if (!IsOptimizerParameter(p.name)) return Status::FieldError("/parameters/" + std::to_string(i), "unknown parameter '" + p.name + "'");
     if (!names.insert(p.name).second) return Status::FieldError(at, "given twice");
     if (!std::isfinite(p.lo) || !std::isfinite(p.hi) || !(p.hi > p.lo)) return Status::FieldError(at, "bounds must be finite with hi > lo");
     if (p.log_scale && !(p.lo > 0)) return Status::FieldError(at, "a log-scaled parameter needs lo > 0");
@@ -346,9 +172,8 @@ Status ValidateOptimizeSpec(const OptimizeSpec& spec) {
     const int k = spec.k_exp_values[i];
     if (k < 1 || k > 15 || k % 2 == 0) return Status::FieldError("/k_exp_values/" + std::to_string(i), "must be an odd integer from 1 to 15");
   }
-  nlopt::algorithm algo;
-  if (!AlgorithmFor(spec.algorithm, &algo)) {
-    return Status::FieldError("/algorithm", "must be one of cobyla, sbplx, neldermead, bobyqa");
+  if (!IsKnownAlgorithm(spec.algorithm)) {
+    return Status::FieldError("/algorithm", std::string("must be one of ") + kAlgorithmNames);
   }
   const int start_k = std::get<CostFunctionParams>(spec.start.torque_split.strategy).cs_k_exp;
   const int searches = spec.k_exp_values.empty() ? (start_k > 5 ? 4 : 3) : static_cast<int>(spec.k_exp_values.size());
@@ -380,12 +205,10 @@ Result<OptimizeResult> OptimizeCalibration(const OptimizeSpec& spec_in) {
     if (start_k > 5) k_values.push_back(start_k);
   }
 
-  Shared shared;
-  shared.spec = &spec;
+  std::vector<size_t> enabled;  // indices into spec.parameters
   for (size_t i = 0; i < spec.parameters.size(); ++i) {
-    if (spec.parameters[i].enabled) shared.enabled.push_back(i);
+    if (spec.parameters[i].enabled) enabled.push_back(i);
   }
-  shared.total = spec.max_evaluations;
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const int threads = spec.threads > 0 ? spec.threads : static_cast<int>(hw);
   const int runs = static_cast<int>(spec.cycles.size() * spec.initial_socs.size());
@@ -394,85 +217,75 @@ Result<OptimizeResult> OptimizeCalibration(const OptimizeSpec& spec_in) {
   const int sweep_threads = std::max(1, std::min(runs, threads / concurrent));
 
   // Evaluation 0: the start, which also fixes each run's trace-miss allowance.
+  Outcome start;
   {
     Evaluator first(spec, std::max(1, std::min(runs, threads)), {});
-    HEVCAL_ASSIGN_OR_RETURN(shared.start, first.Evaluate(StartValues(spec), start_k));
-    shared.start.eval.index = 0;
-    shared.done = 1;
-    if (spec.progress) spec.progress(1, shared.total);
+    HEVCAL_ASSIGN_OR_RETURN(start, first.Evaluate(StartValues(spec), start_k));
+    start.eval.index = 0;
   }
+  std::mutex mu;
+  int done = 1;
+  if (spec.progress) spec.progress(done, spec.max_evaluations);
   std::vector<double> start_miss;
-  for (const RunFigures& f : shared.start.runs) start_miss.push_back(f.trace_miss_time_s);
+  for (const RunFigures& f : start.runs) start_miss.push_back(f.trace_miss_time_s);
 
+  const std::vector<double> start_values = StartValues(spec);
+  std::vector<double> x0;
+  for (size_t p : enabled) x0.push_back(ToUnit(BoundsOf(spec.parameters[p]), start_values[p]));
+  LocalSearchSpec ls;
+  ls.algorithm = spec.algorithm;
+  ls.initial_step = spec.initial_step;
+  ls.xtol_rel = spec.xtol_rel;
+  ls.threads = concurrent;
+  ls.cancel = spec.cancel;
   const int remaining = spec.max_evaluations - 1;
-  std::vector<std::string> search_results(static_cast<size_t>(searches));
-  std::atomic<int> next{0};
-  nlopt::algorithm algo = nlopt::LN_SBPLX;
-  AlgorithmFor(spec.algorithm, &algo);
-  auto worker = [&] {
-    Evaluator evaluator(spec, sweep_threads, start_miss);
-    for (;;) {
-      const int s = next.fetch_add(1);
-      if (s >= searches || shared.failed.load()) return;
-      const int budget = remaining / searches + (s < remaining % searches ? 1 : 0);
-      Search search;
-      search.shared = &shared;
-      search.evaluator = &evaluator;
-      search.id = s;
-      search.k_exp = k_values[static_cast<size_t>(s)];
-      const unsigned dim = static_cast<unsigned>(shared.enabled.size());
-      std::vector<double> x;
-      const std::vector<double> start_values = StartValues(spec);
-      for (size_t p : shared.enabled) x.push_back(ToUnit(spec.parameters[p], start_values[p]));
-      search.x0 = x;
-      if (dim == 0) {
-        search.At(0, nullptr);
-        search_results[static_cast<size_t>(s)] = "NO_PARAMETERS";
-        continue;
+  for (int s = 0; s < searches; ++s) {
+    ls.starts.push_back(x0);
+    ls.budgets.push_back(remaining / searches + (s < remaining % searches ? 1 : 0));
+  }
+  // One evaluator per search (a search evaluates on one thread at a time).
+  std::vector<Evaluator> evaluators;
+  evaluators.reserve(static_cast<size_t>(searches));
+  for (int s = 0; s < searches; ++s) evaluators.emplace_back(spec, sweep_threads, start_miss);
+  std::vector<std::vector<Outcome>> outcomes(static_cast<size_t>(searches));
+  auto evaluate = [&](int s, const std::vector<double>& x) -> Result<PointValue> {
+    const int k_exp = k_values[static_cast<size_t>(s)];
+    Outcome o;
+    if (k_exp == start.eval.k_exp && x == x0) {
+      o = start;
+    } else {
+      std::vector<double> values = start_values;
+      for (size_t i = 0; i < enabled.size(); ++i) {
+        values[enabled[i]] = FromUnit(BoundsOf(spec.parameters[enabled[i]]), x[i]);
       }
-      try {
-        nlopt::opt opt(algo, dim);
-        search.opt = &opt;
-        opt.set_lower_bounds(std::vector<double>(dim, 0.0));
-        opt.set_upper_bounds(std::vector<double>(dim, 1.0));
-        opt.set_min_objective(&Search::Objective, &search);
-        if (spec.algorithm == "cobyla") opt.add_inequality_constraint(&Search::Constraint, &search, 1e-6);
-        opt.set_maxeval(budget);
-        opt.set_xtol_rel(spec.xtol_rel);
-        opt.set_initial_step(spec.initial_step);
-        double f = 0.0;
-        search_results[static_cast<size_t>(s)] = ResultName(opt.optimize(x, f));
-      } catch (const nlopt::forced_stop&) {
-        search_results[static_cast<size_t>(s)] = "FORCED_STOP";
-      } catch (const nlopt::roundoff_limited&) {
-        search_results[static_cast<size_t>(s)] = "ROUNDOFF_LIMITED";
-      } catch (const std::exception& e) {
-        shared.Fail(Status::Internal(std::string("NLopt: ") + e.what()));
-        return;
-      }
+      HEVCAL_ASSIGN_OR_RETURN(o, evaluators[static_cast<size_t>(s)].Evaluate(values, k_exp));
     }
+    const PointValue v{o.eval.objective, o.constraint_pct};
+    outcomes[static_cast<size_t>(s)].push_back(std::move(o));
+    std::lock_guard<std::mutex> lock(mu);
+    if (spec.progress) spec.progress(++done, spec.max_evaluations);
+    return v;
   };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < concurrent; ++i) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  if (!shared.first_error.ok()) return shared.first_error;
-  if (spec.cancel != nullptr && spec.cancel->load()) return Status::Cancelled("optimization cancelled");
+  auto search_results = RunLocalSearches(ls, evaluate);
+  if (!search_results.ok()) {
+    if (search_results.status().code() == StatusCode::kCancelled) return Status::Cancelled("optimization cancelled");
+    return search_results.status();
+  }
 
   OptimizeResult res;
-  std::sort(shared.outcomes.begin(), shared.outcomes.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
-  res.history.push_back(shared.start.eval);
-  const Outcome* best = &shared.start;
-  for (auto& [key, o] : shared.outcomes) {
-    o.eval.index = static_cast<int>(res.history.size());
-    res.history.push_back(o.eval);
-    if (Better(o.eval, best->eval)) best = &o;
+  res.history.push_back(start.eval);
+  const Outcome* best = &start;
+  for (std::vector<Outcome>& per_search : outcomes) {
+    for (Outcome& o : per_search) {
+      o.eval.index = static_cast<int>(res.history.size());
+      res.history.push_back(o.eval);
+      if (Better(o.eval, best->eval)) best = &o;
+    }
   }
   res.evaluations = static_cast<int>(res.history.size());
-  res.search_results = std::move(search_results);
-  res.start_evaluation = shared.start.eval;
-  res.start_runs = shared.start.runs;
+  res.search_results = std::move(search_results).value();
+  res.start_evaluation = start.eval;
+  res.start_runs = start.runs;
   res.best_evaluation = best->eval;
   res.best_runs = best->runs;
   CalibrationPoint point;

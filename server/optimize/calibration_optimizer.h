@@ -41,8 +41,8 @@
 // - Parallelism: the runs of one evaluation go through RunSweep (core/sweep.h, parallel
 //   over runs); the local searches (one per K_exp value, each with an equal share of
 //   max_evaluations) run concurrently on the remaining threads.
-// NLopt's C++ wrapper reports through exceptions; they are caught here, at the library
-// boundary, and turned into Status.
+// The searches themselves run through RunLocalSearches (local_search.h), the parameters are
+// read and written through search_parameters.h.
 //
 // OptimizeCalibration is thread-safe (it only reads its arguments); progress(done, total)
 // is called from the search threads, one call at a time.
@@ -61,6 +61,7 @@
 #include "core/status.h"
 #include "core/sweep.h"
 #include "core/vehicle.h"
+#include "server/optimize/search_parameters.h"
 
 namespace hevcal::optimize {
 
@@ -138,12 +139,9 @@ struct OptimizeResult {
 Status ValidateOptimizeSpec(const OptimizeSpec& spec);
 Result<OptimizeResult> OptimizeCalibration(const OptimizeSpec& spec);
 
-// The calibration and generation parameters a point stands for (values in JSON units, one
-// per spec.parameters entry; disabled ones are ignored and keep the start's value).
-struct CalibrationPoint {
-  Calibration calibration;                 // schedule not yet regenerated
-  GenerationParams generation;
-};
+// The calibration and generation parameters a point stands for (CalibrationPoint of
+// search_parameters.h; values in JSON units, one per spec.parameters entry; disabled ones
+// are ignored and keep the start's value).
 CalibrationPoint ApplyParameters(const OptimizeSpec& spec, const std::vector<double>& values, int k_exp);
 // The start's values of spec.parameters.
 std::vector<double> StartValues(const OptimizeSpec& spec);
