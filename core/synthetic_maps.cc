@@ -209,4 +209,55 @@ Result<VehicleSpec> SyntheticDemoVehicle() {
   return v;
 }
 
+Result<VehicleSpec> SyntheticCompactVehicle() {
+  VehicleSpec v;
+  v.name = "p3-synthetic-compact";
+  v.description =
+      "compact P3 parallel hybrid with synthetic maps (1.6 L SI on gasoline, 60 kW PM motor, 72s1p Li-ion), "
+      "6-speed gearbox, aerodynamic road load";
+  v.mass_kg = 1450;
+  v.cd = 0.29;
+  v.frontal_area_m2 = 2.2;
+  v.crr = 0.0095;
+  v.wheel_radius_m = 0.31;
+  v.aux_power_w = 350;
+  v.gear_ratios = {4.46, 2.61, 1.72, 1.25, 1.0, 0.77};
+  v.gear_efficiency = {0.96, 0.965, 0.97, 0.975, 0.98, 0.975};
+  v.final_drive = 3.5;
+  v.final_drive_efficiency = 0.97;
+  v.motor_ratio = 2.5;
+  v.motor_ratio_efficiency = 0.97;
+  SyntheticEngineParams e;
+  e.name = "synthetic-si-1p6l";
+  e.displacement_l = 1.6;
+  e.peak_torque_nm = 160.0;
+  e.peak_torque_rpm = 4200.0;
+  e.peak_power_w = 95000.0;
+  e.peak_power_rpm = 6300.0;
+  e.idle_rpm = 750.0;
+  e.min_rpm = 1100.0;
+  e.max_rpm = 6500.0;
+  e.indicated_efficiency = 0.43;
+  e.fuel = {"gasoline", 42600.0, 745.0, 0.866};
+  SyntheticMotorParams m;
+  m.name = "synthetic-pm-60kw";
+  m.peak_torque_nm = 200.0;
+  m.peak_power_w = 60000.0;
+  m.max_rpm = 12000.0;
+  SyntheticBatteryParams b;
+  b.name = "synthetic-li-72s1p";
+  b.cells_series = 72;
+  b.cells_parallel = 1;
+  b.cell_capacity_ah = 26.0;
+  b.cell_r_discharge_ohm = 0.0022;
+  b.cell_r_charge_ohm = 0.0020;
+  b.max_discharge_c = 6.0;
+  b.max_charge_c = 4.0;
+  HEVCAL_ASSIGN_OR_RETURN(v.engine, SyntheticEngine(e));
+  HEVCAL_ASSIGN_OR_RETURN(v.motor, SyntheticMotor(m));
+  HEVCAL_ASSIGN_OR_RETURN(v.battery, SyntheticBattery(b));
+  HEVCAL_RETURN_IF_ERROR(Vehicle::Create(v).status());
+  return v;
+}
+
 }  // namespace hevcal

@@ -110,6 +110,14 @@ Result<BatterySpec> SyntheticBattery(const SyntheticBatteryParams& p);
 // and 96s2p pack.
 Result<VehicleSpec> SyntheticDemoVehicle();
 
+// "p3-synthetic-compact", a vehicle unlike the demo in every component, for checking that
+// calibrations are found rather than remembered: a 1450 kg compact P3 hybrid with a
+// 6-speed gearbox (4.46, 2.61, 1.72, 1.25, 1.0, 0.77; final drive 3.5) and aerodynamic road
+// load (Cd 0.29, 2.2 m², Crr 0.0095), a 1.6 L gasoline engine (95 kW, 160 N·m), a 60 kW /
+// 200 N·m motor (ratio 2.5) and a small 72s1p 26 Ah pack (≈ 265 V, 6.9 kWh, window
+// 20–80 %).
+Result<VehicleSpec> SyntheticCompactVehicle();
+
 }  // namespace hevcal
 
 #endif  // HEVCAL_CORE_SYNTHETIC_MAPS_H_

@@ -19,6 +19,9 @@ int RunSimulate(const std::vector<std::string>& args);
 int RunSweepCommand(const std::vector<std::string>& args);
 int RunDpCommand(const std::vector<std::string>& args);
 int RunOptimizeCommand(const std::vector<std::string>& args);
+int RunCalibrateCommand(const std::vector<std::string>& args);
+int RunCompareCommand(const std::vector<std::string>& args);
+int RunSyntheticVehicle(const std::vector<std::string>& args);
 
 namespace {
 
@@ -60,6 +63,22 @@ constexpr Command kCommands[] = {
      "--out CALIBRATION.json [--report REPORT.json]",
      "tune the torque-split weights and schedule parameters for the least SOC-corrected fuel (NLopt)",
      RunOptimizeCommand},
+    {"calibrate",
+     "calibrate --vehicle VEHICLE.json [--cycles udds,hwfet,us06,eec2] [--initial-soc-pct 30,35,40] "
+     "[--strategy aecms|ecms|cost] [--schedules eq12-2d,eq12-3d,dp-2d] [--soc-target-pct 35] [--max-evaluations 600] "
+     "[--algorithm cobyla|sbplx|neldermead|bobyqa] [--threads N] [--cycles-dir DIR] --out CALIBRATION.json "
+     "[--report REPORT.json]",
+     "find a charge-sustaining calibration of an online strategy close to the DP optimum (schedule and parameters)",
+     RunCalibrateCommand},
+    {"compare",
+     "compare --vehicle VEHICLE.json [--strategies cost,ecms,aecms] [--schedules eq12-2d,eq12-3d,dp-2d] "
+     "[--calibrations NAME=CAL.json[,...]] [--cycles eec2,udds,hwfet,us06,sc03,nycc] [--initial-soc-pct 30,35,40] "
+     "[--dp-cycles udds,hwfet,us06,eec2] [--soc-target-pct 35] [--threads N] [--cycles-dir DIR] [--out TABLE.json] "
+     "[--csv TABLE.csv]",
+     "strategies x schedules x cycles x initial SOCs against the DP optimum at the same end SOC, in one table",
+     RunCompareCommand},
+    {"synthetic-vehicle", "synthetic-vehicle [--preset demo|compact] --out VEHICLE.json",
+     "write a vehicle JSON with synthetic maps (the demo, or a compact 6-speed one unlike it)", RunSyntheticVehicle},
 };
 
 void PrintUsage(std::ostream& out) {

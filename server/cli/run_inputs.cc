@@ -1,5 +1,6 @@
 #include "server/cli/run_inputs.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -98,6 +99,24 @@ Result<LoadedCycle> LoadCycle(const std::string& argument, const std::string& cy
     HEVCAL_ASSIGN_OR_RETURN(out.cycle, NamedCycle(argument, cycles_dir));
   }
   out.name = p.stem().string();
+  return out;
+}
+
+Result<std::vector<SweepCycle>> LoadSweepCycles(const std::string& list, const std::string& cycles_dir) {
+  std::vector<SweepCycle> out;
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t end = std::min(list.find(',', start), list.size());
+    const std::string item = list.substr(start, end - start);
+    start = end + 1;
+    if (item.empty()) continue;
+    HEVCAL_ASSIGN_OR_RETURN(LoadedCycle c, LoadCycle(item, cycles_dir));
+    for (const SweepCycle& seen : out) {
+      if (seen.name == c.name) return Status::InvalidArgument("cycle '" + c.name + "' given twice");
+    }
+    out.push_back({c.name, std::move(c.cycle), std::move(c.spans), std::move(c.segment_names), std::move(c.weights)});
+  }
+  if (out.empty()) return Status::InvalidArgument("no cycle given");
   return out;
 }
 

@@ -23,6 +23,7 @@
 
 #include "core/composite_cycle.h"
 #include "core/simulator.h"
+#include "core/sweep.h"
 #include "core/status.h"
 #include "core/vehicle.h"
 #include "server/codec/calibration_json.h"
@@ -46,6 +47,9 @@ struct LoadedCycle {
   std::vector<double> weights;
 };
 Result<LoadedCycle> LoadCycle(const std::string& argument, const std::string& cycles_dir);
+// Every cycle of a comma list ("eec2,udds,my.csv"), as sweeps, optimizations and
+// comparisons take them; names must be unique ("cycle 'udds' given twice").
+Result<std::vector<SweepCycle>> LoadSweepCycles(const std::string& list, const std::string& cycles_dir);
 
 // Writes `text` to `path`; kUnavailable "PATH: cannot be written" on failure.
 Status WriteTextFile(const std::string& path, const std::string& text);

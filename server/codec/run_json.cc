@@ -188,4 +188,45 @@ std::string SweepTableToCsv(const SweepTable& t) {
   return out;
 }
 
+Json ComparisonRowToJson(const ComparisonRow& row) {
+  Json j = {{"strategy", row.strategy},
+            {"schedule", row.schedule},
+            {"cycle", row.cycle},
+            {"initial_soc_pct", Num(units::FractionToPct(row.initial_soc))}};
+  for (const ComparisonColumn& c : ComparisonColumns()) j[std::string(c.name)] = Num(c.value(row));
+  if (!row.dp_error.empty()) j["dp_error"] = row.dp_error;
+  return j;
+}
+
+Json ComparisonTableToJson(const ComparisonTable& t, double soc_target, double soc_band) {
+  Json columns = Json::array();
+  for (const ComparisonColumn& c : ComparisonColumns()) {
+    columns.push_back({{"name", std::string(c.name)}, {"label", std::string(c.label)}});
+  }
+  Json rows = Json::array();
+  for (const ComparisonRow& r : t.rows) rows.push_back(ComparisonRowToJson(r));
+  return {{"kind", "comparison"},
+          {"soc_target_pct", Num(units::FractionToPct(soc_target))},
+          {"soc_band_pct", Num(units::FractionToPct(soc_band))},
+          {"dp_solves", t.dp_solves},
+          {"columns", std::move(columns)},
+          {"rows", std::move(rows)}};
+}
+
+std::string ComparisonTableToCsv(const ComparisonTable& t) {
+  std::string out = "strategy,schedule,cycle,initial_soc_pct";
+  for (const ComparisonColumn& c : ComparisonColumns()) out += "," + std::string(c.name);
+  out += '\n';
+  for (const ComparisonRow& r : t.rows) {
+    out += CsvField(r.strategy) + "," + CsvField(r.schedule) + "," + CsvField(r.cycle) + ",";
+    AppendNumber(&out, units::FractionToPct(r.initial_soc));
+    for (const ComparisonColumn& c : ComparisonColumns()) {
+      out += ',';
+      AppendNumber(&out, c.value(r));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
 }  // namespace hevcal::codec

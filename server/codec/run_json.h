@@ -24,6 +24,12 @@
 // "diff_pct": [...]}]} (a NaN difference is null). Sweep CSV: a header
 // "metric,label,unit,<column labels>,<column labels> diff_pct", then one line per metric.
 //
+// Comparison table JSON (core/comparison.h): {"kind": "comparison", "soc_target_pct",
+// "soc_band_pct", "dp_solves", "columns": [{"name", "label"}], "rows": [{"strategy",
+// "schedule", "cycle", "initial_soc_pct", <every ComparisonColumns() name>: number or null,
+// "dp_error"?}]}. Comparison CSV: header "strategy,schedule,cycle,initial_soc_pct,<column
+// names>", one line per row (an empty field for a non-finite value).
+//
 // Stateless functions; thread-safe.
 #ifndef HEVCAL_SERVER_CODEC_RUN_JSON_H_
 #define HEVCAL_SERVER_CODEC_RUN_JSON_H_
@@ -34,6 +40,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/comparison.h"
 #include "core/metrics.h"
 #include "core/simulator.h"
 #include "core/sweep.h"
@@ -64,6 +71,11 @@ Json TimeSeriesToJson(std::span<const TimeSeriesRow> rows);
 
 Json SweepTableToJson(const SweepTable& t);
 std::string SweepTableToCsv(const SweepTable& t);
+
+// One comparison row as an object (the "rows" entries above).
+Json ComparisonRowToJson(const ComparisonRow& row);
+Json ComparisonTableToJson(const ComparisonTable& t, double soc_target, double soc_band);
+std::string ComparisonTableToCsv(const ComparisonTable& t);
 
 }  // namespace hevcal::codec
 

@@ -61,11 +61,6 @@ const std::map<std::string, std::pair<double, double>>& Tolerances() {
   return kTol;
 }
 
-bool Regenerating() {
-  const char* regen = std::getenv("HEVCAL_REGENERATE_GOLDEN");
-  return regen != nullptr && std::string(regen) == "1";
-}
-
 DpParams GoldenDp(const ResolvedComposite& eec2) {
   DpParams p;
   p.initial_soc = 0.35;
@@ -89,7 +84,7 @@ DpResult SolveOrThrow(const DriveCycle& cycle, const DpParams& p) {
 // regenerating. `engine_off` also switches engine_off_cost on.
 Calibration OptimizedCalibration(const ResolvedComposite& eec2, bool engine_off) {
   const std::string path = kGolden + (engine_off ? "optimized_engine_off_calibration.json" : "optimized_calibration.json");
-  if (Regenerating()) {
+  if (testing::Regenerating()) {
     optimize::OptimizeSpec spec;
     spec.vehicle = testing::DemoVehicle();
     spec.start = testing::GeneratedCalibration(true);
@@ -203,7 +198,7 @@ TEST(DpComparison, MatchesTheGoldenTable) {
     EXPECT_LT(std::abs(s.energy_balance_error_pct), 0.5) << row.label;
     EXPECT_EQ(s.trace_miss_steps, 0) << row.label;
   }
-  if (Regenerating()) {
+  if (testing::Regenerating()) {
     std::ofstream(kGolden + "dp_comparison.json") << table.dump(1) << "\n";
     std::ofstream(kGolden + "dp_comparison.md") << md.str();
     GTEST_SKIP() << "golden table regenerated: " << kGolden << "dp_comparison.json";

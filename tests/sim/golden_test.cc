@@ -144,7 +144,7 @@ TEST(PaperComparison, MatchesTheGoldenTable) {
     }
     golden[c.Label()] = col;
   }
-  if (const char* regen = std::getenv("HEVCAL_REGENERATE_GOLDEN"); regen != nullptr && std::string(regen) == "1") {
+  if (testing::Regenerating()) {
     std::ofstream(kGoldenJson) << golden.dump(1) << "\n";
     const int d2 = Column(t, "2d", 0.35), d3 = Column(t, "3d", 0.35), base = Column(t, "baseline", 0.35);
     const int d3_30 = Column(t, "3d", 0.30), d3_40 = Column(t, "3d", 0.40);

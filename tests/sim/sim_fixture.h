@@ -4,6 +4,7 @@
 #ifndef HEVCAL_TESTS_SIM_SIM_FIXTURE_H_
 #define HEVCAL_TESTS_SIM_SIM_FIXTURE_H_
 
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,12 @@
 #include "tests/testing/shared_data.h"
 
 namespace hevcal::testing {
+
+// Whether the golden tests rewrite their tables (HEVCAL_REGENERATE_GOLDEN=1).
+inline bool Regenerating() {
+  const char* regen = std::getenv("HEVCAL_REGENERATE_GOLDEN");
+  return regen != nullptr && std::string(regen) == "1";
+}
 
 inline std::shared_ptr<const Vehicle> DemoVehicle() {
   static const std::shared_ptr<const Vehicle> kVehicle = [] {

@@ -1,0 +1,133 @@
+#include "server/optimize/calibrate_json.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/units.h"
+#include "server/codec/model_json.h"
+#include "server/codec/run_json.h"
+
+namespace hevcal::optimize {
+namespace {
+
+Json Num(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  return codec::RoundSignificant(x);
+}
+
+Json Pct(double fraction) { return Num(units::FractionToPct(fraction)); }
+
+Json CycleNames(const CalibrateSpec& spec) {
+  Json names = Json::array();
+  for (const SweepCycle& c : spec.cycles) names.push_back(c.name);
+  return names;
+}
+
+Json SocList(const CalibrateSpec& spec) {
+  Json socs = Json::array();
+  for (double s : spec.initial_socs) socs.push_back(Pct(s));
+  return socs;
+}
+
+}  // namespace
+
+ReportSummary SummarizeReport(const ComparisonTable& report) {
+  ReportSummary s;
+  double gap_sum = 0.0;
+  int gaps = 0;
+  double shifts = 0.0;
+  double distance_m = 0.0;
+  for (const ComparisonRow& row : report.rows) {
+    ++s.runs;
+    if (row.charge_sustaining) ++s.charge_sustaining_runs;
+    if (std::isfinite(row.gap_pct)) {
+      gap_sum += row.gap_pct;
+      s.max_gap_pct = gaps == 0 ? row.gap_pct : std::max(s.max_gap_pct, row.gap_pct);
+      ++gaps;
+    }
+    shifts += row.summary.shifts;
+    distance_m += row.summary.distance_m;
+  }
+  s.mean_gap_pct = gaps > 0 ? gap_sum / gaps : 0.0;
+  s.shifts_per_km = distance_m > 0 ? shifts / (distance_m / 1000.0) : 0.0;
+  return s;
+}
+
+Json CalibrateReportToJson(const CalibrateResult& r, const CalibrateSpec& spec) {
+  Json params = Json::array();
+  for (size_t i = 0; i < r.parameters.size(); ++i) {
+    const StrategyParameter& p = r.parameters[i];
+    params.push_back({{"name", p.name},
+                      {"lo", Num(p.bounds.lo)},
+                      {"hi", Num(p.bounds.hi)},
+                      {"log_scale", p.bounds.log_scale},
+                      {"value", Num(i < r.values.size() ? r.values[i] : NAN)}});
+  }
+  Json candidates = Json::array();
+  for (const CandidateResult& c : r.candidates) {
+    candidates.push_back({{"schedule", c.schedule},
+                          {"evaluations", c.evaluations},
+                          {"objective_pct", Num(c.best_objective)},
+                          {"constraint", Num(c.best_constraint)},
+                          {"feasible", c.feasible},
+                          {"start_equivalence_factor", Num(c.start_s0)},
+                          {"search_result", c.search_result}});
+  }
+  Json targets = Json::array();
+  for (const RunTarget& t : r.targets) {
+    targets.push_back({{"cycle", t.cycle},
+                       {"initial_soc_pct", Pct(t.initial_soc)},
+                       {"target_soc_pct", Pct(t.target_soc)},
+                       {"reachable_soc_lo_pct", Pct(t.reachable_soc_lo)},
+                       {"reachable_soc_hi_pct", Pct(t.reachable_soc_hi)},
+                       {"dp_lo_soc_pct", Pct(t.dp_lo_soc)},
+                       {"dp_lo_fuel_g", Num(t.dp_lo_fuel_g)},
+                       {"dp_hi_soc_pct", Pct(t.dp_hi_soc)},
+                       {"dp_hi_fuel_g", Num(t.dp_hi_fuel_g)}});
+  }
+  const ReportSummary s = SummarizeReport(r.report);
+  Json runs = Json::array();
+  for (const ComparisonRow& row : r.report.rows) runs.push_back(codec::ComparisonRowToJson(row));
+  return {{"kind", "calibrate_report"},
+          {"strategy", spec.strategy},
+          {"schedule", r.schedule},
+          {"feasible", r.feasible},
+          {"objective_pct", Num(r.objective)},
+          {"constraint", Num(r.constraint)},
+          {"evaluations", r.evaluations},
+          {"dp_solves", r.dp_solves},
+          {"elapsed_s", Num(r.elapsed_s)},
+          {"reference_shifts_per_km", Num(r.reference_shifts_per_km)},
+          {"soc_target_pct", Pct(spec.soc_target)},
+          {"soc_band_pct", Pct(spec.soc_band)},
+          {"cycles", CycleNames(spec)},
+          {"initial_soc_pct", SocList(spec)},
+          {"parameters", std::move(params)},
+          {"candidates", std::move(candidates)},
+          {"targets", std::move(targets)},
+          {"summary",
+           {{"runs", s.runs},
+            {"charge_sustaining_runs", s.charge_sustaining_runs},
+            {"mean_gap_same_end_soc_pct", Num(s.mean_gap_pct)},
+            {"max_gap_same_end_soc_pct", Num(s.max_gap_pct)},
+            {"shifts_per_km", Num(s.shifts_per_km)}}},
+          {"runs", std::move(runs)}};
+}
+
+Json CalibratedSource(const CalibrateResult& r, const CalibrateSpec& spec, const std::string& vehicle_name) {
+  const ReportSummary s = SummarizeReport(r.report);
+  return {{"kind", "calibrated"},
+          {"vehicle", vehicle_name},
+          {"strategy", spec.strategy},
+          {"schedule", r.schedule},
+          {"cycles", CycleNames(spec)},
+          {"initial_soc_pct", SocList(spec)},
+          {"soc_target_pct", Pct(spec.soc_target)},
+          {"evaluations", r.evaluations},
+          {"mean_gap_same_end_soc_pct", Num(s.mean_gap_pct)},
+          {"max_gap_same_end_soc_pct", Num(s.max_gap_pct)},
+          {"charge_sustaining_runs", s.charge_sustaining_runs},
+          {"runs", s.runs}};
+}
+
+}  // namespace hevcal::optimize

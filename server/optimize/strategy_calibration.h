@@ -1,0 +1,186 @@
+// Automatic calibration of an online strategy for a vehicle (issue 13; `hevcal calibrate`,
+// later the `calibrate` job): it generates the candidate schedules, tunes the strategy's
+// parameters with NLopt against a multi-cycle, multi-SOC objective under the
+// charge-sustaining constraint, lets the search choose the schedule, and reports every run
+// against the DP optimum at the same end SOC.
+//
+// Steps (choices the issue leaves open):
+// 1. Charge-sustaining targets. For every tuning run (cycle × initial SOC) the target is
+//    soc_target, or the reachable end nearest to it where the cycle cannot bring the
+//    battery there (core/comparison.h: the most-discharging and most-charging runs).
+// 2. References. Per run, the DP (reference_dp: by default half the report's resolution,
+//    0.2 % SOC steps and 21 motor torques, a quarter of its cost; the fuel it finds is a
+//    few tenths of a percent above the fine one's, alike for every candidate) held to
+//    SOC_N ≥ target − band and ≥ target + band (clipped to the battery window): their
+//    fuels F₋, F₊ give the optimum at any end SOC x near the target by linear
+//    interpolation, F̂(x) — the DP at the same end SOC without a DP per evaluation.
+// 3. Candidate schedules (spec.schedules), each with its own local search:
+//      "eq12-2d"  Eq 12 (core/schedule_generator.h), 2-D; the fitness share
+//                 weight_efficiency_share is searched too (the "optimized" schedule);
+//      "eq12-3d"  Eq 12, SOC-dependent; the share, current_saturation_a, soc_sigma_pct too;
+//      "dp-2d"    DP-derived (core/dp_schedule.h) from the votes of every reference DP
+//                 trajectory ending at target − band, unscored cells filled from the Eq 12
+//                 2-D map; fixed during the search;
+//      "dp-3d"    the same with the generation's SOC layers.
+//    The DP's gears belong to its own split (load-point shifting, electric driving), which
+//    ECMS resembles and the paper's cost function does not; so each schedule is tried with
+//    the strategy being calibrated and the search keeps the best.
+// 4. Parameters searched (bounds in StrategySearchBounds):
+//      adaptive_ecms  equivalence_factor, kp_per_pct, k3_per_pct3, ki_per_pct_s,
+//                     start_threshold_gps, stop_threshold_gps, kinetic_energy_share
+//                     (min_engine_on_s is a
+//                     driveability requirement, not a tuning knob: kept);
+//      ecms           equivalence_factor;
+//      cost_function  w2_ic_loss, w3_charge_sustaining, w4_transient, cs_k_norm,
+//                     engine_off_cost (W1 is the scale; K_exp stays).
+//    Each search starts from the strategy's defaults with s0 (ECMS, adaptive ECMS) set by a
+//    coarse scan over s_scan_values, the best of which starts the search.
+// 5. Objective of a point: the mean over the runs of the gap (fuel / F̂(final SOC) − 1)·100,
+//    plus miss_penalty_pct_per_s per second of trace miss beyond the paper controller's on
+//    the same run. Constraint (COBYLA; the other algorithms get penalty_per_pct per unit of
+//    excess): the largest of |final SOC − target| − search_band_share·band over the runs, in
+//    % SOC (a tighter band than the report's, so that cycles the search did not see keep
+//    inside the real one), the seconds of trace miss beyond the paper controller's (a
+//    second like 1 % SOC: the calibration must drive the trace at least as well), and
+//    (shifts per km / the paper's − 1)·10 (driveability: shifts per km over all runs no
+//    more than the paper's controller on its SOC-dependent Eq 12 schedule; ×10 so that
+//    1 % more shifts weighs like 0.1 % SOC).
+// 6. The best evaluation wins: within the search's band first, then within the real band
+//    (feasible: the report's constraints hold), then the least violation; the
+//    report (core/comparison.h RunComparison) runs it on every tuning run with the exact DP
+//    at the same end SOC.
+// Budget: after the scans, 2/5 of the evaluations go evenly to a search per candidate; the
+// best candidates (as many as run at once) continue from their best points with the rest
+// and half the first step. Searches run concurrently, each evaluation's runs through
+// RunSweep on the remaining threads.
+//
+// CalibrateStrategy is thread-safe (it only reads its arguments); progress(done, total) is
+// called from the worker threads, one call at a time.
+#ifndef HEVCAL_SERVER_OPTIMIZE_STRATEGY_CALIBRATION_H_
+#define HEVCAL_SERVER_OPTIMIZE_STRATEGY_CALIBRATION_H_
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/comparison.h"
+#include "core/dp.h"
+#include "core/schedule_generator.h"
+#include "core/simulator.h"
+#include "core/status.h"
+#include "core/sweep.h"
+#include "core/vehicle.h"
+#include "server/optimize/local_search.h"
+
+namespace hevcal::optimize {
+
+// One searched parameter (a name of search_parameters.h) with its bounds.
+struct StrategyParameter {
+  std::string name;
+  SearchBounds bounds;
+};
+// The strategy's parameters and default bounds (step 4): "adaptive_ecms" | "ecms" |
+// "cost_function"; empty for an unknown strategy.
+std::vector<StrategyParameter> StrategySearchBounds(const std::string& strategy);
+// "aecms" → "adaptive_ecms", "cost" → "cost_function", "ecms" → "ecms"; the full names
+// map to themselves; anything else to "".
+std::string StrategyFromName(const std::string& name);
+
+// The candidate schedules of step 3 by name: "eq12-2d" and "eq12-3d" generated from
+// `generation`; "dp-2d" and "dp-3d" derived from `votes` with generation's grids, SOC
+// target, hysteresis and (3-D) SOC layers, unscored cells filled from the Eq 12 2-D map.
+bool IsCandidateSchedule(const std::string& name);
+Result<ShiftSchedule> CandidateSchedule(const Vehicle& vehicle, const std::string& name,
+                                        const GenerationParams& generation, std::span<const GearVote> votes,
+                                        const std::atomic<bool>* cancel = nullptr);
+// The votes of the DP at the target (from soc_target, SOC_N ≥ soc_target; dp's
+// resolution) on each cycle, pooled: what the dp-* schedules of `hevcal compare` are
+// derived from.
+Result<std::vector<GearVote>> TargetDpVotes(const std::shared_ptr<const Vehicle>& vehicle,
+                                            const std::vector<SweepCycle>& cycles, double soc_target,
+                                            const DpParams& dp, int threads, const std::atomic<bool>* cancel = nullptr);
+
+// DpParams with 0.2 % SOC steps and 21 motor-torque levels (the references' default).
+DpParams CoarseDpParams();
+
+// Plain data.
+struct CalibrateSpec {
+  std::shared_ptr<const Vehicle> vehicle;
+  std::string strategy = "adaptive_ecms";
+  std::vector<SweepCycle> cycles;                          // tuning cycles, at least one
+  std::vector<double> initial_socs = {0.30, 0.35, 0.40};   // fractions
+  double soc_target = 0.35;                                // fraction
+  double soc_band = 0.005;                                 // ± fraction
+  double search_band_share = 0.7;                          // the search's band, share of soc_band
+  std::vector<std::string> schedules = {"eq12-2d", "eq12-3d", "dp-2d"};
+  GenerationParams generation;                             // Eq 12 start; its soc_target is set
+  TorqueSplitParams torque_split;                          // start; its strategy is replaced
+                                                           // by the defaults of `strategy`
+  ShiftLogicParams shift_logic;
+  std::vector<double> s_scan_values = {2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0};
+  DpParams dp;                                             // the report's DP (default resolution)
+  DpParams reference_dp = CoarseDpParams();                // step 2's references
+  std::string algorithm = "cobyla";
+  int max_evaluations = 600;                               // scans and searches, all candidates
+  double miss_penalty_pct_per_s = 0.1;
+  double penalty_per_pct = 10.0;                           // non-COBYLA algorithms
+  double initial_step = 0.15;
+  double xtol_rel = 1e-4;
+  int threads = 0;                                         // 0 = all cores
+  MetricsParams metrics;
+  const std::atomic<bool>* cancel = nullptr;
+  std::function<void(int done, int total)> progress;
+};
+
+Status ValidateCalibrateSpec(const CalibrateSpec& spec);
+
+// One candidate schedule's search.
+struct CandidateResult {
+  std::string schedule;
+  int evaluations = 0;
+  double best_objective = 0.0;             // mean estimated gap, %
+  double best_constraint = 0.0;            // ≤ 0 feasible
+  bool feasible = false;                   // within ±band and the shift limit
+  double start_s0 = 0.0;                   // from the scan (ECMS strategies)
+  std::string search_result;               // NLopt's
+};
+
+// What one tuning run targets and the references of step 2.
+struct RunTarget {
+  std::string cycle;
+  double initial_soc = 0.0;
+  double target_soc = 0.0;                 // step 1
+  double reachable_soc_lo = 0.0;
+  double reachable_soc_hi = 0.0;
+  double dp_lo_soc = 0.0;                  // terminal constraints of the references
+  double dp_hi_soc = 0.0;
+  double dp_lo_fuel_g = 0.0;
+  double dp_hi_fuel_g = 0.0;
+};
+
+struct CalibrateResult {
+  Calibration calibration;                 // name "calibrated"
+  std::string schedule;                    // the chosen candidate
+  GenerationParams generation;             // its generation params (Eq 12 candidates)
+  std::vector<StrategyParameter> parameters;  // what was searched
+  std::vector<double> values;              // the chosen values, one per parameter
+  double objective = 0.0;
+  double constraint = 0.0;
+  bool feasible = false;
+  double reference_shifts_per_km = 0.0;    // the paper controller's, over the tuning runs
+  std::vector<CandidateResult> candidates;
+  std::vector<RunTarget> targets;
+  ComparisonTable report;                  // the chosen calibration on every tuning run
+  int evaluations = 0;
+  int dp_solves = 0;
+  double elapsed_s = 0.0;
+};
+
+Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec);
+
+}  // namespace hevcal::optimize
+
+#endif  // HEVCAL_SERVER_OPTIMIZE_STRATEGY_CALIBRATION_H_

@@ -1,0 +1,90 @@
+// The online strategies on the shared cycles (issue 13): causality (a run on a cycle cut
+// at t is the run on the whole cycle up to t) and charge sustaining of the calibrated
+// adaptive ECMS from 30, 35 and 40 % on every shared cycle, for the demo vehicle and the
+// synthetic compact one.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/comparison.h"
+#include "tests/sim/strategy_fixture.h"
+
+namespace hevcal {
+namespace {
+
+SimulationResult RunOrThrow(const std::shared_ptr<const Vehicle>& vehicle, const Calibration& c,
+                            const DriveCycle& cycle, double soc) {
+  auto sim = Simulator::Create(vehicle, c);
+  if (!sim.ok()) throw std::runtime_error(sim.status().ToString());
+  SimulationOptions o;
+  o.initial_soc = soc;
+  o.record_timeseries = true;
+  auto r = sim->Run(cycle, o);
+  if (!r.ok()) throw std::runtime_error(r.status().ToString());
+  return std::move(r).value();
+}
+
+// The decision at t uses nothing after t: the trajectory of a cycle cut at t is the whole
+// run's, bit for bit, up to t.
+TEST(OnlineStrategy, IsCausal) {
+  for (const testing::StrategyVehicle& v : testing::StrategyVehicles()) {
+    Calibration defaults;
+    defaults.schedule = GenerateSchedule(*v.vehicle, GenerationParams{}, false).value();
+    defaults.torque_split.strategy = AdaptiveEcmsParams{};
+    for (const Calibration& c : {defaults, testing::CalibratedCalibration(v)}) {
+      for (const char* name : {"udds", "us06"}) {
+        const DriveCycle full = testing::SharedCycle(name);
+        const SimulationResult whole = RunOrThrow(v.vehicle, c, full, 0.33);
+        for (double t : {137.0, 402.0, 599.0}) {
+          const DriveCycle cut = full.Slice(0, t, std::string(name) + "-cut").value();
+          const SimulationResult part = RunOrThrow(v.vehicle, c, cut, 0.33);
+          ASSERT_EQ(part.timeseries.size(), static_cast<size_t>(cut.size()));
+          ASSERT_LE(part.timeseries.size(), whole.timeseries.size());
+          for (size_t i = 0; i < part.timeseries.size(); ++i) {
+            const TimeSeriesRow& a = part.timeseries[i];
+            const TimeSeriesRow& b = whole.timeseries[i];
+            ASSERT_EQ(a.time_s, b.time_s);
+            ASSERT_EQ(a.gear, b.gear) << v.key << " " << name << " t=" << a.time_s;
+            ASSERT_EQ(a.engine_on, b.engine_on) << v.key << " " << name << " t=" << a.time_s;
+            ASSERT_EQ(a.engine_torque_nm, b.engine_torque_nm) << v.key << " " << name << " t=" << a.time_s;
+            ASSERT_EQ(a.motor_torque_nm, b.motor_torque_nm) << v.key << " " << name << " t=" << a.time_s;
+            ASSERT_EQ(a.soc, b.soc) << v.key << " " << name << " t=" << a.time_s;
+          }
+        }
+      }
+    }
+  }
+}
+
+// Charge sustaining (core/comparison.h): the final SOC within ±0.5 % of 35 %, or of the
+// reachable end nearest to it, from 30, 35 and 40 % on every shared cycle; and the trace
+// driven at least as well as the paper's controller drives it.
+TEST(OnlineStrategy, CalibratedAdaptiveEcmsSustainsChargeOnEverySharedCycle) {
+  for (const testing::StrategyVehicle& v : testing::StrategyVehicles()) {
+    Calibration paper;
+    paper.schedule = GenerateSchedule(*v.vehicle, GenerationParams{}, true).value();
+    ComparisonSpec spec;
+    spec.entries.push_back({"calibrated", "own", testing::CalibratedCalibration(v)});
+    spec.entries.push_back({"paper", "eq12-3d", paper});
+    spec.cycles = testing::SharedStrategyCycles();
+    spec.initial_socs = {0.30, 0.35, 0.40};
+    auto t = RunComparison(v.vehicle, spec);
+    ASSERT_TRUE(t.ok()) << t.status().ToString();
+    ASSERT_EQ(t->rows.size(), 36u);
+    for (size_t k = 0; k < 18; ++k) {
+      const ComparisonRow& r = t->rows[k];
+      const ComparisonRow& p = t->rows[18 + k];
+      ASSERT_EQ(r.cycle, p.cycle);
+      EXPECT_TRUE(r.charge_sustaining) << v.key << " " << r.cycle << " from " << r.initial_soc * 100 << " %: ends at "
+                                       << r.summary.final_soc * 100 << " %, target " << r.cs_target_soc * 100
+                                       << " % (reachable " << r.reachable_soc_lo * 100 << ".."
+                                       << r.reachable_soc_hi * 100 << " %)";
+      EXPECT_LE(r.summary.trace_miss_time_s, p.summary.trace_miss_time_s + 1e-9) << v.key << " " << r.cycle;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hevcal
