@@ -19,6 +19,7 @@ Status ValidateAdaptiveEcmsParams(const AdaptiveEcmsParams& p) {
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/stop_threshold_gps", p.stop_threshold_gps, 0, 100));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/min_engine_on_s", p.min_engine_on_s, 0, 3600));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/kinetic_energy_share", p.kinetic_energy_share, 0, 1));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/integral_band_pct", p.integral_band_pct, 0, 100, false, true));
   return Status::Ok();
 }
 
@@ -45,6 +46,7 @@ void AdvanceEquivalence(const AdaptiveEcmsParams& p, double soc, double soc_ref,
                         EquivalenceState* state) {
   if (p.ki_per_pct_s <= 0) return;
   const double e_pct = (soc_ref - soc) * 100.0;
+  if (std::abs(e_pct) > p.integral_band_pct) return;
   const double s = Unclamped(p, *state, e_pct);
   // Conditional integration: not while the clamp holds s against this error's direction.
   if ((s >= p.s_max && e_pct > 0) || (s <= p.s_min && e_pct < 0)) return;

@@ -27,8 +27,11 @@
 // swing freely near the target, as the optimum does); the integral finds, on the cycle
 // being driven, the factor that sustains charge, which depends on the cycle (≈ 3.1–4.1 on
 // the demo vehicle across the EPA cycles), so that s0 need not be tuned to one cycle.
-// Anti-windup: E is integrated only while s is not held at a clamp by an error of the
-// same sign, and K_i·E itself is kept within [s_min − s0, s_max − s0].
+// Anti-windup: E is integrated only while |e| ≤ integral_band_pct (the integral trims the
+// factor near the target; a battery started far from it is brought back by the P and
+// cubic terms, whose action ends when the error does, instead of by an integral that
+// would then overshoot), only while s is not held at a clamp by an error of the same
+// sign, and K_i·E itself is kept within [s_min − s0, s_max − s0].
 //
 // Causality: the decision of the step that starts at t reads SOC(t) and E(t), which sums
 // the errors of the steps before it; nothing after t (tests/sim/adaptive_ecms_test.cc runs
@@ -65,6 +68,7 @@ struct AdaptiveEcmsParams {
   double stop_threshold_gps = 0.05;    // a stop must save this much, g/s, ≥ 0 [stop_threshold_gps]
   double min_engine_on_s = 5.0;        // least time on after a start, s, ≥ 0 [min_engine_on_s]
   double kinetic_energy_share = 0.5;   // w_kin, 0..1 [kinetic_energy_share]
+  double integral_band_pct = 1.0;      // |e| within which E integrates, % SOC, > 0 [integral_band_pct]
 };
 
 // Field errors use the JSON names ("/adaptive_ecms/s_max: must be > s_min").

@@ -40,6 +40,7 @@ void ReadAdaptiveEcms(ObjectReader& r, AdaptiveEcmsParams* p) {
   p->stop_threshold_gps = r.NumberOr("stop_threshold_gps", p->stop_threshold_gps);
   p->min_engine_on_s = r.NumberOr("min_engine_on_s", p->min_engine_on_s);
   p->kinetic_energy_share = r.NumberOr("kinetic_energy_share", p->kinetic_energy_share);
+  p->integral_band_pct = r.NumberOr("integral_band_pct", p->integral_band_pct);
 }
 
 // The strategies' JSON names and objects, in StrategyParams order.
@@ -57,7 +58,8 @@ Json AdaptiveEcmsParamsToJson(const AdaptiveEcmsParams& a) {
           {"start_threshold_gps", a.start_threshold_gps},
           {"stop_threshold_gps", a.stop_threshold_gps},
           {"min_engine_on_s", a.min_engine_on_s},
-          {"kinetic_energy_share", a.kinetic_energy_share}};
+          {"kinetic_energy_share", a.kinetic_energy_share},
+          {"integral_band_pct", a.integral_band_pct}};
 }
 
 Json TorqueSplitParamsToJson(const TorqueSplitParams& p) {

@@ -42,6 +42,7 @@ constexpr Entry kEntries[] = {
     {"stop_threshold_gps", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, stop_threshold_gps)},
     {"min_engine_on_s", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, min_engine_on_s)},
     {"kinetic_energy_share", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, kinetic_energy_share)},
+    {"integral_band_pct", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, integral_band_pct)},
     {"min_engine_state_s", false,
      [](CalibrationPoint& p) -> double* { return &p.calibration.torque_split.min_engine_state_s; }},
     {"min_time_in_gear_s", false,

@@ -78,10 +78,11 @@ TEST(CalibrationJson, RoundTripsTheAdaptiveEcms) {
   a.stop_threshold_gps = 0.03;
   a.min_engine_on_s = 6;
   a.kinetic_energy_share = 0.4;
+  a.integral_band_pct = 2.5;
   c.torque_split.strategy = a;
   const Json j = CalibrationToJson(c);
   EXPECT_EQ(j["torque_split"]["strategy"], "adaptive_ecms");
-  EXPECT_EQ(j["torque_split"]["adaptive_ecms"].size(), 10u);
+  EXPECT_EQ(j["torque_split"]["adaptive_ecms"].size(), 11u);
   auto back = CalibrationDocumentFromJson(Json::parse(j.dump()));
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   const auto& b = std::get<AdaptiveEcmsParams>(back->calibration.torque_split.strategy);
@@ -95,6 +96,7 @@ TEST(CalibrationJson, RoundTripsTheAdaptiveEcms) {
   EXPECT_DOUBLE_EQ(b.stop_threshold_gps, 0.03);
   EXPECT_DOUBLE_EQ(b.min_engine_on_s, 6);
   EXPECT_DOUBLE_EQ(b.kinetic_energy_share, 0.4);
+  EXPECT_DOUBLE_EQ(b.integral_band_pct, 2.5);
   // Omitted fields take the defaults; another strategy's object is refused; bad values
   // point into the object.
   auto defaults = TorqueSplitParamsFromJson(Json::parse(R"({"strategy": "adaptive_ecms"})"));

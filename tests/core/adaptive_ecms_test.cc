@@ -48,12 +48,13 @@ TEST(AdaptiveEcms, EquivalenceFactorIsPiPlusCubicAroundS0) {
   EXPECT_DOUBLE_EQ(EquivalenceFactor(p, st, 0.95, 0.35), p.s_min);
 }
 
-TEST(AdaptiveEcms, IntegralWindsOnlyWhileTheClampAllows) {
+TEST(AdaptiveEcms, IntegralWindsOnlyNearTheReferenceAndWhileTheClampAllows) {
   AdaptiveEcmsParams p;
   p.equivalence_factor = 3.0;
   p.kp_per_pct = 0.0;
   p.ki_per_pct_s = 0.01;
   p.s_max = 4.0;
+  p.integral_band_pct = 10.0;
   EquivalenceState st;
   AdvanceEquivalence(p, 0.34, 0.35, 10.0, &st);  // 1 % below for 10 s
   EXPECT_NEAR(st.soc_error_integral_pct_s, 10.0, 1e-12);
@@ -64,6 +65,13 @@ TEST(AdaptiveEcms, IntegralWindsOnlyWhileTheClampAllows) {
   // Back above the reference it unwinds at once (no stored excess to burn first).
   AdvanceEquivalence(p, 0.36, 0.35, 1.0, &st);
   EXPECT_NEAR(st.soc_error_integral_pct_s, 99.0, 1e-9);
+  // Outside the integral band nothing accumulates.
+  p.integral_band_pct = 1.0;
+  EquivalenceState band;
+  AdvanceEquivalence(p, 0.33, 0.35, 10.0, &band);  // 2 % below
+  EXPECT_EQ(band.soc_error_integral_pct_s, 0.0);
+  AdvanceEquivalence(p, 0.345, 0.35, 10.0, &band);  // 0.5 % below
+  EXPECT_NEAR(band.soc_error_integral_pct_s, 5.0, 1e-9);
   // Without K_i nothing accumulates.
   EquivalenceState none;
   p.ki_per_pct_s = 0.0;
@@ -193,6 +201,7 @@ TEST(AdaptiveEcms, EngineRunsAtLeastMinOnTimeAfterAStart) {
   AdaptiveEcmsParams ai = a;
   ai.ki_per_pct_s = 0.001;
   ai.kinetic_energy_share = 0.0;
+  ai.integral_band_pct = 5.0;
   const TorqueSplit integrating = Split(ai);
   StepOutcome o;
   o.soc_start = 0.48;
