@@ -3,7 +3,9 @@ project(hevcal VERSION 0.1.0 LANGUAGES C CXX)
 
 # hevcal: hybrid-electric vehicle calibration and map management service.
 #   core/    std-only numerical library (hevcal_core)
-#   server/  HTTP, storage, jobs, codecs, CLI (hevcal_server) and the `hevcal` binary
+#   server/  one library per layer (cmake/layers.cmake: util, codec, storage, export,
+#            optimize, auth, config, service, jobs, http, api, cli; hevcal_server is all of
+#            them) and the `hevcal` binary
 #   tests/   GoogleTest suites, API and browser tests, Google Benchmark under tests/bench
 
 set(CMAKE_CXX_STANDARD 20)
@@ -18,6 +20,7 @@ option(HEVCAL_WERROR "Treat compiler warnings as errors (the test build turns th
 option(HEVCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HEVCAL_BUILD_TESTS "Build the test suites" ON)
 option(HEVCAL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HEVCAL_THREAD_SAFETY "Check the lock annotations (clang's -Wthread-safety, as errors)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(HEVCAL_WERROR)
@@ -26,6 +29,13 @@ endif()
 if(HEVCAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(HEVCAL_THREAD_SAFETY)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HEVCAL_THREAD_SAFETY needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-Wthread-safety -Werror=thread-safety)
 endif()
 
 find_package(Threads REQUIRED)

@@ -1,6 +1,9 @@
-# hevcal_core: the numerical library. It links nothing but the C++ standard library
-# (and the thread library for its parallel sweeps); it knows nothing of HTTP or SQL.
-file(GLOB HEVCAL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(hevcal_core STATIC ${HEVCAL_CORE_SOURCES})
+# hevcal_core: the numerical library. It links nothing but the C++ standard library (and
+# the thread library for its parallel sweeps); it knows nothing of HTTP or SQL. The list is
+# explicit: a new file goes here.
+add_library(hevcal_core STATIC
+  baseline_schedule.cc battery.cc composite_cycle.cc dp.cc dp_schedule.cc drive_cycle.cc engine.cc
+  metrics.cc modal_cycles.cc motor.cc powertrain_step.cc schedule_generator.cc shift_schedule.cc
+  simulator.cc status.cc sweep.cc synthetic_maps.cc table.cc torque_split.cc vehicle.cc)
 target_include_directories(hevcal_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hevcal_core PUBLIC Threads::Threads)

@@ -85,4 +85,21 @@ Result<ResolvedComposite> ResolveComposite(const CompositeCycle& c, const CycleL
   return r;
 }
 
+ReadyCycle PlainReadyCycle(DriveCycle cycle) {
+  ReadyCycle ready;
+  ready.name = cycle.name();
+  ready.cycle = std::move(cycle);
+  return ready;
+}
+
+ReadyCycle CompositeReadyCycle(std::string name, ResolvedComposite laid_out) {
+  ReadyCycle ready;
+  ready.name = std::move(name);
+  ready.cycle = std::move(laid_out.cycle);
+  ready.segments = std::move(laid_out.spans);
+  ready.segment_names = std::move(laid_out.segment_names);
+  ready.weights = std::move(laid_out.weights);
+  return ready;
+}
+
 }  // namespace hevcal

@@ -65,6 +65,21 @@ struct ResolvedComposite {
 using CycleLookup = std::function<Result<DriveCycle>(const std::string& name)>;
 Result<ResolvedComposite> ResolveComposite(const CompositeCycle& c, const CycleLookup& lookup);
 
+// A drive cycle ready to run, the one form the simulator's callers, the sweep, the DP and
+// the optimizer take: a plain cycle (no segments), or a composite laid out on one timeline
+// with its segments (SegmentSpan::segment indexes segment_names and weights).
+struct ReadyCycle {
+  std::string name;
+  DriveCycle cycle;
+  std::vector<SegmentSpan> segments;       // composites: the segment spans ...
+  std::vector<std::string> segment_names;  // ... their names ...
+  std::vector<double> weights;             // ... and weights (fractions; empty for a plain cycle)
+};
+// A plain cycle under its own name.
+ReadyCycle PlainReadyCycle(DriveCycle cycle);
+// A resolved composite under `name`.
+ReadyCycle CompositeReadyCycle(std::string name, ResolvedComposite laid_out);
+
 }  // namespace hevcal
 
 #endif  // HEVCAL_CORE_COMPOSITE_CYCLE_H_

@@ -24,11 +24,31 @@ std::string_view StatusCodeName(StatusCode code) {
   return "UNKNOWN";
 }
 
-Status Status::FieldError(std::string_view pointer, std::string_view reason) {
-  std::string m(pointer);
+namespace {
+
+std::string IssueMessage(const FieldIssue& issue) {
+  std::string m = issue.pointer;
   m += ": ";
-  m += reason;
-  return Status(StatusCode::kInvalidArgument, std::move(m));
+  m += issue.reason;
+  return m;
+}
+
+}  // namespace
+
+Status Status::FieldError(std::string_view pointer, std::string_view reason) {
+  return FieldErrors({FieldIssue{std::string(pointer), std::string(reason)}});
+}
+
+Status Status::FieldErrors(std::vector<FieldIssue> issues, StatusCode code) {
+  assert(!issues.empty() && code != StatusCode::kOk);
+  if (issues.size() > kMaxIssues) issues.resize(kMaxIssues);
+  std::string message = IssueMessage(issues.front());
+  return Status(code, std::move(message), std::make_shared<const Issues>(std::move(issues)));
+}
+
+const std::vector<FieldIssue>& Status::issues() const {
+  static const Issues kNone;
+  return issues_ ? *issues_ : kNone;
 }
 
 Status Status::Prefixed(std::string_view pointer_prefix) const {
@@ -40,7 +60,16 @@ Status Status::Prefixed(std::string_view pointer_prefix) const {
     m += ": ";
     m += message_;
   }
-  return Status(code_, std::move(m));
+  Issues issues;
+  if (issues_) {
+    issues.reserve(issues_->size());
+    for (const FieldIssue& issue : *issues_) {
+      issues.push_back({std::string(pointer_prefix) + issue.pointer, issue.reason});
+    }
+  } else {
+    issues.push_back({std::string(pointer_prefix), message_});
+  }
+  return Status(code_, std::move(m), std::make_shared<const Issues>(std::move(issues)));
 }
 
 Status Status::WithContext(std::string_view context) const {
@@ -48,7 +77,23 @@ Status Status::WithContext(std::string_view context) const {
   std::string m(context);
   m += ": ";
   m += message_;
-  return Status(code_, std::move(m));
+  return Status(code_, std::move(m), issues_);
+}
+
+void Status::Update(const Status& other) {
+  if (other.ok()) return;
+  if (ok()) {
+    *this = other;
+    return;
+  }
+  // An error that names no field stays alone: its message says what went wrong.
+  if (!issues_ || !other.issues_ || other.issues_->empty()) return;
+  Issues merged = *issues_;
+  for (const FieldIssue& issue : *other.issues_) {
+    if (merged.size() >= kMaxIssues) break;
+    merged.push_back(issue);
+  }
+  issues_ = std::make_shared<const Issues>(std::move(merged));
 }
 
 std::string Status::ToString() const {
@@ -60,16 +105,10 @@ std::string Status::ToString() const {
   return s;
 }
 
-std::string Status::Pointer() const {
-  if (message_.empty() || message_[0] != '/') return {};
-  const auto colon = message_.find(": ");
-  return colon == std::string::npos ? message_ : message_.substr(0, colon);
-}
+std::string Status::Pointer() const { return issues_ && !issues_->empty() ? issues_->front().pointer : std::string(); }
 
 std::string Status::Reason() const {
-  if (message_.empty() || message_[0] != '/') return message_;
-  const auto colon = message_.find(": ");
-  return colon == std::string::npos ? std::string() : message_.substr(colon + 2);
+  return issues_ && !issues_->empty() ? issues_->front().reason : message_;
 }
 
 std::string FormatNumber(double value) {

@@ -1,9 +1,14 @@
 // Status and Result<T>: the error currency of every hevcal API.
 //
-// A Status is a code plus a human-readable message. Validation errors carry a
-// JSON-pointer-like location at the front of the message ("/fuel_gps/3/7: not
-// finite"); layers that wrap a component add their own segment in front with
-// Prefixed("/engine"), or free-form context with WithContext("step 812").
+// A Status is a code plus a human-readable message. A validation error also carries its
+// location as data: a list of field issues {pointer, reason} (JSON pointers into the
+// input), the first one the primary; its message is the primary issue's
+// "pointer: reason" ("/fuel_gps/3/7: not finite"). Layers that wrap a component add
+// their own segment in front of every issue's pointer with Prefixed("/engine"), or
+// free-form context in front of the message with WithContext("step 812"). A reader that
+// checks several fields reports them all at once: Status::FieldErrors(issues), or
+// Update() to add a later error's issues after the first. Nobody parses a message back
+// into a location: Pointer(), Reason() and issues() read the data.
 // Result<T> holds either a T or a non-OK Status (shaped like std::expected).
 //
 // Value types; thread-compatible.
@@ -11,10 +16,13 @@
 #define HEVCAL_CORE_STATUS_H_
 
 #include <cassert>
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <variant>
+#include <vector>
 
 namespace hevcal {
 
@@ -36,6 +44,13 @@ enum class StatusCode {
 
 std::string_view StatusCodeName(StatusCode code);
 
+// Where an input is wrong and why: {"/fuel_gps/3/7", "not finite"}.
+struct FieldIssue {
+  std::string pointer;  // a JSON pointer into the input ("/" for the document itself)
+  std::string reason;
+  friend bool operator==(const FieldIssue&, const FieldIssue&) = default;
+};
+
 class [[nodiscard]] Status {
  public:
   Status() = default;  // OK
@@ -55,32 +70,48 @@ class [[nodiscard]] Status {
   static Status DataLoss(std::string m) { return {StatusCode::kDataLoss, std::move(m)}; }
   static Status Internal(std::string m) { return {StatusCode::kInternal, std::move(m)}; }
 
-  // A validation error at a JSON-pointer-like location: FieldError("/mass_kg", "must be > 0")
-  // has the message "/mass_kg: must be > 0".
+  // A validation error at a JSON-pointer location: FieldError("/mass_kg", "must be > 0")
+  // has the one issue {"/mass_kg", "must be > 0"} and the message "/mass_kg: must be > 0".
   static Status FieldError(std::string_view pointer, std::string_view reason);
+  // Several field issues at once; the first is the primary one (it makes the message).
+  // At most kMaxIssues are kept. `issues` must not be empty.
+  static Status FieldErrors(std::vector<FieldIssue> issues, StatusCode code = StatusCode::kInvalidArgument);
+  static constexpr std::size_t kMaxIssues = 100;
 
   bool ok() const { return code_ == StatusCode::kOk; }
   StatusCode code() const { return code_; }
   const std::string& message() const { return message_; }
+  // The field issues, primary first; empty for errors that name no field.
+  const std::vector<FieldIssue>& issues() const;
 
-  // "/engine" + "/fuel_gps/3/7: not finite" -> "/engine/fuel_gps/3/7: not finite".
-  // When the message does not start with '/', the prefix is joined with ": ".
+  // Every issue's pointer gets `pointer_prefix` in front: "/engine" + "/fuel_gps/3/7: not
+  // finite" -> "/engine/fuel_gps/3/7: not finite". An error without issues becomes one at
+  // the prefix, its message the reason ("/fuel_gps" + "line 3: not a number" ->
+  // "/fuel_gps: line 3: not a number").
   Status Prefixed(std::string_view pointer_prefix) const;
   // "step 812" + "battery power not available" -> "step 812: battery power not available".
+  // The issues stay as they are.
   Status WithContext(std::string_view context) const;
+  // Collects errors: an OK status becomes `other`; otherwise `other`'s issues are added
+  // after this one's (the code and message of the first error stay).
+  void Update(const Status& other);
 
   // "INVALID_ARGUMENT: /mass_kg: must be > 0"
   std::string ToString() const;
 
-  // The location part of a field error ("/fuel_gps/3/7"), or empty when the message
-  // carries none.
+  // The primary issue's pointer ("/fuel_gps/3/7"), or empty when the status has no issues.
   std::string Pointer() const;
-  // The message without its location ("not finite").
+  // The primary issue's reason ("not finite"), or the message when it has no issues.
   std::string Reason() const;
 
  private:
+  using Issues = std::vector<FieldIssue>;
+  Status(StatusCode code, std::string message, std::shared_ptr<const Issues> issues)
+      : code_(code), message_(std::move(message)), issues_(std::move(issues)) {}
+
   StatusCode code_ = StatusCode::kOk;
   std::string message_;
+  std::shared_ptr<const Issues> issues_;  // null when none; shared, never changed
 };
 
 template <typename T>

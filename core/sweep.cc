@@ -92,7 +92,7 @@ Result<SweepTable> RunSweep(const std::shared_ptr<const Vehicle>& vehicle, const
       const size_t ci = k / per_cal;
       const size_t yi = (k % per_cal) / spec.initial_socs.size();
       const size_t si = k % spec.initial_socs.size();
-      const SweepCycle& cyc = spec.cycles[yi];
+      const ReadyCycle& cyc = spec.cycles[yi];
       SimulationOptions o;
       o.initial_soc = spec.initial_socs[si];
       o.metrics = spec.metrics;

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "core/composite_cycle.h"
 #include "core/drive_cycle.h"
 #include "core/metrics.h"
 #include "core/simulator.h"
@@ -31,17 +32,9 @@
 
 namespace hevcal {
 
-struct SweepCycle {
-  std::string name;
-  DriveCycle cycle;
-  std::vector<SegmentSpan> segments;      // composites: the segment spans ...
-  std::vector<std::string> segment_names; // ... their names ...
-  std::vector<double> weights;            // ... and weights (empty for a plain cycle)
-};
-
 struct SweepSpec {
   std::vector<Calibration> calibrations;  // names unique
-  std::vector<SweepCycle> cycles;         // names unique
+  std::vector<ReadyCycle> cycles;         // names unique
   std::vector<double> initial_socs;       // fractions
   int reference_column = 0;
   int threads = 0;                        // 0 = std::thread::hardware_concurrency()

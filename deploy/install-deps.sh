@@ -6,8 +6,8 @@
 set -euo pipefail
 
 PACKAGES=(
-  # build
-  cmake ninja-build g++ pkg-config
+  # build (clang: deploy/test.sh checks the lock annotations with -Wthread-safety)
+  cmake ninja-build g++ clang pkg-config
   # libraries (Boost 1.81: Debian's default 1.74 lacks http::message_generator)
   libboost1.81-dev nlohmann-json3-dev libsqlite3-dev libssl-dev libnlopt-cxx-dev zlib1g-dev
   # tests and benchmarks

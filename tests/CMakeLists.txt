@@ -22,7 +22,12 @@ function(hevcal_add_test_suite name dir)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(sub IN ITEMS core codec cli sim server export api web bench)
+# The build's include check (cmake/check_layers.cmake) catches planted violations.
+add_test(NAME layers.check_catches_violations
+         COMMAND ${CMAKE_COMMAND} -DREPO=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layers
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/planted_violations.cmake)
+
+foreach(sub IN ITEMS core codec cli sim server service jobs export api web bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -2,19 +2,20 @@
 // uploaded), the draft -> released workflow, the vehicle's download of the newest released
 // version, exports (json csv m h dcm cdfx, server/export) with ETag = SHA-256 of the bytes
 // (gzip when Accept-Encoding allows it, ETag "<sha256>-gzip"), SVG plots and the diff of two versions. Vehicle tokens read released versions only.
-#include <charconv>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 
 #include "server/api/calibration_diff.h"
-#include "server/api/export_cache.h"
 #include "server/api/route_util.h"
 #include "server/api/routes.h"
 #include "server/codec/calibration_json.h"
 #include "server/export/calibration_export.h"
 #include "server/export/export_input.h"
 #include "server/export/svg_plots.h"
+#include "server/service/catalog.h"
+#include "server/service/export_cache.h"
 #include "server/storage/calibration_repository.h"
 
 namespace hevcal::api {
@@ -23,6 +24,9 @@ namespace {
 using http::RequestContext;
 using http::Response;
 using field = http::beast_http::field;
+using service::CachedBytes;
+using service::IfNoneMatchMatches;
+using service::MakeCachedBytes;
 
 constexpr std::string_view kImmutable = "private, max-age=31536000, immutable";
 constexpr std::string_view kRevalidate = "private, no-cache";
@@ -60,16 +64,7 @@ Result<exports::ExportFormat> FormatParam(const RequestContext& context) {
   return *format;
 }
 
-Result<std::optional<double>> SocParam(const RequestContext& context) {
-  if (!context.HasQuery("soc_pct")) return std::optional<double>();
-  const std::string text(context.Query("soc_pct"));
-  double value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || !(value >= 0 && value <= 100)) {
-    return Status::FieldError("soc_pct", "expected a number 0..100");
-  }
-  return std::optional<double>(value);
-}
+Result<std::optional<double>> SocParam(const RequestContext& context) { return NumberQuery(context, "soc_pct", 0, 100); }
 
 // Serves cached bytes, gzip when the entry has it and Accept-Encoding allows it (else
 // identity). 304 when If-None-Match matches the ETag of a representation the request
@@ -113,7 +108,8 @@ Response BytesResponse(const RequestContext& context, const CachedBytes& entry, 
 
 struct Shared {
   storage::DatabasePool* pool = nullptr;
-  ExportCache cache;
+  service::Catalog* catalog = nullptr;
+  service::ExportCache& cache;
 
   // The newest released version (from the cache while fresh).
   Result<std::int64_t> ReleasedVersion(std::string_view name) {
@@ -124,18 +120,22 @@ struct Shared {
     return info.version;
   }
 
-  // Cached bytes of (name, version, what), built by `make` from the stored record on a miss.
+  // Cached bytes of (name, version, what), built by `make` from the decoded version on a
+  // miss (the version's state comes from storage: it may have been released since).
   template <typename Make>
   Result<std::shared_ptr<const CachedBytes>> Bytes(std::string_view name, std::int64_t version, const std::string& what,
                                                    Make make) {
     if (auto hit = cache.Find(name, version, what)) return hit;
-    storage::CalibrationRecord record;
+    std::shared_ptr<const service::CalibrationVersion> decoded;
+    bool released = false;
     {
       auto db = pool->Acquire();
-      HEVCAL_ASSIGN_OR_RETURN(record, storage::GetCalibration(*db, name, version));
+      HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationInfo info, storage::GetCalibrationInfo(*db, name, version));
+      released = info.released();
+      HEVCAL_ASSIGN_OR_RETURN(decoded, catalog->Calibration(*db, name, version));
     }
-    HEVCAL_ASSIGN_OR_RETURN(CachedBytes built, make(record));
-    built.released = record.info.released();
+    HEVCAL_ASSIGN_OR_RETURN(CachedBytes built, make(*decoded));
+    built.released = released;
     auto entry = std::make_shared<const CachedBytes>(std::move(built));
     cache.Insert(name, version, what, entry);
     return entry;
@@ -144,15 +144,13 @@ struct Shared {
   Result<std::shared_ptr<const CachedBytes>> Export(std::string_view name, std::int64_t version,
                                                     exports::ExportFormat format) {
     return Bytes(name, version, std::string(exports::ExportFormatName(format)),
-                 [&](const storage::CalibrationRecord& record) -> Result<CachedBytes> {
-                   HEVCAL_ASSIGN_OR_RETURN(
-                       const exports::CalibrationExport input,
-                       exports::CalibrationExportFromJson(Json::parse(record.content), record.info.name,
-                                                          static_cast<int>(record.info.version)));
+                 [&](const service::CalibrationVersion& decoded) -> Result<CachedBytes> {
+                   HEVCAL_ASSIGN_OR_RETURN(const exports::CalibrationExport input,
+                                           exports::CalibrationExportFromDocument(decoded.document, decoded.name,
+                                                                                  static_cast<int>(decoded.version)));
                    HEVCAL_ASSIGN_OR_RETURN(std::string bytes, exports::Export(input, format));
-                   return MakeCachedBytes(
-                       std::move(bytes), std::string(exports::ExportContentType(format)),
-                       exports::FileName(record.info.name, static_cast<int>(record.info.version), format));
+                   return MakeCachedBytes(std::move(bytes), std::string(exports::ExportContentType(format)),
+                                          exports::FileName(decoded.name, static_cast<int>(decoded.version), format));
                  });
   }
 
@@ -192,16 +190,14 @@ Result<Response> PlotResponse(const RequestContext& context, Shared& shared, con
   const std::string what = kind + (soc_pct ? "@" + std::to_string(*soc_pct) : "");
   HEVCAL_ASSIGN_OR_RETURN(
       const auto entry,
-      shared.Bytes(name, version, what, [&](const storage::CalibrationRecord& record) -> Result<CachedBytes> {
-        HEVCAL_ASSIGN_OR_RETURN(const codec::CalibrationDocument document,
-                                codec::CalibrationDocumentFromJson(Json::parse(record.content)));
+      shared.Bytes(name, version, what, [&](const service::CalibrationVersion& decoded) -> Result<CachedBytes> {
+        const ShiftSchedule& schedule = decoded.document.calibration.schedule;
         exports::SchedulePlotOptions options;
-        options.calibration_name = record.info.name;
-        options.version = static_cast<int>(record.info.version);
+        options.calibration_name = decoded.name;
+        options.version = static_cast<int>(decoded.version);
         options.soc_pct = soc_pct;
-        HEVCAL_ASSIGN_OR_RETURN(std::string svg, kind == "shift-lines"
-                                                     ? exports::ShiftLinesSvg(document.calibration.schedule, options)
-                                                     : exports::GearMapSvg(document.calibration.schedule, options));
+        HEVCAL_ASSIGN_OR_RETURN(std::string svg, kind == "shift-lines" ? exports::ShiftLinesSvg(schedule, options)
+                                                                       : exports::GearMapSvg(schedule, options));
         return MakeCachedBytes(std::move(svg), "image/svg+xml");
       }));
   return BytesResponse(context, *entry, version, kImmutable);
@@ -227,6 +223,25 @@ Json ExportOperationParameters() {
             {"schema", {{"type", "string"}}}}});
 }
 
+// One media type per export format, as served (ExportContentType without parameters): the
+// json format is the calibration document, the others are text or XML.
+Json ExportContent() {
+  Json content = Json::object();
+  for (const char* name : {"json", "csv", "m", "h", "dcm", "cdfx"}) {
+    const exports::ExportFormat format = *exports::ParseExportFormat(name);
+    std::string media(exports::ExportContentType(format));
+    media = media.substr(0, media.find(';'));
+    const Json schema = format == exports::ExportFormat::kJson ? openapi::Ref("Calibration") : Json{{"type", "string"}};
+    if (content.contains(media)) {
+      content[media]["schema"]["description"] = content[media]["schema"].value("description", std::string()) + ", " + name;
+      continue;
+    }
+    content[media] = Json{{"schema", schema}};
+    if (format != exports::ExportFormat::kJson) content[media]["schema"]["description"] = std::string("format ") + name;
+  }
+  return content;
+}
+
 Json ExportResponses(std::string_view not_found) {
   const auto header = [](std::string_view description) {
     return Json{{"description", description}, {"schema", {{"type", "string"}}}};
@@ -243,7 +258,7 @@ Json ExportResponses(std::string_view not_found) {
                  {{"ETag", etag},
                   {"Vary", vary},
                   {"Content-Encoding", header("gzip for the gzip representation, absent for identity")}}},
-                {"content", {{"application/octet-stream", {{"schema", {{"type", "string"}}}}}}}}},
+                {"content", ExportContent()}}},
               {"304",
                {{"description", "If-None-Match matched the ETag of an acceptable representation"},
                 {"headers", {{"ETag", etag}, {"Vary", vary}}}}},
@@ -254,8 +269,8 @@ Json ExportResponses(std::string_view not_found) {
 }  // namespace
 
 void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services) {
-  auto shared = std::make_shared<Shared>();
-  shared->pool = services.db;
+  auto shared = std::make_shared<Shared>(Shared{services.db, services.catalog, services.catalog->exports()});
+  service::Catalog* catalog = services.catalog;
   storage::DatabasePool* pool = services.db;
   const std::string base = "/api/v1/calibrations";
 
@@ -272,23 +287,22 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 }
                 return http::JsonResponse(http::HttpStatus::ok, Json{{"calibrations", std::move(items)}});
               },
-              openapi::Operation("List calibrations",
+              openapi::Operation("listCalibrations", "List calibrations",
                                  "Every calibration name with its latest and newest released version.",
-                                 {{"200", openapi::JsonResponse("{calibrations: [{name, latest_version, "
-                                                                "released_version, updated_at}]}")}})});
+                                 {{"200", openapi::JsonResponse("The names", openapi::Ref("CalibrationList"))}})});
 
   Json upload = openapi::Operation(
-      "Store a calibration version",
+      "storeCalibration", "Store a calibration version",
       "A calibration JSON (or a schedule JSON: default shift-logic and torque-split parameters) becomes "
       "the next version of the name, a draft (201); the same canonical content again answers 200 with "
       "the existing version. ?note= adds a note. Generate jobs store versions the same way.",
-      {{"201", openapi::JsonResponse("A new draft version")},
-       {"200", openapi::JsonResponse("The same content was already stored")},
+      {{"201", openapi::JsonResponse("A new draft version", openapi::Ref("CalibrationVersion"))},
+       {"200", openapi::JsonResponse("The same content was already stored", openapi::Ref("CalibrationVersion"))},
        {"400", openapi::ProblemResponse("Invalid calibration; `errors` names the field")}});
   upload["requestBody"] = {{"required", true}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}};
   upload["parameters"] = Json::array({openapi::QueryParameter("note", "a note stored with the version", Json{{"type", "string"}})});
   router.Add({http::Verb::post, base + "/{name}", auth::Access::kWrite,
-              [pool](const RequestContext& context) -> Result<Response> {
+              [pool, catalog](const RequestContext& context) -> Result<Response> {
                 const std::string name(context.Param("name"));
                 HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(name));
                 HEVCAL_ASSIGN_OR_RETURN(const Json body, ParseJsonBody(context));
@@ -305,7 +319,7 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 calibration.note = std::string(context.Query("note"));
                 calibration.created_by = context.CallerName();
                 auto db = pool->Acquire();
-                HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationPut put, storage::PutCalibration(*db, calibration));
+                HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationPut put, catalog->StoreCalibration(*db, calibration));
                 Response response = http::JsonResponse(put.created ? http::HttpStatus::created : http::HttpStatus::ok,
                                                        VersionJson(put.info));
                 response.set(field::location, "/api/v1/calibrations/" + name + "/versions/" + std::to_string(put.info.version));
@@ -330,8 +344,8 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                                                {"released_version", released > 0 ? Json(released) : Json(nullptr)},
                                                {"versions", std::move(list)}});
               },
-              openapi::Operation("Get a calibration", "Every version's metadata, oldest first.",
-                                 {{"200", openapi::JsonResponse("{name, latest_version, released_version, versions}")},
+              openapi::Operation("getCalibration", "Get a calibration", "Every version's metadata, oldest first.",
+                                 {{"200", openapi::JsonResponse("The versions", openapi::Ref("CalibrationVersions"))},
                                   {"404", openapi::ProblemResponse("No such calibration")}})});
 
   router.Add({http::Verb::get, base + "/{name}/versions/{version}", auth::Access::kReleasedRead,
@@ -344,10 +358,10 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 HEVCAL_RETURN_IF_ERROR(VehicleMayRead(context, record.info.released(), name, version));
                 return VersionWithContent(record);
               },
-              openapi::Operation("Get a calibration version",
+              openapi::Operation("getCalibrationVersion", "Get a calibration version",
                                  "Its metadata (state, who released it and why, source versions, job) and "
                                  "`calibration`, the calibration JSON. Vehicle tokens: released versions only.",
-                                 {{"200", openapi::JsonResponse("The version")},
+                                 {{"200", openapi::JsonResponse("The version", openapi::Ref("CalibrationVersionWithContent"))},
                                   {"404", openapi::ProblemResponse("No such calibration or version")}})});
 
   router.Add({http::Verb::get, base + "/{name}/released", auth::Access::kReleasedRead,
@@ -359,16 +373,16 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                                         storage::GetCalibration(*db, name, version));
                 return VersionWithContent(record);
               },
-              openapi::Operation("Get the newest released version",
+              openapi::Operation("getReleasedCalibration", "Get the newest released version",
                                  "The same answer as versions/{version} for the newest released version: what a "
                                  "vehicle downloads.",
-                                 {{"200", openapi::JsonResponse("The version")},
+                                 {{"200", openapi::JsonResponse("The version", openapi::Ref("CalibrationVersionWithContent"))},
                                   {"404", openapi::ProblemResponse("No such calibration, or none released")}})});
 
   Json release = openapi::Operation(
-      "Release a version",
+      "releaseCalibrationVersion", "Release a version",
       "draft -> released, once, with a note saying why. The version's content never changes.",
-      {{"200", openapi::JsonResponse("The released version's metadata")},
+      {{"200", openapi::JsonResponse("The released version's metadata", openapi::Ref("CalibrationVersion"))},
        {"400", openapi::ProblemResponse("The note is missing")},
        {"404", openapi::ProblemResponse("No such calibration or version")},
        {"409", openapi::ProblemResponse("Released already")}});
@@ -399,7 +413,7 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
               std::move(release)});
 
   Json version_export = openapi::Operation(
-      "Export a version",
+      "exportCalibrationVersion", "Export a version",
       "The calibration as json (its canonical calibration JSON), csv, m (MATLAB/Octave), h (C99), dcm "
       "(KONSERVIERUNG_FORMAT 2.0) or cdfx (ASAM CDF 2.0); `hevcal export` writes the same bytes. Vehicle "
       "tokens: released versions only.",
@@ -417,7 +431,7 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
               std::move(version_export)});
 
   Json released_export = openapi::Operation(
-      "Download the newest released version",
+      "downloadReleasedCalibration", "Download the newest released version",
       "The vehicle's download: the export of the newest released version. Revalidate with If-None-Match "
       "(304 while the released version and format are the same); X-Hevcal-Version names the version.",
       {});
@@ -441,13 +455,13 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 {"400", openapi::ProblemResponse("Bad soc_pct")},
                 {"404", openapi::ProblemResponse("No such calibration or version")}};
   };
-  Json shift_plot = openapi::Operation("Shift-line plot", "Upshift solid, downshift dashed, per gear pair over APP x speed.", {});
+  Json shift_plot = openapi::Operation("plotShiftLines", "Shift-line plot", "Upshift solid, downshift dashed, per gear pair over APP x speed.", {});
   shift_plot["responses"] = svg_responses("SVG");
   shift_plot["parameters"] = soc_parameter;
   router.Add({http::Verb::get, base + "/{name}/versions/{version}/plots/shift-lines.svg", auth::Access::kRead,
               [shared](const RequestContext& context) { return PlotResponse(context, *shared, "shift-lines"); },
               std::move(shift_plot)});
-  Json gear_plot = openapi::Operation("Gear-map heat map", "The gear of every APP x speed cell of a SOC layer.", {});
+  Json gear_plot = openapi::Operation("plotGearMap", "Gear-map heat map", "The gear of every APP x speed cell of a SOC layer.", {});
   gear_plot["responses"] = svg_responses("SVG");
   gear_plot["parameters"] = soc_parameter;
   router.Add({http::Verb::get, base + "/{name}/versions/{version}/plots/gear-map.svg", auth::Access::kRead,
@@ -455,32 +469,25 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
               std::move(gear_plot)});
 
   Json diff = openapi::Operation(
-      "Diff two versions",
+      "diffCalibrationVersions", "Diff two versions",
       "What changed from version `against` to this one: gear-map cells per SOC layer, the largest change "
       "of each shift line, and the parameters.",
-      {{"200", openapi::JsonResponse("{from, to, grid_changed, gear_map, shift_lines, params}")},
+      {{"200", openapi::JsonResponse("The changes", openapi::Ref("CalibrationDiff"))},
        {"400", openapi::ProblemResponse("`against` is missing")},
        {"404", openapi::ProblemResponse("No such calibration or version")}});
   diff["parameters"] = Json::array({openapi::QueryParameter("against", "the version to compare with", Json{{"type", "integer"}})});
   router.Add({http::Verb::get, base + "/{name}/versions/{version}/diff", auth::Access::kRead,
-              [pool](const RequestContext& context) -> Result<Response> {
+              [pool, catalog](const RequestContext& context) -> Result<Response> {
                 const std::string name(context.Param("name"));
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t version, VersionParam(context));
-                const std::string against_text(context.Query("against"));
-                std::int64_t against = 0;
-                const auto [end, ec] =
-                    std::from_chars(against_text.data(), against_text.data() + against_text.size(), against);
-                if (ec != std::errc() || end != against_text.data() + against_text.size() || against < 1) {
-                  return Status::FieldError("against", "expected the version to compare with (an integer >= 1)");
-                }
+                HEVCAL_ASSIGN_OR_RETURN(
+                    const std::int64_t against,
+                    IntegerQuery(context, "against", std::nullopt, 1, std::numeric_limits<std::int64_t>::max(),
+                                 "expected the version to compare with (an integer >= 1)"));
                 auto db = pool->Acquire();
-                HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationRecord to, storage::GetCalibration(*db, name, version));
-                HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationRecord from, storage::GetCalibration(*db, name, against));
-                HEVCAL_ASSIGN_OR_RETURN(const codec::CalibrationDocument to_doc,
-                                        codec::CalibrationDocumentFromJson(Json::parse(to.content)));
-                HEVCAL_ASSIGN_OR_RETURN(const codec::CalibrationDocument from_doc,
-                                        codec::CalibrationDocumentFromJson(Json::parse(from.content)));
-                Json body = DiffCalibrations(from_doc, against, to_doc, version);
+                HEVCAL_ASSIGN_OR_RETURN(const auto to, catalog->Calibration(*db, name, version));
+                HEVCAL_ASSIGN_OR_RETURN(const auto from, catalog->Calibration(*db, name, against));
+                Json body = DiffCalibrations(from->document, against, to->document, version);
                 body["name"] = name;
                 return http::JsonResponse(http::HttpStatus::ok, body);
               },

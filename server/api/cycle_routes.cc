@@ -1,5 +1,4 @@
 // /api/v1/cycles[/{name}[/versions/{version}]]: drive cycles as JSON, CSV or EPA text.
-#include "server/api/catalog.h"
 #include "server/api/route_util.h"
 #include "server/api/routes.h"
 #include "server/api/versioned_routes.h"
@@ -13,12 +12,13 @@ void RegisterCycleRoutes(http::Router& router, const ApiServices& services) {
   cycles.noun = "cycle";
   cycles.list_key = "cycles";
   cycles.repository = &storage::CycleRepository();
-  cycles.store = [](storage::Database& db, const http::RequestContext& context, std::string_view,
-                    std::string_view name) -> Result<storage::PutOutcome> {
+  service::Catalog* catalog = services.catalog;
+  cycles.store = [catalog](storage::Database& db, const http::RequestContext& context, std::string_view,
+                           std::string_view name) -> Result<storage::PutOutcome> {
     const std::string media = http::MediaType(context.request());
     if (media == "application/json") {
       HEVCAL_ASSIGN_OR_RETURN(const Json body, ParseJsonBody(context));
-      return StoreCycle(db, name, body, context.CallerName());
+      return catalog->StoreCycle(db, name, body, context.CallerName());
     }
     if (!media.empty() && media != "text/csv" && media != "text/plain" &&
         media != "application/octet-stream") {
@@ -26,7 +26,7 @@ void RegisterCycleRoutes(http::Router& router, const ApiServices& services) {
                                      "' (use application/json, text/csv or text/plain)");
     }
     if (context.request().body().empty()) return Status::InvalidArgument("empty body");
-    return StoreCycleText(db, name, context.request().body(), context.CallerName());
+    return catalog->StoreCycleText(db, name, context.request().body(), context.CallerName());
   };
   cycles.request_body = {
       {"required", true},
@@ -38,6 +38,7 @@ void RegisterCycleRoutes(http::Router& router, const ApiServices& services) {
        {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Cycle"}}}}},
         {"text/csv", {{"schema", {{"type", "string"}}}}},
         {"text/plain", {{"schema", {{"type", "string"}}}}}}}};
+  cycles.content_schema = openapi::Ref("Cycle");
   RegisterVersionedRoutes(router, services, std::move(cycles));
 }
 

@@ -1,12 +1,12 @@
 // /api/v1/jobs[/{id}]: submit (202), list, poll and cancel jobs of the persistent queue
 // (server/jobs/job_queue.h). A full queue answers 429 with Retry-After.
-#include <algorithm>
-#include <charconv>
-#include <cstdlib>
+#include <limits>
+#include <optional>
 
 #include "server/api/route_util.h"
 #include "server/api/routes.h"
 #include "server/http/problem.h"
+#include "server/util/clock.h"
 #include "server/jobs/job_queue.h"
 #include "server/storage/job_repository.h"
 
@@ -23,32 +23,10 @@ Json ParsedOrNull(const std::string& text) {
 
 Json TextOrNull(const std::string& text) { return text.empty() ? Json(nullptr) : Json(text); }
 
-// "2026-01-02T03:04:05.678Z" -> milliseconds since 1970; -1 when malformed.
-std::int64_t Rfc3339Millis(std::string_view t) {
-  if (t.size() < 24) return -1;
-  auto number = [&](std::size_t at, std::size_t length) {
-    int value = 0;
-    const auto [end, ec] = std::from_chars(t.data() + at, t.data() + at + length, value);
-    return ec == std::errc() && end == t.data() + at + length ? value : -1;
-  };
-  int y = number(0, 4);
-  const int m = number(5, 2), d = number(8, 2), hh = number(11, 2), mm = number(14, 2), ss = number(17, 2),
-            ms = number(20, 3);
-  if (y < 0 || m < 1 || d < 1 || hh < 0 || mm < 0 || ss < 0 || ms < 0) return -1;
-  // Days from the civil date (proleptic Gregorian calendar).
-  y -= m <= 2;
-  const int era = y / 400;
-  const int yoe = y - era * 400;
-  const int doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const int doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  const std::int64_t days = static_cast<std::int64_t>(era) * 146097 + doe - 719468;
-  return ((days * 24 + hh) * 60 + mm) * 60'000 + ss * 1000 + ms;
-}
-
 Json JobJson(const storage::JobRecord& job, bool full) {
   Json j{{"id", job.id},
          {"type", job.type},
-         {"status", job.status},
+         {"status", storage::JobStatusName(job.status)},
          {"progress", job.progress},
          {"created_by", job.created_by},
          {"created_at", job.created_at},
@@ -60,8 +38,8 @@ Json JobJson(const storage::JobRecord& job, bool full) {
          {"request", ParsedOrNull(job.request)},
          {"inputs", ParsedOrNull(job.inputs)},
          {"error", ParsedOrNull(job.error)}};
-  const std::int64_t created = Rfc3339Millis(job.created_at);
-  const std::int64_t started = Rfc3339Millis(job.started_at);
+  const std::int64_t created = util::ParseRfc3339Millis(job.created_at);
+  const std::int64_t started = util::ParseRfc3339Millis(job.started_at);
   j["wait_ms"] = job.attempts == 1 && created >= 0 && started >= 0 ? Json(started - created) : Json(nullptr);
   if (full) {
     j["result"] = ParsedOrNull(job.result);
@@ -71,33 +49,38 @@ Json JobJson(const storage::JobRecord& job, bool full) {
 }
 
 Result<std::int64_t> JobIdParam(const RequestContext& context) {
-  const std::string_view text = context.Param("id");
-  std::int64_t id = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
-  if (ec != std::errc() || end != text.data() + text.size() || id < 1) {
-    return Status::NotFound("no job '" + std::string(text) + "' (job ids are 1, 2, 3, ...)");
-  }
-  return id;
+  const std::optional<std::int64_t> id = PositiveIntegerParam(context, "id");
+  if (!id) return Status::NotFound("no job '" + std::string(context.Param("id")) + "' (job ids are 1, 2, 3, ...)");
+  return *id;
 }
 
-Result<int> LimitParam(const RequestContext& context, int default_limit) {
-  if (!context.HasQuery("limit")) return default_limit;
-  const std::string_view text = context.Query("limit");
-  int limit = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), limit);
-  if (ec != std::errc() || end != text.data() + text.size() || limit < 1 || limit > 1000) {
-    return Status::FieldError("limit", "expected an integer 1..1000");
-  }
-  return limit;
+Json StatusSchema() {
+  Json names = Json::array();
+  for (const storage::JobStatus status : storage::kJobStatuses) names.push_back(storage::JobStatusName(status));
+  return Json{{"enum", std::move(names)}};
 }
 
-Json JobSchema() {
-  return Json{{"type", "object"},
-              {"required", {"id", "type", "status", "progress"}},
+// One schema per job type, from the runners' field lists.
+Json AnyOf(const jobs::JobQueue* queue, Json (jobs::JobRunner::*schema)() const) {
+  Json any = Json::array();
+  if (queue != nullptr) {
+    for (const auto& runner : queue->runners()) any.push_back(((*runner).*schema)());
+  }
+  return any.empty() ? Json{{"type", "object"}} : Json{{"anyOf", std::move(any)}};
+}
+
+Json JobSchema(const jobs::JobQueue* queue, bool full) {
+  Json types = Json::array();
+  if (queue != nullptr) {
+    for (const std::string& type : queue->types()) types.push_back(type);
+  }
+  Json result = AnyOf(queue, &jobs::JobRunner::ResultSchema);
+  Json schema{{"type", "object"},
+              {"required", {"id", "type", "status", "progress", "request", "inputs"}},
               {"properties",
                {{"id", {{"type", "integer"}}},
-                {"type", {{"enum", {"generate", "simulate", "sweep", "dp", "optimize"}}}},
-                {"status", {{"enum", {"queued", "running", "succeeded", "failed", "cancelled", "interrupted"}}}},
+                {"type", {{"enum", std::move(types)}}},
+                {"status", StatusSchema()},
                 {"progress", {{"type", "number"}, {"minimum", 0}, {"maximum", 1}}},
                 {"created_by", {{"type", "string"}}},
                 {"created_at", {{"type", "string"}, {"format", "date-time"}}},
@@ -107,11 +90,29 @@ Json JobSchema() {
                 {"attempts", {{"type", "integer"}}},
                 {"interruptions", {{"type", "integer"}}},
                 {"cancel_requested", {{"type", "boolean"}}},
-                {"request", {{"type", "object"}}},
-                {"inputs", {{"type", "object"}, {"description", "every input resolved to a stored version"}}},
-                {"result", {{"type", {"object", "null"}}}},
-                {"error", {{"$ref", "#/components/schemas/Problem"}}},
-                {"history", {{"type", "array"}, {"description", "status transitions {status, at, attempt?, reason?}"}}}}}};
+                {"request", AnyOf(queue, &jobs::JobRunner::RequestSchema)},
+                {"inputs", AnyOf(queue, &jobs::JobRunner::InputsSchema)},
+                {"error", {{"oneOf", {openapi::Ref("Problem"), Json{{"type", "null"}}}}}}}}};
+  if (full) {
+    schema["properties"]["result"] = Json{{"oneOf", {std::move(result), Json{{"type", "null"}}}}};
+    schema["properties"]["history"] =
+        Json{{"oneOf",
+              {Json{{"type", "array"},
+                    {"description", "status transitions {status, at, attempt?, reason?}"},
+                    {"items",
+                     {{"type", "object"},
+                      {"required", {"status", "at"}},
+                      {"properties", {{"status", StatusSchema()}, {"at", {{"type", "string"}}}}}}}},
+               Json{{"type", "null"}}}}};
+  }
+  return schema;
+}
+
+Json CancelSchema() {
+  return Json{{"type", "object"},
+              {"required", {"id", "status", "cancel_requested"}},
+              {"properties",
+               {{"id", {{"type", "integer"}}}, {"status", StatusSchema()}, {"cancel_requested", {{"type", "boolean"}}}}}};
 }
 
 }  // namespace
@@ -121,7 +122,7 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
   jobs::JobQueue* queue = services.jobs;
 
   Json submit = openapi::Operation(
-      "Submit a job",
+      "submitJob", "Submit a job",
       "Validates the request and resolves every input to a stored version at once (400 names the "
       "field), then queues the job and answers 202. Types: generate {vehicle, calibration (name), "
       "soc_dependent, params, torque_split, shift_logic, note} -> result {calibration: {name, version}}; "
@@ -137,11 +138,17 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
       "note} -> result {calibration: {name, version}, soc_corrected_fuel_g, improvement_pct, gap_to_dp_pct, "
       "report}; the new versions record the gap to the DP optimum in their source. References are a name "
       "or {name, version}; a missing version means the latest (a calibration also takes \"released\").",
-      {{"202", openapi::JsonResponse("Queued: {id, status}; Location is the job")},
+      {{"202", openapi::JsonResponse("Queued: {id, status}; Location is the job",
+                                     Json{{"type", "object"},
+                                          {"required", {"id", "status", "location"}},
+                                          {"properties",
+                                           {{"id", {{"type", "integer"}}},
+                                            {"status", StatusSchema()},
+                                            {"location", {{"type", "string"}}}}}})},
        {"400", openapi::ProblemResponse("Invalid request; `errors` names the field")},
        {"429", openapi::ProblemResponse("The queue is full; Retry-After says when to try again")}});
-  submit["requestBody"] = {{"required", true},
-                           {"content", {{"application/json", {{"schema", {{"type", "object"}, {"required", {"type"}}}}}}}}};
+  Json requests = AnyOf(queue, &jobs::JobRunner::RequestSchema);
+  submit["requestBody"] = {{"required", true}, {"content", {{"application/json", {{"schema", requests}}}}}};
   router.Add({http::Verb::post, "/api/v1/jobs", auth::Access::kWrite,
               [pool, queue](const RequestContext& context) -> Result<Response> {
                 if (queue == nullptr) return Status::Unavailable("this server runs no job queue");
@@ -157,14 +164,18 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
                 const std::string location = "/api/v1/jobs/" + std::to_string(submitted->id);
                 Response response = http::JsonResponse(
                     http::HttpStatus::accepted,
-                    Json{{"id", submitted->id}, {"status", submitted->status}, {"location", location}});
+                    Json{{"id", submitted->id}, {"status", storage::JobStatusName(submitted->status)}, {"location", location}});
                 response.set(http::beast_http::field::location, location);
                 return response;
               },
               std::move(submit)});
 
-  Json list = openapi::Operation("List jobs", "Newest first, without result and history.",
-                                 {{"200", openapi::JsonResponse("{jobs: [...]}")},
+  Json list = openapi::Operation("listJobs", "List jobs", "Newest first, without result and history.",
+                                 {{"200", openapi::JsonResponse("The jobs", Json{{"type", "object"},
+                                                                                {"required", {"jobs"}},
+                                                                                {"properties",
+                                                                                 {{"jobs", {{"type", "array"},
+                                                                                            {"items", JobSchema(queue, false)}}}}}})},
                                   {"400", openapi::ProblemResponse("Bad filter")}});
   list["parameters"] = Json::array(
       {openapi::QueryParameter("status", "only jobs in this status", Json{{"type", "string"}}),
@@ -174,18 +185,16 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
   router.Add({http::Verb::get, "/api/v1/jobs", auth::Access::kRead,
               [pool](const RequestContext& context) -> Result<Response> {
                 storage::JobFilter filter;
-                filter.status = std::string(context.Query("status"));
+                const std::string status(context.Query("status"));
                 filter.type = std::string(context.Query("type"));
-                if (!filter.status.empty() &&
-                    std::find(std::begin(storage::kJobStatuses), std::end(storage::kJobStatuses), filter.status) ==
-                        std::end(storage::kJobStatuses)) {
-                  return Status::FieldError("status", "unknown status '" + filter.status + "'");
+                if (!status.empty()) {
+                  filter.status = storage::ParseJobStatus(status);
+                  if (!filter.status) return Status::FieldError("status", "unknown status '" + status + "'");
                 }
-                HEVCAL_ASSIGN_OR_RETURN(filter.limit, LimitParam(context, 50));
-                if (context.HasQuery("before")) {
-                  const std::string before(context.Query("before"));
-                  filter.before_id = std::atoll(before.c_str());
-                }
+                HEVCAL_ASSIGN_OR_RETURN(const std::int64_t limit, IntegerQuery(context, "limit", 50, 1, 1000));
+                filter.limit = static_cast<int>(limit);
+                HEVCAL_ASSIGN_OR_RETURN(filter.before_id, IntegerQuery(context, "before", 0, 1,
+                                                                        std::numeric_limits<std::int64_t>::max()));
                 auto db = pool->Acquire();
                 HEVCAL_ASSIGN_OR_RETURN(const auto records, storage::ListJobs(*db, filter));
                 Json items = Json::array();
@@ -201,10 +210,10 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
                 HEVCAL_ASSIGN_OR_RETURN(const storage::JobRecord job, storage::GetJob(*db, id));
                 return http::JsonResponse(http::HttpStatus::ok, JobJson(job, true));
               },
-              openapi::Operation("Get a job",
+              openapi::Operation("getJob", "Get a job",
                                  "Status, progress (0..1, written at most 4 times a second while it runs), "
                                  "timings, the resolved inputs, and the result or the error.",
-                                 {{"200", openapi::JsonResponse("The job", JobSchema())},
+                                 {{"200", openapi::JsonResponse("The job", JobSchema(queue, true))},
                                   {"404", openapi::ProblemResponse("No such job")}})});
 
   router.Add({http::Verb::delete_, "/api/v1/jobs/{id}", auth::Access::kWrite,
@@ -215,15 +224,17 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
                 HEVCAL_ASSIGN_OR_RETURN(const jobs::CancelOutcome outcome, queue->Cancel(*db, id));
                 return http::JsonResponse(
                     outcome.changed ? http::HttpStatus::accepted : http::HttpStatus::ok,
-                    Json{{"id", id}, {"status", outcome.status}, {"cancel_requested", outcome.cancel_requested}});
+                    Json{{"id", id},
+                         {"status", storage::JobStatusName(outcome.status)},
+                         {"cancel_requested", outcome.cancel_requested}});
               },
               openapi::Operation(
-                  "Cancel a job",
+                  "cancelJob", "Cancel a job",
                   "A queued job is cancelled at once (202, status cancelled); a running one has its cancel "
                   "flag set and ends cancelled within a second (202, status running, cancel_requested); a "
                   "finished job is left as it is (200 with its status).",
-                  {{"202", openapi::JsonResponse("Cancelled or cancelling: {id, status, cancel_requested}")},
-                   {"200", openapi::JsonResponse("Already finished: {id, status}")},
+                  {{"202", openapi::JsonResponse("Cancelled or cancelling: {id, status, cancel_requested}", CancelSchema())},
+                   {"200", openapi::JsonResponse("Already finished: {id, status}", CancelSchema())},
                    {"404", openapi::ProblemResponse("No such job")}})});
 }
 

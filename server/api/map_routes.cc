@@ -1,7 +1,6 @@
 // /api/v1/maps/{kind}[/{name}[/versions/{version}]]: engine, motor and battery maps as
 // JSON (CONTRACT.md) or multipart/form-data grid CSVs (server/api/map_form.h).
-#include "server/api/catalog.h"
-#include "server/api/map_form.h"
+#include "server/codec/map_form.h"
 #include "server/api/route_util.h"
 #include "server/api/routes.h"
 #include "server/api/versioned_routes.h"
@@ -19,7 +18,7 @@ Result<Json> MapBody(const http::RequestContext& context, std::string_view kind,
         const auto parts,
         http::ParseMultipart(http::HeaderValue(context.request(), http::beast_http::field::content_type),
                              context.request().body()));
-    return MapJsonFromForm(kind, name, parts);
+    return codec::MapJsonFromForm(kind, name, parts);
   }
   if (media == "application/json" || media.empty()) return ParseJsonBody(context);
   return Status::InvalidArgument("unsupported Content-Type '" + media +
@@ -39,13 +38,14 @@ void RegisterMapRoutes(http::Router& router, const ApiServices& services) {
                                     : Status::NotFound("no map kind '" + std::string(kind) +
                                                        "' (engine, motor, battery)");
   };
-  maps.store = [](storage::Database& db, const http::RequestContext& context, std::string_view kind,
-                  std::string_view name) -> Result<storage::PutOutcome> {
+  service::Catalog* catalog = services.catalog;
+  maps.store = [catalog](storage::Database& db, const http::RequestContext& context, std::string_view kind,
+                         std::string_view name) -> Result<storage::PutOutcome> {
     HEVCAL_ASSIGN_OR_RETURN(const Json body, MapBody(context, kind, name));
     if (body.is_object() && body.contains("kind") && body["kind"] != kind) {
       return Status::FieldError("/kind", "must equal the kind in the URL ('" + std::string(kind) + "')");
     }
-    return StoreMap(db, kind, name, body, context.CallerName());
+    return catalog->StoreMap(db, kind, name, body, context.CallerName());
   };
   maps.request_body = {
       {"required", true},
@@ -58,6 +58,7 @@ void RegisterMapRoutes(http::Router& router, const ApiServices& services) {
       {"content",
        {{"application/json", {{"schema", {{"$ref", "#/components/schemas/Map"}}}}},
         {"multipart/form-data", {{"schema", {{"type", "object"}}}}}}}};
+  maps.content_schema = openapi::Ref("Map");
   RegisterVersionedRoutes(router, services, std::move(maps));
 }
 

@@ -5,60 +5,146 @@
 #include <string>
 
 #include "server/api/route_util.h"
+#include "server/codec/reference_json.h"
+#include "server/codec/run_json.h"
+#include "server/codec/schemas.h"
 
 namespace hevcal::api {
 namespace {
 
+Json Object(Json properties, Json required) {
+  return Json{{"type", "object"}, {"properties", std::move(properties)}, {"required", std::move(required)}};
+}
+
+Json Text() { return Json{{"type", "string"}}; }
+Json Integer() { return Json{{"type", "integer"}}; }
+Json TextOrNull() { return Json{{"type", {"string", "null"}}}; }
+Json ArrayOf(Json items) { return Json{{"type", "array"}, {"items", std::move(items)}}; }
+
+Json CalibrationVersionSchema() {
+  return Object({{"name", Text()},
+                 {"version", {{"type", "integer"}, {"minimum", 1}}},
+                 {"state", {{"enum", {"draft", "released"}}}},
+                 {"sha256", Text()},
+                 {"created_by", Text()},
+                 {"created_at", Text()},
+                 {"released_by", TextOrNull()},
+                 {"released_at", TextOrNull()},
+                 {"release_note", TextOrNull()},
+                 {"job_id", {{"type", {"integer", "null"}}}},
+                 {"note", TextOrNull()},
+                 {"source", {{"type", {"object", "null"}}}}},
+                {"name", "version", "state", "sha256", "created_by", "created_at"});
+}
+
+Json TokenSchema() {
+  return Object({{"id", Integer()},
+                 {"name", Text()},
+                 {"role", {{"enum", {"viewer", "engineer", "releaser", "admin", "vehicle"}}}},
+                 {"created_by", Text()},
+                 {"created_at", Text()},
+                 {"revoked_at", Text()}},
+                {"id", "name", "role", "created_by", "created_at"});
+}
+
+Json RunSchema() {
+  const Json reference = Object({{"name", Text()}, {"version", Integer()}}, {"name", "version"});
+  return Object({{"id", Integer()},
+                 {"job_id", Integer()},
+                 {"vehicle", reference},
+                 {"calibration", reference},
+                 {"cycle", Text()},
+                 {"cycle_inputs", codec::ResolvedCycleSchema()},
+                 {"initial_soc_pct", {{"type", "number"}}},
+                 {"created_by", Text()},
+                 {"created_at", Text()},
+                 {"summary", codec::SimulationSummarySchema()}},
+                {"id", "job_id", "vehicle", "calibration", "cycle", "initial_soc_pct", "summary"});
+}
+
 Json Components() {
-  const Json number_array{{"type", "array"}, {"items", {{"type", "number"}}}};
-  const Json grid{{"type", "array"}, {"items", number_array}};
+  Json calibration_with_content = CalibrationVersionSchema();
+  calibration_with_content["properties"]["calibration"] = codec::CalibrationSchema();
+  calibration_with_content["required"].push_back("calibration");
+  Json created_token = TokenSchema();
+  created_token["properties"]["token"] = Json{{"type", "string"}, {"description", "the secret, shown once"}};
+  created_token["required"].push_back("token");
+  Json calibration_versions_item = CalibrationVersionSchema();
+  Json signal = Object({{"name", Text()},
+                        {"unit", Text()},
+                        {"label", Text()},
+                        {"chart", Text()},
+                        {"stepped", {{"type", "boolean"}}}},
+                       {"name", "unit", "label", "chart", "stepped"});
   return Json{
       {"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}},
       {"schemas",
        {{"Problem",
          {{"type", "object"},
-          {"description", "RFC 9457 problem details"},
+          {"description", "RFC 9457 problem details; errors[] lists every field issue"},
           {"required", {"type", "title", "status", "detail"}},
           {"properties",
-           {{"type", {{"type", "string"}}},
-            {"title", {{"type", "string"}}},
-            {"status", {{"type", "integer"}}},
-            {"detail", {{"type", "string"}}},
-            {"errors",
-             {{"type", "array"},
-              {"items",
-               {{"type", "object"},
-                {"properties", {{"pointer", {{"type", "string"}}}, {"detail", {{"type", "string"}}}}}}}}}}}}},
+           {{"type", Text()},
+            {"title", Text()},
+            {"status", Integer()},
+            {"detail", Text()},
+            {"errors", ArrayOf(Object({{"pointer", Text()}, {"detail", Text()}}, {"pointer", "detail"}))}}}}},
         {"VersionInfo",
          {{"type", "object"},
           {"required", {"name", "version", "sha256", "created_by", "created_at"}},
           {"properties",
-           {{"kind", {{"type", "string"}}},
-            {"name", {{"type", "string"}}},
+           {{"kind", Text()},
+            {"name", Text()},
             {"version", {{"type", "integer"}, {"minimum", 1}}},
-            {"sha256", {{"type", "string"}}},
-            {"created_by", {{"type", "string"}}},
+            {"sha256", Text()},
+            {"created_by", Text()},
             {"created_at", {{"type", "string"}, {"format", "date-time"}}}}}}},
-        {"Map",
-         {{"type", "object"},
-          {"description", "Engine, motor or battery map (CONTRACT.md); field names carry units"},
-          {"required", {"kind"}},
-          {"properties",
-           {{"kind", {{"enum", {"engine", "motor", "battery"}}}},
-            {"name", {{"type", "string"}}},
-            {"speed_rpm", number_array},
-            {"torque_nm", number_array},
-            {"fuel_gps", grid},
-            {"efficiency", grid},
-            {"soc_pct", number_array}}}}},
-        {"Vehicle",
-         {{"type", "object"},
-          {"description", "Vehicle parameters (MODEL.md section 1) with engine, motor and battery "
-                          "inline or as {name, version} references"}}},
-        {"Cycle",
-         {{"type", "object"},
-          {"required", {"time_s"}},
-          {"properties", {{"name", {{"type", "string"}}}, {"time_s", number_array}, {"speed_mps", number_array}}}}}}}};
+        {"Map", codec::MapSchema()},
+        {"Vehicle", codec::VehicleSchema(false)},
+        {"StoredVehicle", codec::VehicleSchema(true)},
+        {"Cycle", codec::CycleSchema()},
+        {"Calibration", codec::CalibrationSchema()},
+        {"CalibrationVersion", CalibrationVersionSchema()},
+        {"CalibrationVersionWithContent", std::move(calibration_with_content)},
+        {"CalibrationVersions",
+         Object({{"name", Text()},
+                 {"latest_version", Integer()},
+                 {"released_version", {{"type", {"integer", "null"}}}},
+                 {"versions", ArrayOf(std::move(calibration_versions_item))}},
+                {"name", "latest_version", "released_version", "versions"})},
+        {"CalibrationList",
+         Object({{"calibrations",
+                  ArrayOf(Object({{"name", Text()},
+                                  {"latest_version", Integer()},
+                                  {"released_version", {{"type", {"integer", "null"}}}},
+                                  {"updated_at", Text()}},
+                                 {"name", "latest_version", "released_version", "updated_at"}))}},
+                {"calibrations"})},
+        {"CalibrationDiff",
+         Object({{"name", Text()},
+                 {"from", Integer()},
+                 {"to", Integer()},
+                 {"grid_changed", {{"type", "boolean"}}},
+                 {"gear_map", ArrayOf({{"type", "object"}})},
+                 {"shift_lines", ArrayOf({{"type", "object"}})},
+                 {"params", ArrayOf({{"type", "object"}})}},
+                {"from", "to", "grid_changed", "gear_map", "shift_lines", "params"})},
+        {"Run", RunSchema()},
+        {"RunList", Object({{"runs", ArrayOf(RunSchema())}}, {"runs"})},
+        {"TimeSeries",
+         Object({{"signals", ArrayOf(Object({{"name", Text()}, {"unit", Text()}}, {"name", "unit"}))},
+                 {"data", ArrayOf({{"type", "array"}})}},
+                {"signals", "data"})},
+        {"Signals", Object({{"signals", ArrayOf(std::move(signal))}, {"charts", ArrayOf(Text())}}, {"signals", "charts"})},
+        {"Token", TokenSchema()},
+        {"TokenList", Object({{"tokens", ArrayOf(TokenSchema())}}, {"tokens"})},
+        {"CreatedToken", std::move(created_token)},
+        {"Whoami",
+         Object({{"name", Text()},
+                 {"role", {{"enum", {"viewer", "engineer", "releaser", "admin", "vehicle"}}}},
+                 {"access", ArrayOf({{"enum", {"read", "write", "release", "admin", "released-read"}}})}},
+                {"name", "role", "access"})},
+        {"Health", Object({{"status", {{"const", "ok"}}}, {"schema_version", Integer()}}, {"status", "schema_version"})}}}};
 }
 
 std::string LowerMethod(http::Verb verb) {
@@ -70,7 +156,7 @@ std::string LowerMethod(http::Verb verb) {
 
 }  // namespace
 
-Json BuildOpenApiDocument(const http::Router& router) {
+Json BuildOpenApiDocument(const http::Router& router, std::string_view host) {
   Json paths = Json::object();
   for (const http::Route& route : router.routes()) {
     Json operation = route.openapi.is_object() ? route.openapi : Json::object();
@@ -96,7 +182,11 @@ Json BuildOpenApiDocument(const http::Router& router) {
     }
     paths[route.path][LowerMethod(route.method)] = std::move(operation);
   }
+  Json servers = Json::array();
+  if (!host.empty()) servers.push_back({{"url", "http://" + std::string(host)}, {"description", "this server"}});
+  servers.push_back({{"url", "/"}, {"description", "relative to where this document was read"}});
   return Json{{"openapi", "3.1.0"},
+              {"servers", std::move(servers)},
               {"info",
                {{"title", "hevcal"},
                 {"version", "0.1.0"},

@@ -1,8 +1,9 @@
 #include "server/api/route_util.h"
 
 #include <charconv>
+#include <limits>
 
-#include "server/api/catalog.h"
+#include "server/service/catalog.h"
 
 namespace hevcal::api {
 
@@ -16,19 +17,65 @@ Result<Json> ParseJsonBody(const http::RequestContext& context) {
   }
 }
 
+namespace {
+
+std::optional<std::int64_t> ParseInteger(std::string_view text) {
+  std::int64_t value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+}  // namespace
+
+std::optional<std::int64_t> PositiveIntegerParam(const http::RequestContext& context, std::string_view name) {
+  const std::optional<std::int64_t> value = ParseInteger(context.Param(name));
+  if (!value || *value < 1) return std::nullopt;
+  return value;
+}
+
 Result<std::int64_t> VersionParam(const http::RequestContext& context) {
-  const std::string_view text = context.Param("version");
-  std::int64_t version = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), version);
-  if (ec != std::errc() || end != text.data() + text.size() || version < 1) {
-    return Status::NotFound("no version '" + std::string(text) + "' (versions are 1, 2, 3, ...)");
+  const std::optional<std::int64_t> version = PositiveIntegerParam(context, "version");
+  if (!version) {
+    return Status::NotFound("no version '" + std::string(context.Param("version")) + "' (versions are 1, 2, 3, ...)");
   }
-  return version;
+  return *version;
+}
+
+Result<std::int64_t> IntegerQuery(const http::RequestContext& context, std::string_view name,
+                                  std::optional<std::int64_t> fallback, std::int64_t lo, std::int64_t hi,
+                                  std::string_view message) {
+  const auto fail = [&] {
+    if (!message.empty()) return Status::FieldError(name, message);
+    const std::string range = hi == std::numeric_limits<std::int64_t>::max()
+                                  ? ">= " + std::to_string(lo)
+                                  : std::to_string(lo) + ".." + std::to_string(hi);
+    return Status::FieldError(name, "expected an integer " + range);
+  };
+  if (!context.HasQuery(name)) {
+    if (fallback) return *fallback;
+    return fail();
+  }
+  const std::optional<std::int64_t> value = ParseInteger(context.Query(name));
+  if (!value || *value < lo || *value > hi) return fail();
+  return *value;
+}
+
+Result<std::optional<double>> NumberQuery(const http::RequestContext& context, std::string_view name, double lo,
+                                          double hi) {
+  if (!context.HasQuery(name)) return std::optional<double>();
+  const std::string text(context.Query(name));
+  double value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || !(value >= lo && value <= hi)) {
+    return Status::FieldError(name, "expected a number " + FormatNumber(lo) + ".." + FormatNumber(hi));
+  }
+  return std::optional<double>(value);
 }
 
 http::Response PutResponse(const storage::PutOutcome& outcome, const std::string& location) {
   http::Response response = http::JsonResponse(
-      outcome.created ? http::HttpStatus::created : http::HttpStatus::ok, VersionInfoJson(outcome.info));
+      outcome.created ? http::HttpStatus::created : http::HttpStatus::ok, service::VersionInfoJson(outcome.info));
   response.set(http::beast_http::field::location, location);
   return response;
 }
@@ -58,6 +105,8 @@ http::Response VersionContentResponse(const http::RequestContext& context,
 
 namespace openapi {
 
+Json Ref(std::string_view name) { return Json{{"$ref", "#/components/schemas/" + std::string(name)}}; }
+
 Json JsonResponse(std::string_view description, Json schema) {
   return Json{{"description", description},
               {"content", {{"application/json", {{"schema", std::move(schema)}}}}}};
@@ -68,9 +117,12 @@ Json ProblemResponse(std::string_view description) {
               {"content", {{"application/problem+json", {{"schema", {{"$ref", "#/components/schemas/Problem"}}}}}}}};
 }
 
-Json Operation(std::string_view summary, std::string_view description,
+Json Operation(std::string_view operation_id, std::string_view summary, std::string_view description,
                std::initializer_list<std::pair<const char*, Json>> responses) {
-  Json operation{{"summary", summary}, {"description", description}, {"responses", Json::object()}};
+  Json operation{{"operationId", operation_id},
+                 {"summary", summary},
+                 {"description", description},
+                 {"responses", Json::object()}};
   for (const auto& [code, response] : responses) operation["responses"][code] = response;
   return operation;
 }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -25,6 +26,17 @@ using Json = nlohmann::json;
 Result<Json> ParseJsonBody(const http::RequestContext& context);
 // The {version} path parameter: a positive integer, else kNotFound.
 Result<std::int64_t> VersionParam(const http::RequestContext& context);
+// A path parameter that is a positive integer (an id), or nullopt.
+std::optional<std::int64_t> PositiveIntegerParam(const http::RequestContext& context, std::string_view name);
+
+// The one reader of numeric query parameters: absent -> `fallback` (nullopt: required);
+// anything but an integer (a number) in lo..hi is a 400 naming the parameter
+// ("limit: expected an integer 1..1000"), or `message` when given.
+Result<std::int64_t> IntegerQuery(const http::RequestContext& context, std::string_view name,
+                                  std::optional<std::int64_t> fallback, std::int64_t lo, std::int64_t hi,
+                                  std::string_view message = "");
+Result<std::optional<double>> NumberQuery(const http::RequestContext& context, std::string_view name, double lo,
+                                          double hi);
 
 // 201 (created) or 200 (same content already stored) with the version's info, and a
 // Location header pointing at `location`.
@@ -36,12 +48,14 @@ http::Response VersionContentResponse(const http::RequestContext& context,
 
 // OpenAPI fragments.
 namespace openapi {
-// A JSON response with a schema reference or inline schema.
-Json JsonResponse(std::string_view description, Json schema = Json::object());
+// A JSON response with a schema (required: every 2xx JSON answer has one).
+Json JsonResponse(std::string_view description, Json schema);
+// {"$ref": "#/components/schemas/NAME"}
+Json Ref(std::string_view name);
 // The problem+json answer.
 Json ProblemResponse(std::string_view description);
-// An operation: summary, description and responses {"200": ..., "404": ...}.
-Json Operation(std::string_view summary, std::string_view description,
+// An operation: its operationId, summary, description and responses {"200": ..., "404": ...}.
+Json Operation(std::string_view operation_id, std::string_view summary, std::string_view description,
                std::initializer_list<std::pair<const char*, Json>> responses);
 Json QueryParameter(std::string_view name, std::string_view description, Json schema);
 }  // namespace openapi

@@ -1,6 +1,6 @@
 // /api/v1/runs: the runs stored by simulate jobs: summary (the paper's Table 1 rows and
 // more), time series as CSV or column JSON, and an SVG of the speed, gear and SOC traces.
-#include <charconv>
+#include <optional>
 #include <cmath>
 #include <limits>
 
@@ -30,25 +30,9 @@ Json RunJson(const storage::RunRecord& run) {
 }
 
 Result<std::int64_t> IdParam(const RequestContext& context) {
-  const std::string_view text = context.Param("id");
-  std::int64_t id = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
-  if (ec != std::errc() || end != text.data() + text.size() || id < 1) {
-    return Status::NotFound("no run '" + std::string(text) + "' (run ids are 1, 2, 3, ...)");
-  }
-  return id;
-}
-
-Result<std::int64_t> OptionalInt(const RequestContext& context, std::string_view name, std::int64_t fallback,
-                                 std::int64_t lo, std::int64_t hi) {
-  if (!context.HasQuery(name)) return fallback;
-  const std::string_view text = context.Query(name);
-  std::int64_t value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || value < lo || value > hi) {
-    return Status::FieldError(name, "expected an integer " + std::to_string(lo) + ".." + std::to_string(hi));
-  }
-  return value;
+  const std::optional<std::int64_t> id = PositiveIntegerParam(context, "id");
+  if (!id) return Status::NotFound("no run '" + std::string(context.Param("id")) + "' (run ids are 1, 2, 3, ...)");
+  return *id;
 }
 
 // The column of `name` from the stored {"signals", "data"} JSON as doubles (NaN for null).
@@ -70,8 +54,8 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
   storage::DatabasePool* pool = services.db;
   const std::string base = "/api/v1/runs";
 
-  Json list = openapi::Operation("List runs", "Newest first, each with its summary.",
-                                 {{"200", openapi::JsonResponse("{runs: [...]}")},
+  Json list = openapi::Operation("listRuns", "List runs", "Newest first, each with its summary.",
+                                 {{"200", openapi::JsonResponse("The runs", openapi::Ref("RunList"))},
                                   {"400", openapi::ProblemResponse("Bad filter")}});
   list["parameters"] = Json::array(
       {openapi::QueryParameter("limit", "at most this many (default 50, 1..1000)", Json{{"type", "integer"}}),
@@ -81,12 +65,12 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
   router.Add({http::Verb::get, base, auth::Access::kRead,
               [pool](const RequestContext& context) -> Result<Response> {
                 storage::RunFilter filter;
-                HEVCAL_ASSIGN_OR_RETURN(const std::int64_t limit, OptionalInt(context, "limit", 50, 1, 1000));
+                HEVCAL_ASSIGN_OR_RETURN(const std::int64_t limit, IntegerQuery(context, "limit", 50, 1, 1000));
                 filter.limit = static_cast<int>(limit);
                 HEVCAL_ASSIGN_OR_RETURN(filter.job_id,
-                                        OptionalInt(context, "job_id", 0, 1, std::numeric_limits<std::int64_t>::max()));
+                                        IntegerQuery(context, "job_id", 0, 1, std::numeric_limits<std::int64_t>::max()));
                 HEVCAL_ASSIGN_OR_RETURN(filter.before_id,
-                                        OptionalInt(context, "before", 0, 1, std::numeric_limits<std::int64_t>::max()));
+                                        IntegerQuery(context, "before", 0, 1, std::numeric_limits<std::int64_t>::max()));
                 filter.calibration = std::string(context.Query("calibration"));
                 auto db = pool->Acquire();
                 HEVCAL_ASSIGN_OR_RETURN(const auto runs, storage::ListRuns(*db, filter));
@@ -104,16 +88,20 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
                 return http::JsonResponse(http::HttpStatus::ok, RunJson(run));
               },
               openapi::Operation(
-                  "Get a run",
+                  "getRun", "Get a run",
                   "What was simulated (vehicle, calibration and cycle versions, initial SOC) and the summary JSON: "
                   "every Table 1 metric under snake_case names with units; composites add segments and weighted.",
-                  {{"200", openapi::JsonResponse("The run")}, {"404", openapi::ProblemResponse("No such run")}})});
+                  {{"200", openapi::JsonResponse("The run", openapi::Ref("Run"))},
+                   {"404", openapi::ProblemResponse("No such run")}})});
 
   Json timeseries = openapi::Operation(
-      "Get a run's time series",
+      "getRunTimeSeries", "Get a run's time series",
       "format=json (default): {signals: [{name, unit}], data: [[...], ...]}, one column array per signal "
       "(uPlot's layout). format=csv: a header of the signal names and one row per step.",
-      {{"200", openapi::JsonResponse("The time series")},
+      {{"200", {{"description", "The time series"},
+                {"content",
+                 {{"application/json", {{"schema", openapi::Ref("TimeSeries")}}},
+                  {"text/csv", {{"schema", {{"type", "string"}}}}}}}}},
        {"400", openapi::ProblemResponse("Unknown format")},
        {"404", openapi::ProblemResponse("No such run")}});
   timeseries["parameters"] =
@@ -170,7 +158,7 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
                 response.set(field::cache_control, "private, max-age=31536000, immutable");
                 return response;
               },
-              openapi::Operation("Run traces plot", "Target and driven speed, gear and SOC over time (SVG).",
+              openapi::Operation("plotRunTraces", "Run traces plot", "Target and driven speed, gear and SOC over time (SVG).",
                                  {{"200", {{"description", "SVG"},
                                            {"content", {{"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}},
                                   {"404", openapi::ProblemResponse("No such run, or no time series")}})});

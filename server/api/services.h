@@ -1,5 +1,5 @@
 // What the API handlers share: the database pool, the authenticator, metrics, the static
-// files and the configuration. Built once by `hevcal serve` (server/cli/serve.cc) and
+// files, the configuration, the job queue and the service layer's document catalog. Built once by `hevcal serve` (server/cli/serve.cc) and
 // passed to every Register...Routes function; later capabilities (the job queue, ...) add
 // a member here and set it in serve.cc.
 //
@@ -12,6 +12,7 @@
 #include "server/http/metrics.h"
 #include "server/http/static_files.h"
 #include "server/jobs/job_queue.h"
+#include "server/service/catalog.h"
 #include "server/storage/database.h"
 
 namespace hevcal::api {
@@ -23,6 +24,7 @@ struct ApiServices {
   const http::StaticFiles* static_files = nullptr;
   const Config* config = nullptr;
   jobs::JobQueue* jobs = nullptr;  // null when the server runs no queue (tests of other routes)
+  service::Catalog* catalog = nullptr;  // the documents (required)
 };
 
 }  // namespace hevcal::api

@@ -1,5 +1,5 @@
 // /api/v1/tokens: admin-only token management (the secret is shown once, on creation).
-#include <charconv>
+#include <optional>
 
 #include "server/api/route_util.h"
 #include "server/api/routes.h"
@@ -25,8 +25,8 @@ void RegisterTokenRoutes(http::Router& router, const ApiServices& services) {
   auth::Authenticator* authenticator = services.authenticator;
 
   Json create = openapi::Operation(
-      "Create a token", "Creates an API token; the response holds the secret, which is not stored.",
-      {{"201", openapi::JsonResponse("The token and its secret")},
+      "createToken", "Create a token", "Creates an API token; the response holds the secret, which is not stored.",
+      {{"201", openapi::JsonResponse("The token and its secret", openapi::Ref("CreatedToken"))},
        {"400", openapi::ProblemResponse("Unknown role or bad name")},
        {"409", openapi::ProblemResponse("The name is taken")}});
   create["requestBody"] = {
@@ -71,24 +71,21 @@ void RegisterTokenRoutes(http::Router& router, const ApiServices& services) {
                 for (const auto& record : tokens) list.push_back(TokenJson(record));
                 return http::JsonResponse(http::HttpStatus::ok, Json{{"tokens", std::move(list)}});
               },
-              openapi::Operation("List tokens", "Every token's id, name, role and dates (no secrets).",
-                                 {{"200", openapi::JsonResponse("The tokens")}})});
+              openapi::Operation("listTokens", "List tokens", "Every token's id, name, role and dates (no secrets).",
+                                 {{"200", openapi::JsonResponse("The tokens", openapi::Ref("TokenList"))}})});
 
   router.Add({http::Verb::delete_, "/api/v1/tokens/{id}", auth::Access::kAdmin,
               [pool, authenticator](const http::RequestContext& context) -> Result<http::Response> {
-                const std::string_view text = context.Param("id");
-                std::int64_t id = 0;
-                const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
-                if (ec != std::errc() || end != text.data() + text.size()) {
-                  return Status::NotFound("no token '" + std::string(text) + "'");
-                }
+                const std::optional<std::int64_t> parsed = PositiveIntegerParam(context, "id");
+                if (!parsed) return Status::NotFound("no token '" + std::string(context.Param("id")) + "'");
+                const std::int64_t id = *parsed;
                 auto db = pool->Acquire();
                 HEVCAL_RETURN_IF_ERROR(storage::RevokeToken(*db, id));
                 if (authenticator != nullptr) authenticator->ClearCache();
                 http::Response response(http::HttpStatus::no_content, 11);
                 return response;
               },
-              openapi::Operation("Revoke a token", "The token stops working at once.",
+              openapi::Operation("revokeToken", "Revoke a token", "The token stops working at once.",
                                  {{"204", Json{{"description", "Revoked"}}},
                                   {"404", openapi::ProblemResponse("No such valid token")}})});
 
@@ -98,10 +95,14 @@ void RegisterTokenRoutes(http::Router& router, const ApiServices& services) {
                 const auth::Principal* caller = context.principal();
                 if (caller == nullptr) return Status::Unauthenticated("no token");
                 return http::JsonResponse(http::HttpStatus::ok,
-                                          Json{{"name", caller->name}, {"role", std::string(auth::RoleName(caller->role))}});
+                                          Json{{"name", caller->name},
+                                               {"role", std::string(auth::RoleName(caller->role))},
+                                               {"access", auth::AccessNames(caller->role)}});
               },
-              openapi::Operation("The caller", "The name and role of the bearer token; every role may ask.",
-                                 {{"200", openapi::JsonResponse("{name, role}")}})});
+              openapi::Operation("whoami", "The caller",
+                                 "The name and role of the bearer token, and the access levels that role has "
+                                 "(the page shows what it may do from them); every role may ask.",
+                                 {{"200", openapi::JsonResponse("The caller", openapi::Ref("Whoami"))}})});
 }
 
 }  // namespace hevcal::api

@@ -1,6 +1,5 @@
 // /api/v1/vehicles[/{name}[/versions/{version}]]: vehicles with their maps inline or as
 // references; stored with pinned map versions; ?resolve=true inlines them again.
-#include "server/api/catalog.h"
 #include "server/api/route_util.h"
 #include "server/api/routes.h"
 #include "server/api/versioned_routes.h"
@@ -14,16 +13,21 @@ void RegisterVehicleRoutes(http::Router& router, const ApiServices& services) {
   vehicles.noun = "vehicle";
   vehicles.list_key = "vehicles";
   vehicles.repository = &storage::VehicleRepository();
-  vehicles.store = [](storage::Database& db, const http::RequestContext& context, std::string_view,
-                      std::string_view name) -> Result<storage::PutOutcome> {
+  service::Catalog* catalog = services.catalog;
+  vehicles.store = [catalog](storage::Database& db, const http::RequestContext& context, std::string_view,
+                             std::string_view name) -> Result<storage::PutOutcome> {
     const std::string media = http::MediaType(context.request());
     if (media != "application/json" && !media.empty()) {
       return Status::InvalidArgument("unsupported Content-Type '" + media + "' (use application/json)");
     }
     HEVCAL_ASSIGN_OR_RETURN(const Json body, ParseJsonBody(context));
-    return StoreVehicle(db, name, body, context.CallerName());
+    return catalog->StoreVehicle(db, name, body, context.CallerName());
   };
-  vehicles.resolve = [](storage::Database& db, const Json& content) { return ResolveVehicle(db, content); };
+  vehicles.resolve = [catalog](storage::Database& db, std::string_view name, std::int64_t version) {
+    return catalog->ResolvedVehicleJson(db, name, version);
+  };
+  vehicles.content_schema = openapi::Ref("StoredVehicle");
+  vehicles.resolved_schema = openapi::Ref("Vehicle");
   vehicles.request_body = {
       {"required", true},
       {"description",

@@ -10,6 +10,7 @@
 #ifndef HEVCAL_SERVER_API_VERSIONED_ROUTES_H_
 #define HEVCAL_SERVER_API_VERSIONED_ROUTES_H_
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <string_view>
@@ -25,7 +26,7 @@ namespace hevcal::api {
 
 struct VersionedResource {
   std::string base;          // "/api/v1/maps/{kind}", "/api/v1/vehicles"
-  std::string noun;          // "map", "vehicle", "cycle" (OpenAPI text)
+  std::string noun;          // "map", "vehicle", "cycle" (OpenAPI text and operationIds: listMaps, ...)
   std::string list_key;      // the array's key in the list answer: "maps"
   const storage::VersionedRepository* repository = nullptr;
   // Only for bases with {kind}: kNotFound for an unknown kind.
@@ -35,8 +36,10 @@ struct VersionedResource {
                                             std::string_view kind, std::string_view name)>
       store;
   // Optional: GET .../versions/{v}?resolve=true answers with this instead of the content.
-  std::function<Result<nlohmann::json>(storage::Database& db, const nlohmann::json& content)> resolve;
-  nlohmann::json request_body;  // the OpenAPI requestBody of the POST
+  std::function<Result<nlohmann::json>(storage::Database& db, std::string_view name, std::int64_t version)> resolve;
+  nlohmann::json request_body;    // the OpenAPI requestBody of the POST
+  nlohmann::json content_schema;  // the JSON Schema of a stored version's content
+  nlohmann::json resolved_schema = nlohmann::json::object();  // of the ?resolve=true answer (with resolve)
 };
 
 void RegisterVersionedRoutes(http::Router& router, const ApiServices& services,

@@ -17,7 +17,7 @@ Result<Principal> Authenticator::Authenticate(std::string_view header) {
   const std::string digest = util::Sha256Hex(token);
   const auto now = std::chrono::steady_clock::now();
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     auto it = cache_.find(digest);
     if (it != cache_.end()) {
       if (it->second.expires > now) return it->second.principal;
@@ -29,14 +29,14 @@ Result<Principal> Authenticator::Authenticate(std::string_view header) {
                           storage::FindTokenBySha256(*db, digest));
   HEVCAL_ASSIGN_OR_RETURN(const Role role, ParseRole(record.role));
   Principal principal{record.id, record.name, role};
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   if (cache_.size() >= kMaxCacheEntries) cache_.clear();
   cache_[digest] = Entry{principal, now + cache_ttl_};
   return principal;
 }
 
 void Authenticator::ClearCache() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   cache_.clear();
 }
 

@@ -7,11 +7,11 @@
 #define HEVCAL_SERVER_AUTH_AUTHENTICATOR_H_
 
 #include <chrono>
-#include <mutex>
 #include <string>
 #include <string_view>
 #include <unordered_map>
 
+#include "core/mutex.h"
 #include "core/status.h"
 #include "server/auth/roles.h"
 #include "server/storage/database.h"
@@ -38,8 +38,8 @@ class Authenticator {
 
   storage::DatabasePool* pool_;
   std::chrono::milliseconds cache_ttl_;
-  std::mutex mutex_;
-  std::unordered_map<std::string, Entry> cache_;  // GUARDED_BY(mutex_); key: token SHA-256
+  Mutex mutex_;
+  std::unordered_map<std::string, Entry> cache_ GUARDED_BY(mutex_);  // key: token SHA-256
 };
 
 }  // namespace hevcal::auth

@@ -55,6 +55,14 @@ bool Allows(Role role, Access access) {
   return false;
 }
 
+std::vector<std::string> AccessNames(Role role) {
+  std::vector<std::string> names;
+  for (const Access access : {Access::kRead, Access::kWrite, Access::kRelease, Access::kAdmin, Access::kReleasedRead}) {
+    if (Allows(role, access)) names.emplace_back(AccessName(access));
+  }
+  return names;
+}
+
 std::string AccessRoles(Access access) {
   if (access == Access::kPublic) return "none (public)";
   std::string roles;

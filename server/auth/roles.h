@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/status.h"
 
@@ -36,6 +37,9 @@ std::string_view AccessName(Access access);
 std::string AccessRoles(Access access);
 
 bool Allows(Role role, Access access);
+// The access levels (AccessName) `role` has, for GET /api/v1/whoami: the page shows what a
+// role may do from them instead of ranking roles itself.
+std::vector<std::string> AccessNames(Role role);
 
 // The caller of a request, from its token.
 struct Principal {

@@ -106,7 +106,7 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const std::string cycle_arg = *args->Get("cycle");
   auto cycle = LoadCycle(cycle_arg, args->GetOr("cycles-dir", DefaultCyclesDir()));
   if (!cycle.ok()) return Fail(cycle.status(), err);
-  opts.dp.segments = cycle->spans;
+  opts.dp.segments = cycle->segments;
 
   auto pt = Powertrain::Create(*vehicle);
   if (!pt.ok()) return Fail(pt.status(), err);
@@ -133,7 +133,7 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
     if (!sim.ok()) return Fail(sim.status().WithContext("dp-derived calibration"), err);
     SimulationOptions so;
     so.initial_soc = opts.dp.initial_soc;
-    so.segments = cycle->spans;
+    so.segments = cycle->segments;
     auto run = sim->Run(cycle->cycle, so);
     if (!run.ok()) return Fail(run.status(), err);
     const double dp_corrected = SocCorrectedFuelG(r->run.summary, **vehicle);

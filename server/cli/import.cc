@@ -1,7 +1,7 @@
 // hevcal import DIR --db PATH: loads a folder laid out like ../shared/data:
 //   json/maps/*.json               maps in contract JSON ("kind" names the kind)
 //   maps/{engine,motor,battery}/<name>/*.csv
-//                                  grid CSVs (server/api/map_form.h) named as in
+//                                  grid CSVs (server/codec/map_form.h) named as in
 //                                  ../shared/data (fuel_rate_g_per_s.csv, efficiency.csv,
 //                                  max_torque.csv, open_circuit_voltage_V.csv, ...), scalars
 //                                  from properties.csv and an optional fields.json whose
@@ -9,7 +9,8 @@
 //   json/vehicles/*.json           vehicles (maps inline or by reference)
 //   cycles/*.csv, cycles/*.txt, cycles/*.json
 //                                  drive cycles named after the file
-// Each document is stored on its own (the same content again is a no-op). A CSV map folder
+// Each document is stored on its own through the service layer (server/service/catalog.h),
+// like an HTTP upload (the same content again is a no-op). A CSV map folder
 // whose data lack required fields (ADVISOR files carry no operating limits) and a CSV in
 // cycles/ without a time column are skipped with a note; any other invalid file is
 // reported as "FILE: /field: reason" and makes the exit status 2.
@@ -22,10 +23,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "server/api/catalog.h"
-#include "server/api/map_form.h"
 #include "server/cli/args.h"
 #include "server/cli/command.h"
+#include "server/codec/csv.h"
+#include "server/codec/map_form.h"
+#include "server/service/catalog.h"
 
 namespace hevcal::cli {
 namespace {
@@ -86,18 +88,14 @@ double CarbonMassFraction(std::string_view fuel) {
 }
 
 // Scalar fields from properties.csv (name,value,unit,note).
-Status AddProperties(const fs::path& dir, std::string_view kind, std::vector<http::FormPart>* parts) {
+Status AddProperties(const fs::path& dir, std::string_view kind, std::vector<codec::FormPart>* parts) {
   auto text = ReadFile(dir / "properties.csv");
   if (!text.ok()) return Status::Ok();
   std::map<std::string, std::string> properties;
-  std::istringstream lines(*text);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::size_t comma = line.find(',');
-    if (comma == std::string::npos) continue;
-    const std::size_t next = line.find(',', comma + 1);
-    properties[line.substr(0, comma)] = line.substr(comma + 1, next == std::string::npos ? std::string::npos : next - comma - 1);
+  for (const codec::TextLine& line : codec::AllLines(*text)) {
+    const std::vector<std::string> fields = codec::SplitCsvLine(line.text);
+    if (fields.size() < 2) continue;
+    properties[fields[0]] = fields[1];
   }
   auto add = [parts](std::string name, std::string value) { parts->push_back({std::move(name), "", "", std::move(value)}); };
   if (properties.count("description")) add("description", properties["description"]);
@@ -126,7 +124,7 @@ void MergeInto(Json& target, const Json& patch) {
 }
 
 Result<Json> CsvMapJson(const fs::path& dir, std::string_view kind) {
-  std::vector<http::FormPart> parts;
+  std::vector<codec::FormPart> parts;
   for (const CsvTable& table : kCsvTables) {
     const std::string_view file = table.file;
     if (!file.starts_with(kind) || file[kind.size()] != '/') continue;
@@ -141,7 +139,7 @@ Result<Json> CsvMapJson(const fs::path& dir, std::string_view kind) {
   }
   if (kind == "battery") parts.push_back({"temperature_c", "", "", "25"});
   HEVCAL_RETURN_IF_ERROR(AddProperties(dir, kind, &parts));
-  HEVCAL_ASSIGN_OR_RETURN(Json map, api::MapJsonFromForm(kind, dir.filename().string(), parts));
+  HEVCAL_ASSIGN_OR_RETURN(Json map, codec::MapJsonFromForm(kind, dir.filename().string(), parts));
   if (kind == "engine" && map.contains("speed_rpm") && !map["speed_rpm"].empty()) {
     if (!map.contains("min_rpm")) map["min_rpm"] = map["speed_rpm"].front();
     if (!map.contains("max_rpm")) map["max_rpm"] = map["speed_rpm"].back();
@@ -159,6 +157,11 @@ Result<Json> CsvMapJson(const fs::path& dir, std::string_view kind) {
 class Importer {
  public:
   explicit Importer(storage::Database& db) : db_(db) {}
+
+  // Whether a status says that the data lack a required field (first issue "missing").
+  static bool LacksAField(const Status& status) {
+    return !status.issues().empty() && status.issues().front().reason == "missing";
+  }
 
   void Done(const fs::path& path, const Result<storage::PutOutcome>& outcome, std::string_view what) {
     if (!outcome.ok()) {
@@ -184,7 +187,7 @@ class Importer {
         continue;
       }
       const std::string kind = body->is_object() ? body->value("kind", "") : "";
-      Done(path, api::StoreMap(db_, kind, "", *body, "import"), kind.empty() ? "map" : kind);
+      Done(path, catalog_.StoreMap(db_, kind, "", *body, "import"), kind.empty() ? "map" : kind);
     }
     for (const std::string_view kind : {"engine", "motor", "battery"}) {
       for (const fs::path& map_dir : SortedEntries(dir / "maps" / std::string(kind), true)) {
@@ -193,8 +196,8 @@ class Importer {
           Done(map_dir, map.status(), kind);
           continue;
         }
-        auto stored = api::StoreMap(db_, kind, "", *map, "import");
-        if (!stored.ok() && stored.status().Reason() == "missing") {
+        auto stored = catalog_.StoreMap(db_, kind, "", *map, "import");
+        if (!stored.ok() && LacksAField(stored.status())) {
           Skip(map_dir, stored.status().WithContext("the CSV data lack a required field; add it in fields.json"));
           continue;
         }
@@ -203,7 +206,7 @@ class Importer {
     }
     for (const fs::path& path : SortedEntries(dir / "json" / "vehicles", false, ".json")) {
       auto body = ReadJsonFile(path);
-      Done(path, body.ok() ? api::StoreVehicle(db_, "", *body, "import") : Result<storage::PutOutcome>(body.status()),
+      Done(path, body.ok() ? catalog_.StoreVehicle(db_, "", *body, "import") : Result<storage::PutOutcome>(body.status()),
            "vehicle");
     }
     for (const fs::path& path : SortedEntries(dir / "cycles", false)) {
@@ -219,7 +222,7 @@ class Importer {
         Skip(path, Status::InvalidArgument("not a drive cycle (no time_s column)"));
         continue;
       }
-      Done(path, api::StoreCycleText(db_, path.stem().string(), *text, "import"), "cycle");
+      Done(path, catalog_.StoreCycleText(db_, path.stem().string(), *text, "import"), "cycle");
     }
   }
 
@@ -229,6 +232,7 @@ class Importer {
 
  private:
   storage::Database& db_;
+  service::Catalog catalog_;
   int stored_ = 0;
   int failed_ = 0;
   int skipped_ = 0;

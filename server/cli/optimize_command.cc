@@ -126,8 +126,7 @@ int RunOptimizeCommand(const std::vector<std::string>& argv, std::ostream& out, 
   for (const std::string& name : SplitCommaList(*args->Get("cycles"))) {
     auto c = LoadCycle(name, cycles_dir);
     if (!c.ok()) return Fail(c.status(), err);
-    spec.cycles.push_back({c->name, std::move(c->cycle), std::move(c->spans), std::move(c->segment_names),
-                           std::move(c->weights)});
+    spec.cycles.push_back(std::move(c).value());
   }
   if (const Status s = optimize::ValidateOptimizeSpec(spec); !s.ok()) {
     if (s.Pointer().rfind("/torque_split", 0) == 0 || s.Pointer().rfind("/generation", 0) == 0) {

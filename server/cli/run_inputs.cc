@@ -78,20 +78,15 @@ Result<codec::CalibrationDocument> LoadCalibration(const std::string& path) {
   return std::move(d).value();
 }
 
-Result<LoadedCycle> LoadCycle(const std::string& argument, const std::string& cycles_dir) {
-  LoadedCycle out;
+Result<ReadyCycle> LoadCycle(const std::string& argument, const std::string& cycles_dir) {
   if (auto composite = BuiltInComposite(argument)) {
     auto r = ResolveComposite(*composite, [&](const std::string& name) { return NamedCycle(name, cycles_dir); });
     if (!r.ok()) return r.status();
-    out.name = argument;
-    out.cycle = std::move(r->cycle);
-    out.spans = std::move(r->spans);
-    out.segment_names = std::move(r->segment_names);
-    out.weights = std::move(r->weights);
-    return out;
+    return CompositeReadyCycle(argument, std::move(r).value());
   }
   const fs::path p(argument);
   const std::string ext = p.extension().string();
+  ReadyCycle out;
   if (ext == ".csv" || ext == ".json" || ext == ".txt") {
     HEVCAL_ASSIGN_OR_RETURN(out.cycle, ReadCycleFile(argument));
   } else {

@@ -37,15 +37,8 @@ Result<codec::Json> LoadJson(const std::string& path);
 Result<std::shared_ptr<const Vehicle>> LoadVehicle(const std::string& path);
 Result<codec::CalibrationDocument> LoadCalibration(const std::string& path);
 
-// A cycle ready to run: the trace, and for composites the segments.
-struct LoadedCycle {
-  std::string name;
-  DriveCycle cycle;
-  std::vector<SegmentSpan> spans;
-  std::vector<std::string> segment_names;
-  std::vector<double> weights;
-};
-Result<LoadedCycle> LoadCycle(const std::string& argument, const std::string& cycles_dir);
+// A cycle ready to run (core/composite_cycle.h): the trace, and for composites the segments.
+Result<ReadyCycle> LoadCycle(const std::string& argument, const std::string& cycles_dir);
 
 // Writes `text` to `path`; kUnavailable "PATH: cannot be written" on failure.
 Status WriteTextFile(const std::string& path, const std::string& text);

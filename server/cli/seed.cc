@@ -9,8 +9,9 @@
 
 namespace hevcal::cli {
 
-Status SeedSyntheticDemo(storage::Database& db, std::string_view created_by);  // seed_synthetic_demo.cc
-Status SeedModalCycles(storage::Database& db, std::string_view created_by);    // seed_modal_cycles.cc
+// seed_synthetic_demo.cc, seed_modal_cycles.cc
+Status SeedSyntheticDemo(service::Catalog& catalog, storage::Database& db, std::string_view created_by);
+Status SeedModalCycles(service::Catalog& catalog, storage::Database& db, std::string_view created_by);
 
 std::span<const SeedStep> SeedSteps() {
   // One line per step: {"name", SeedFunction}. The shift-schedule issue adds the synthetic
@@ -24,8 +25,9 @@ std::span<const SeedStep> SeedSteps() {
 
 Status RunSeedSteps(storage::Database& db) {
   HEVCAL_ASSIGN_OR_RETURN(storage::Transaction transaction, storage::Transaction::Begin(db));
+  service::Catalog catalog;
   for (const SeedStep& step : SeedSteps()) {
-    Status status = step.run(db, "seed");
+    Status status = step.run(catalog, db, "seed");
     if (!status.ok()) return status.WithContext("seed step " + std::string(step.name));
   }
   return transaction.Commit();

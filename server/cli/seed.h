@@ -1,9 +1,10 @@
 // `hevcal seed`: the demo content the product defines itself (no copied data). Each step
-// must be idempotent: it stores documents through server/api/catalog.h, which answers
-// "already stored" for the same content, so running seed again changes nothing.
+// must be idempotent: it stores documents through the service layer
+// (server/service/catalog.h), which answers "already stored" for the same content, so
+// running seed again changes nothing.
 //
 // To add content (the synthetic demo vehicle, built-in modal cycles, ...), write a function
-//   Status SeedFoo(storage::Database& db, std::string_view created_by);
+//   Status SeedFoo(service::Catalog& catalog, storage::Database& db, std::string_view created_by);
 // in its own file and add one line {"foo", SeedFoo} to the table in seed.cc.
 //
 // Free functions; thread-compatible.
@@ -14,13 +15,14 @@
 #include <string_view>
 
 #include "core/status.h"
+#include "server/service/catalog.h"
 #include "server/storage/database.h"
 
 namespace hevcal::cli {
 
 struct SeedStep {
   std::string_view name;
-  Status (*run)(storage::Database& db, std::string_view created_by);
+  Status (*run)(service::Catalog& catalog, storage::Database& db, std::string_view created_by);
 };
 
 // The steps, in order.

@@ -14,6 +14,7 @@
 #include "server/http/server.h"
 #include "server/http/static_files.h"
 #include "server/jobs/job_queue.h"
+#include "server/service/catalog.h"
 #include "server/util/log.h"
 
 namespace hevcal::cli {
@@ -72,8 +73,11 @@ int RunServe(const std::vector<std::string>& argv) {
 
   // The job workers have connections of their own; running jobs a crash left behind are
   // marked interrupted and queued again before anything else runs.
+  // The documents, decoded once per process, shared by the handlers and the job workers.
+  service::Catalog catalog;
   jobs::JobQueueOptions job_options;
   job_options.db_path = config.db_path;
+  job_options.catalog = &catalog;
   job_options.db_options = db_options;
   job_options.workers = config.EffectiveJobWorkers();
   job_options.max_queued = config.job_queue_limit;
@@ -89,6 +93,7 @@ int RunServe(const std::vector<std::string>& argv) {
   services.static_files = static_files->get();
   services.config = &config;
   services.jobs = job_queue->get();
+  services.catalog = &catalog;
 
   http::Router router(
       [&authenticator](std::string_view header) { return authenticator.Authenticate(header); }, &metrics);
@@ -112,6 +117,7 @@ int RunServe(const std::vector<std::string>& argv) {
     out += "# HELP hevcal_up 1 while the server runs.\n# TYPE hevcal_up gauge\nhevcal_up 1\n";
   });
   metrics.AddCollector([queue = job_queue->get()](std::string& out) { queue->AppendMetrics(out); });
+  metrics.AddCollector([&catalog](std::string& out) { catalog.AppendMetrics(out); });
   auto server = http::HttpServer::Create(
       options, [&router](const http::Request& request) { return router.Handle(request); });
   if (!server.ok()) return ReportError(server.status(), "hevcal serve");

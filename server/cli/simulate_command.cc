@@ -80,7 +80,7 @@ int RunSimulate(const std::vector<std::string>& argv, std::ostream& out, std::os
   if (!sim.ok()) return Fail(Status(sim.status().code(), cal_path + ": " + sim.status().message()), err);
   SimulationOptions o;
   o.initial_soc = units::PctToFraction(soc_pct);
-  o.segments = cycle->spans;
+  o.segments = cycle->segments;
   o.record_timeseries = args->Has("timeseries");
   auto r = sim->Run(cycle->cycle, o);
   if (!r.ok()) {
@@ -147,8 +147,7 @@ int RunSweepCommand(const std::vector<std::string>& argv, std::ostream& out, std
   for (const std::string& item : SplitComma(*args->Get("cycles"))) {
     auto c = LoadCycle(item, cycles_dir);
     if (!c.ok()) return Fail(c.status(), err);
-    spec.cycles.push_back({c->name, std::move(c->cycle), std::move(c->spans), std::move(c->segment_names),
-                           std::move(c->weights)});
+    spec.cycles.push_back(std::move(c).value());
   }
   if (auto ref = args->Get("reference")) {
     const std::vector<std::string> parts = [&] {

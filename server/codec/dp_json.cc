@@ -112,4 +112,21 @@ Json DpResultToJson(const DpResult& r, const DpParams& params, const Vehicle& ve
   return j;
 }
 
+Json DpResultSchema() {
+  Json schema = SimulationSummarySchema();
+  Json dp = Json{{"type", "object"}, {"properties", Json::object()}};
+  for (const char* name : {"objective_g", "value_estimate_g", "soc_corrected_fuel_g", "final_soc_min_pct", "soc_min_pct",
+                           "soc_max_pct", "soc_step_pct", "shift_penalty_g", "engine_start_penalty_g", "memory_mib",
+                           "elapsed_s"}) {
+    dp["properties"][name] = Json{{"type", "number"}};
+  }
+  for (const char* name : {"soc_points", "gears", "motor_torque_levels", "steps", "candidates", "evaluations",
+                           "threads", "forward_fallback_steps"}) {
+    dp["properties"][name] = Json{{"type", "integer"}};
+  }
+  schema["properties"]["dp"] = std::move(dp);
+  schema["required"].push_back("dp");
+  return schema;
+}
+
 }  // namespace hevcal::codec

@@ -49,6 +49,8 @@ Json DpOptionsToJson(const DpOptions& o);
 
 Json DpResultToJson(const DpResult& r, const DpParams& params, const Vehicle& vehicle, const RunLabels& labels,
                     double elapsed_s, const MetricsParams& metrics = {});
+// The JSON Schema of the DP result document.
+Json DpResultSchema();
 
 }  // namespace hevcal::codec
 

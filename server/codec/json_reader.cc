@@ -54,12 +54,10 @@ const Json* ObjectReader::Get(const std::string& key, bool required) {
 const Json* ObjectReader::Raw(const std::string& key) { return Get(key, false); }
 
 void ObjectReader::Fail(const std::string& key, const std::string& reason) {
-  if (status_.ok()) status_ = Status::FieldError(PointerTo(key), reason);
+  status_.Update(Status::FieldError(PointerTo(key), reason));
 }
 
-void ObjectReader::FailStatus(const Status& s) {
-  if (status_.ok() && !s.ok()) status_ = s;
-}
+void ObjectReader::FailStatus(const Status& s) { status_.Update(s); }
 
 std::optional<double> ObjectReader::OptNumber(const std::string& key) {
   const Json* j = Get(key, false);
@@ -130,24 +128,24 @@ std::string ObjectReader::StringOr(const std::string& key, std::string fallback)
   return String(key);
 }
 
-std::vector<double> ObjectReader::ReadNumbers(const Json& arr, const std::string& pointer,
-                                              const std::function<double(double)>& convert) {
-  std::vector<double> out;
+std::optional<std::vector<double>> ObjectReader::ReadNumbers(const Json& arr, const std::string& pointer,
+                                                             const std::function<double(double)>& convert) {
   if (!arr.is_array()) {
     FailStatus(Status::FieldError(pointer, "expected an array of numbers, got " + JsonTypeName(arr)));
-    return out;
+    return std::nullopt;
   }
+  std::vector<double> out;
   out.reserve(arr.size());
   for (size_t i = 0; i < arr.size(); ++i) {
     const Json& e = arr[i];
     if (!e.is_number()) {
       FailStatus(Status::FieldError(pointer + "/" + std::to_string(i), "expected a number, got " + JsonTypeName(e)));
-      return {};
+      return std::nullopt;
     }
     const double v = e.get<double>();
     if (!std::isfinite(v)) {
       FailStatus(Status::FieldError(pointer + "/" + std::to_string(i), "not finite"));
-      return {};
+      return std::nullopt;
     }
     out.push_back(convert ? convert(v) : v);
   }
@@ -157,13 +155,13 @@ std::vector<double> ObjectReader::ReadNumbers(const Json& arr, const std::string
 std::vector<double> ObjectReader::Numbers(const std::string& key, const std::function<double(double)>& convert) {
   const Json* j = Get(key, true);
   if (!j) return {};
-  return ReadNumbers(*j, PointerTo(key), convert);
+  return ReadNumbers(*j, PointerTo(key), convert).value_or(std::vector<double>());
 }
 
 std::vector<double> ObjectReader::OptNumbers(const std::string& key, const std::function<double(double)>& convert) {
   const Json* j = Get(key, false);
   if (!j) return {};
-  return ReadNumbers(*j, PointerTo(key), convert);
+  return ReadNumbers(*j, PointerTo(key), convert).value_or(std::vector<double>());
 }
 
 std::vector<std::vector<double>> ObjectReader::Grid(const std::string& key,
@@ -176,8 +174,9 @@ std::vector<std::vector<double>> ObjectReader::Grid(const std::string& key,
     return out;
   }
   for (size_t i = 0; i < j->size(); ++i) {
-    out.push_back(ReadNumbers((*j)[i], PointerTo(key) + "/" + std::to_string(i), convert));
-    if (!ok()) return {};
+    std::optional<std::vector<double>> row = ReadNumbers((*j)[i], PointerTo(key) + "/" + std::to_string(i), convert);
+    if (!row) return {};
+    out.push_back(std::move(*row));
   }
   return out;
 }
@@ -191,11 +190,12 @@ void ObjectReader::Object(const std::string& key, bool required, const std::func
 }
 
 Status ObjectReader::Finish() {
-  if (!status_.ok()) return status_;
+  Status status = status_;
+  if (!object_.is_object()) return status;
   for (auto it = object_.begin(); it != object_.end(); ++it) {
-    if (!read_.count(it.key())) return Status::FieldError(PointerTo(it.key()), "unknown field");
+    if (!read_.count(it.key())) status.Update(Status::FieldError(PointerTo(it.key()), "unknown field"));
   }
-  return Status::Ok();
+  return status;
 }
 
 }  // namespace hevcal::codec

@@ -1,9 +1,11 @@
 // ObjectReader: reads one JSON object field by field, with JSON-pointer error messages.
 //
-// Getters record the first error ("/fuel_gps/3/7: expected a number, got null",
-// "/mass_kg: missing") and return a default, so a parser reads every field in a row and
-// checks Finish() once; Finish() also rejects fields nobody asked for ("/fuel_gsp:
-// unknown field"), which catches typos in hand-written files.
+// Getters record every error as a field issue ("/fuel_gps/3/7: expected a number, got
+// null", "/mass_kg: missing"; the first one recorded is the primary) and return a default,
+// so a parser reads every field in a row and checks Finish() once, which reports all of
+// them together; Finish() also rejects fields nobody asked for ("/fuel_gsp: unknown
+// field"), which catches typos in hand-written files. An array stops at its first bad
+// element (one issue per array).
 //
 // Thread-compatible.
 #ifndef HEVCAL_SERVER_CODEC_JSON_READER_H_
@@ -51,19 +53,21 @@ class ObjectReader {
   // Nested object: `fn` reads it with its own reader (pointer extended by the key).
   void Object(const std::string& key, bool required, const std::function<void(ObjectReader&)>& fn);
 
-  // Records an error at a key of this object (first error wins).
+  // Records an error at a key of this object (after those recorded before).
   void Fail(const std::string& key, const std::string& reason);
   void FailStatus(const Status& s);
+  // False once any error was recorded.
   bool ok() const { return status_.ok(); }
   std::string PointerTo(const std::string& key) const { return pointer_ + "/" + PointerEscape(key); }
 
-  // The first error, or an unknown-field error, or OK.
+  // Every recorded error and then every unknown field, as one Status; or OK.
   Status Finish();
 
  private:
   const Json* Get(const std::string& key, bool required);
-  std::vector<double> ReadNumbers(const Json& arr, const std::string& pointer,
-                                  const std::function<double(double)>& convert);
+  // The numbers, or nullopt after recording why not.
+  std::optional<std::vector<double>> ReadNumbers(const Json& arr, const std::string& pointer,
+                                                 const std::function<double(double)>& convert);
 
   const Json& object_;
   std::string pointer_;

@@ -1,11 +1,13 @@
 #include "server/codec/model_json.h"
 
 #include <algorithm>
+#include <functional>
 #include <charconv>
 #include <cmath>
 #include <sstream>
 
 #include "core/units.h"
+#include "server/codec/csv.h"
 #include "server/codec/json_reader.h"
 
 namespace hevcal::codec {
@@ -100,74 +102,6 @@ Result<Spec> ReadTop(const Json& j, Fn fn) {
   HEVCAL_RETURN_IF_ERROR(r.Finish());
   return s;
 }
-
-// Splits a line on commas, tabs or runs of spaces.
-std::vector<std::string> SplitFields(std::string_view line, bool comma) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool in_space = false;
-  for (char c : line) {
-    const bool sep = comma ? c == ',' : (c == '\t' || c == ' ' || c == ',');
-    if (sep) {
-      if (comma || !in_space) {
-        out.push_back(cur);
-        cur.clear();
-      }
-      in_space = !comma;
-      continue;
-    }
-    in_space = false;
-    cur += c;
-  }
-  out.push_back(cur);
-  for (auto& f : out) {
-    const auto b = f.find_first_not_of(" \t\r\"");
-    const auto e = f.find_last_not_of(" \t\r\"");
-    f = b == std::string::npos ? std::string() : f.substr(b, e - b + 1);
-  }
-  if (!comma) {
-    out.erase(std::remove(out.begin(), out.end(), std::string()), out.end());
-  }
-  return out;
-}
-
-std::optional<double> ParseDouble(const std::string& s) {
-  if (s.empty()) return std::nullopt;
-  double v = 0;
-  const char* b = s.data();
-  const char* e = b + s.size();
-  if (*b == '+') ++b;
-  auto [p, ec] = std::from_chars(b, e, v);
-  if (ec != std::errc() || p != e) {
-    // from_chars rejects "nan"/"inf" spelled in other cases; let strtod decide those.
-    char* end = nullptr;
-    v = std::strtod(s.c_str(), &end);
-    if (end != s.c_str() + s.size()) return std::nullopt;
-  }
-  return v;
-}
-
-std::vector<std::string_view> Lines(std::string_view text) {
-  std::vector<std::string_view> out;
-  size_t start = 0;
-  while (start <= text.size()) {
-    size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    out.push_back(line);
-    start = end + 1;
-  }
-  return out;
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return std::tolower(c); });
-  return out;
-}
-
-bool Blank(std::string_view line) { return line.find_first_not_of(" \t\r") == std::string_view::npos; }
 
 }  // namespace
 
@@ -280,7 +214,13 @@ bool IsMapReference(const Json& j) {
   return true;
 }
 
-Result<VehicleSpec> VehicleFromJson(const Json& j, const MapResolver& resolver) {
+namespace {
+
+// Reads a reference's map into `s` (or records why not in `r`).
+using ReferenceReader = std::function<void(ObjectReader& r, const std::string& key, MapKind kind,
+                                           const std::string& name, std::optional<int> version, VehicleSpec& s)>;
+
+Result<VehicleSpec> ReadVehicle(const Json& j, const ReferenceReader& read_reference) {
   ObjectReader r(j, "");
   VehicleSpec s;
   if (!r.ok()) return r.Finish();
@@ -310,9 +250,8 @@ Result<VehicleSpec> VehicleFromJson(const Json& j, const MapResolver& resolver) 
       r.Fail(key, "missing");
       return;
     }
-    if (!r.ok()) return;
     if (IsMapReference(*m)) {
-      if (!resolver) {
+      if (!read_reference) {
         r.Fail(key, "is a reference to a stored map; inline the map to use it here");
         return;
       }
@@ -334,14 +273,7 @@ Result<VehicleSpec> VehicleFromJson(const Json& j, const MapResolver& resolver) 
         }
         version = v.get<int>();
       }
-      auto resolved = resolver(kind, name.get<std::string>(), version);
-      if (!resolved.ok()) {
-        r.FailStatus(Status(resolved.status().code(), "/" + key + ": " + resolved.status().message()));
-        return;
-      }
-      ObjectReader sub(*resolved, "/" + key);
-      read(sub);
-      r.FailStatus(sub.Finish());
+      read_reference(r, key, kind, name.get<std::string>(), version, s);
       return;
     }
     ObjectReader sub(*m, "/" + key);
@@ -353,6 +285,34 @@ Result<VehicleSpec> VehicleFromJson(const Json& j, const MapResolver& resolver) 
   component("battery", MapKind::kBattery, [&](ObjectReader& sub) { ReadBattery(sub, s.battery); });
   HEVCAL_RETURN_IF_ERROR(r.Finish());
   return s;
+}
+
+}  // namespace
+
+Result<VehicleSpec> VehicleFromJson(const Json& j, const MapResolver& resolver) {
+  if (!resolver) return ReadVehicle(j, {});
+  return ReadVehicle(j, [&resolver](ObjectReader& r, const std::string& key, MapKind kind, const std::string& name,
+                                    std::optional<int> version, VehicleSpec& s) {
+    auto resolved = resolver(kind, name, version);
+    if (!resolved.ok()) {
+      r.FailStatus(resolved.status().Prefixed("/" + key));
+      return;
+    }
+    ObjectReader sub(*resolved, "/" + key);
+    switch (kind) {
+      case MapKind::kEngine: ReadEngine(sub, s.engine); break;
+      case MapKind::kMotor: ReadMotor(sub, s.motor); break;
+      case MapKind::kBattery: ReadBattery(sub, s.battery); break;
+    }
+    r.FailStatus(sub.Finish());
+  });
+}
+
+Result<VehicleSpec> VehicleFromJsonWithSpecs(const Json& j, const MapSpecResolver& resolver) {
+  return ReadVehicle(j, [&resolver](ObjectReader& r, const std::string& key, MapKind kind, const std::string& name,
+                                    std::optional<int> version, VehicleSpec& s) {
+    r.FailStatus(resolver(kind, name, version, s).Prefixed("/" + key));
+  });
 }
 
 Json VehicleToJson(const VehicleSpec& s) {
@@ -418,41 +378,38 @@ Json CycleToJson(const DriveCycle& c) {
 }
 
 Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name) {
-  const auto lines = Lines(text);
-  size_t i = 0;
-  while (i < lines.size() && (Blank(lines[i]) || lines[i].front() == '#')) ++i;
-  if (i == lines.size()) return Status::InvalidArgument("line 1: empty file (expected a header time_s,speed_mps)");
-  const auto header = SplitFields(lines[i], true);
+  const std::vector<TextLine> lines = ContentLines(text);
+  if (lines.empty()) return Status::InvalidArgument("line 1: empty file (expected a header time_s,speed_mps)");
+  const std::string at_header = "line " + std::to_string(lines[0].number);
+  const std::vector<std::string> header = SplitCsvLine(lines[0].text);
   int t_col = -1;
   int v_col = -1;
   double scale = 1.0;
   int v_rank = 99;
   for (size_t c = 0; c < header.size(); ++c) {
-    const std::string h = Lower(header[c]);
+    const std::string h = AsciiLower(header[c]);
     if (h == "time_s" || h == "time" || h == "t_s") t_col = static_cast<int>(c);
     if (h == "speed_mps" && v_rank > 0) { v_col = static_cast<int>(c); scale = 1.0; v_rank = 0; }
     if (h == "speed_kph" && v_rank > 1) { v_col = static_cast<int>(c); scale = 1.0 / 3.6; v_rank = 1; }
     if (h == "speed_mph" && v_rank > 2) { v_col = static_cast<int>(c); scale = units::kMpsPerMph; v_rank = 2; }
   }
-  if (t_col < 0) return Status::InvalidArgument("line " + std::to_string(i + 1) + ": header has no time_s column");
-  if (v_col < 0) {
-    return Status::InvalidArgument("line " + std::to_string(i + 1) +
-                                   ": header has no speed_mps, speed_kph or speed_mph column");
-  }
+  if (t_col < 0) return Status::InvalidArgument(at_header + ": header has no time_s column");
+  if (v_col < 0) return Status::InvalidArgument(at_header + ": header has no speed_mps, speed_kph or speed_mph column");
+  const size_t tc = static_cast<size_t>(t_col);
+  const size_t vc = static_cast<size_t>(v_col);
   std::vector<double> t;
   std::vector<double> v;
-  for (++i; i < lines.size(); ++i) {
-    if (Blank(lines[i]) || lines[i].front() == '#') continue;
-    const auto f = SplitFields(lines[i], true);
-    const size_t need = static_cast<size_t>(std::max(t_col, v_col)) + 1;
-    if (f.size() < need) {
-      return Status::InvalidArgument("line " + std::to_string(i + 1) + ": expected " + std::to_string(header.size()) +
-                                     " columns, got " + std::to_string(f.size()));
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const std::string at = "line " + std::to_string(lines[i].number);
+    const std::vector<std::string> f = SplitCsvLine(lines[i].text);
+    if (f.size() < std::max(tc, vc) + 1) {
+      return Status::InvalidArgument(at + ": expected " + std::to_string(header.size()) + " columns, got " +
+                                     std::to_string(f.size()));
     }
-    const auto tv = ParseDouble(f[static_cast<size_t>(t_col)]);
-    const auto vv = ParseDouble(f[static_cast<size_t>(v_col)]);
-    if (!tv) return Status::InvalidArgument("line " + std::to_string(i + 1) + ", " + header[static_cast<size_t>(t_col)] + ": not a number ('" + f[static_cast<size_t>(t_col)] + "')");
-    if (!vv) return Status::InvalidArgument("line " + std::to_string(i + 1) + ", " + header[static_cast<size_t>(v_col)] + ": not a number ('" + f[static_cast<size_t>(v_col)] + "')");
+    const auto tv = ParseNumber(f[tc]);
+    const auto vv = ParseNumber(f[vc]);
+    if (!tv) return Status::InvalidArgument(at + ", " + header[tc] + ": not a number ('" + f[tc] + "')");
+    if (!vv) return Status::InvalidArgument(at + ", " + header[vc] + ": not a number ('" + f[vc] + "')");
     t.push_back(*tv);
     v.push_back(*vv * scale);
   }
@@ -460,29 +417,31 @@ Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name) {
 }
 
 Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
-  const auto lines = Lines(text);
+  const std::vector<TextLine> lines = AllLines(text);
   size_t i = 0;
   for (; i < lines.size(); ++i) {
-    if (Lower(lines[i]).find("test time") != std::string::npos) break;
+    if (AsciiLower(lines[i].text).find("test time") != std::string::npos) break;
   }
   if (i == lines.size()) return Status::InvalidArgument("no header line with \"Test Time, secs\" found");
-  const std::string header = Lower(lines[i]);
+  const std::string header = AsciiLower(lines[i].text);
   double scale = units::kMpsPerMph;
   if (header.find("km/h") != std::string::npos || header.find("kph") != std::string::npos ||
       header.find("km/hr") != std::string::npos) {
     scale = 1.0 / 3.6;
   } else if (header.find("mph") == std::string::npos) {
-    return Status::InvalidArgument("line " + std::to_string(i + 1) + ": header names no speed unit (mph or km/h)");
+    return Status::InvalidArgument("line " + std::to_string(lines[i].number) +
+                                   ": header names no speed unit (mph or km/h)");
   }
   std::vector<double> t;
   std::vector<double> v;
   for (++i; i < lines.size(); ++i) {
-    if (Blank(lines[i])) continue;
-    const auto f = SplitFields(lines[i], false);
-    if (f.size() < 2) return Status::InvalidArgument("line " + std::to_string(i + 1) + ": expected a time and a speed");
-    const auto tv = ParseDouble(f[0]);
-    const auto vv = ParseDouble(f[1]);
-    if (!tv || !vv) return Status::InvalidArgument("line " + std::to_string(i + 1) + ": not a number");
+    if (lines[i].text.find_first_not_of(" \t\r") == std::string_view::npos) continue;
+    const std::vector<std::string> f = SplitTextFields(lines[i].text);
+    const std::string at = "line " + std::to_string(lines[i].number);
+    if (f.size() < 2) return Status::InvalidArgument(at + ": expected a time and a speed");
+    const auto tv = ParseNumber(f[0]);
+    const auto vv = ParseNumber(f[1]);
+    if (!tv || !vv) return Status::InvalidArgument(at + ": not a number");
     t.push_back(*tv);
     v.push_back(*vv * scale);
   }
@@ -496,7 +455,7 @@ Result<DriveCycle> CycleFromText(std::string_view text, std::string name) {
     if (j.is_discarded()) return Status::InvalidArgument("not valid JSON");
     return CycleFromJson(j, std::move(name));
   }
-  if (Lower(text.substr(0, std::min<size_t>(text.size(), 4096))).find("test time") != std::string::npos) {
+  if (AsciiLower(text.substr(0, std::min<size_t>(text.size(), 4096))).find("test time") != std::string::npos) {
     return CycleFromEpaText(text, std::move(name));
   }
   return CycleFromCsv(text, std::move(name));

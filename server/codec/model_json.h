@@ -67,6 +67,12 @@ using MapResolver =
 // References are resolved through `resolver`; without one a reference is an error
 // ("/engine: is a reference to a stored map; inline the map to use it here").
 Result<VehicleSpec> VehicleFromJson(const Json& j, const MapResolver& resolver = {});
+// The same with references resolved to decoded map specs (the service layer's cache of
+// stored versions): `resolver` sets spec.engine, .motor or .battery for `kind`, or returns
+// why not (the error is put under "/engine", ...).
+using MapSpecResolver = std::function<Status(MapKind kind, const std::string& name, std::optional<int> version,
+                                             VehicleSpec& spec)>;
+Result<VehicleSpec> VehicleFromJsonWithSpecs(const Json& j, const MapSpecResolver& resolver);
 Json VehicleToJson(const VehicleSpec& s);  // maps inline
 // VehicleFromJson + Vehicle::Create.
 Result<Vehicle> VehicleModelFromJson(const Json& j, const MapResolver& resolver = {});

@@ -1,6 +1,7 @@
 #include "server/codec/run_json.h"
 
 #include <cmath>
+#include <array>
 #include <cstdio>
 
 #include "core/units.h"
@@ -57,6 +58,91 @@ Json WeightedSummaryToJson(const WeightedSummary& w) {
           {"fuel_g_per_km", Num(w.fuel_g_per_km)}};
 }
 
+RunLabels LabelsFor(const ReadyCycle& cycle, std::string calibration, std::string strategy) {
+  return RunLabels{cycle.name, std::move(calibration), std::move(strategy), cycle.segment_names, cycle.weights};
+}
+
+Json SummarySchema() {
+  Json properties = Json::object();
+  Json required = Json::array();
+  for (const MetricField& f : MetricFields()) {
+    const std::string description = std::string(f.label) + (f.unit.empty() ? "" : " (" + std::string(f.unit) + ")");
+    properties[std::string(f.name)] = f.unit.empty()
+                                          ? Json{{"type", "integer"}, {"description", description}}
+                                          : Json{{"type", {"number", "null"}}, {"description", description}};
+    required.push_back(std::string(f.name));
+  }
+  return Json{{"type", "object"}, {"required", std::move(required)}, {"properties", std::move(properties)}};
+}
+
+namespace {
+
+Json WeightedSchema() {
+  Json properties = Json::object();
+  for (const char* name : {"ec_fuel_wh_per_km", "ec_ess_wh_per_km", "ec_fuel_corrected_wh_per_km",
+                           "vehicle_fuel_economy_mpgge", "engine_fuel_economy_mpg", "fuel_g_per_km"}) {
+    properties[name] = Json{{"type", {"number", "null"}}};
+  }
+  return Json{{"type", "object"}, {"properties", std::move(properties)}};
+}
+
+}  // namespace
+
+Json SimulationSummarySchema() {
+  Json schema = SummarySchema();
+  Json segment = SummarySchema();
+  segment["properties"]["name"] = Json{{"type", "string"}};
+  segment["properties"]["weight_pct"] = Json{{"type", {"number", "null"}}};
+  schema["properties"]["cycle"] = Json{{"type", "string"}};
+  schema["properties"]["calibration"] = Json{{"type", "string"}};
+  schema["properties"]["strategy"] = Json{{"type", "string"}};
+  schema["properties"]["segments"] = Json{{"type", "array"}, {"items", std::move(segment)}};
+  schema["properties"]["weighted"] = WeightedSchema();
+  schema["properties"]["trace_misses"] =
+      Json{{"type", "array"},
+           {"maxItems", kMaxListedMisses},
+           {"items",
+            {{"type", "object"},
+             {"properties",
+              {{"time_s", {{"type", {"number", "null"}}}},
+               {"target_speed_kph", {{"type", {"number", "null"}}}},
+               {"speed_kph", {{"type", {"number", "null"}}}},
+               {"speed_error_kph", {{"type", {"number", "null"}}}},
+               {"distance_short_m", {{"type", {"number", "null"}}}}}}}}};
+  for (const char* key : {"cycle", "calibration", "strategy", "trace_misses"}) schema["required"].push_back(key);
+  return schema;
+}
+
+Json SweepTableSchema() {
+  const Json numbers{{"type", "array"}, {"items", {{"type", {"number", "null"}}}}};
+  return Json{{"type", "object"},
+              {"required", {"reference_column", "columns", "rows"}},
+              {"properties",
+               {{"reference_column", {{"type", "integer"}, {"minimum", 0}}},
+                {"columns",
+                 {{"type", "array"},
+                  {"items",
+                   {{"type", "object"},
+                    {"required", {"label", "calibration", "cycle", "initial_soc_pct"}},
+                    {"properties",
+                     {{"label", {{"type", "string"}}},
+                      {"calibration", {{"type", "string"}}},
+                      {"cycle", {{"type", "string"}}},
+                      {"initial_soc_pct", {{"type", {"number", "null"}}}},
+                      {"weighted", WeightedSchema()}}}}}}},
+                {"rows",
+                 {{"type", "array"},
+                  {"items",
+                   {{"type", "object"},
+                    {"required", {"name", "label", "unit", "values", "diff_pct"}},
+                    {"properties",
+                     {{"name", {{"type", "string"}}},
+                      {"label", {{"type", "string"}}},
+                      {"unit", {{"type", "string"}}},
+                      {"values", numbers},
+                      {"diff_pct", numbers}}}}}}}}}};
+}
+
 Json SimulationSummaryToJson(const SimulationResult& r, const RunLabels& labels, const MetricsParams& metrics) {
   Json j = SummaryToJson(r.summary);
   j["cycle"] = labels.cycle;
@@ -88,28 +174,81 @@ Json SimulationSummaryToJson(const SimulationResult& r, const RunLabels& labels,
   return j;
 }
 
+namespace {
+
+constexpr TimeSeriesSignal kSignals[] = {
+    {"time_s", "s", "time", "", false},
+    {"target_speed_kph", "km/h", "target", "Vehicle speed", false},
+    {"speed_kph", "km/h", "actual", "Vehicle speed", false},
+    {"app_pct", "%", "APP", "Pedal", false},
+    {"gear", "-", "gear", "Gear", true},
+    {"engine_on", "-", "engine on", "", true},
+    {"engine_speed_rpm", "rpm", "engine", "Shaft speeds", false},
+    {"engine_torque_nm", "N·m", "engine", "Torque", false},
+    {"fuel_gps", "g/s", "fuel", "", false},
+    {"motor_speed_rpm", "rpm", "motor", "Shaft speeds", false},
+    {"motor_torque_nm", "N·m", "motor", "Torque", false},
+    {"battery_current_a", "A", "current", "Battery current", false},
+    {"battery_voltage_v", "V", "voltage", "", false},
+    {"soc_pct", "%", "SOC", "Battery SOC", false},
+    {"friction_brake_w", "W", "friction brake", "", false},
+    {"mode", "-", "mode", "", false},
+};
+constexpr std::size_t kNumericSignals = std::size(kSignals) - 1;  // all but mode
+constexpr std::string_view kCharts[] = {"Vehicle speed", "Gear", "Battery SOC", "Torque",
+                                        "Shaft speeds", "Pedal", "Battery current"};
+
+// The numeric signals of a row, in kSignals order.
+std::array<double, kNumericSignals> Values(const TimeSeriesRow& r) {
+  return {r.time_s,
+          units::MpsToKph(r.target_speed_mps),
+          units::MpsToKph(r.speed_mps),
+          r.app * 100.0,
+          static_cast<double>(r.gear),
+          r.engine_on ? 1.0 : 0.0,
+          units::RadpsToRpm(r.engine_speed_radps),
+          r.engine_torque_nm,
+          r.fuel_gps,
+          units::RadpsToRpm(r.motor_speed_radps),
+          r.motor_torque_nm,
+          r.battery_current_a,
+          r.battery_voltage_v,
+          r.soc * 100.0,
+          r.friction_brake_w};
+}
+
+// The JSON value of numeric signal i (gear and engine_on as integer and boolean).
+Json ValueJson(std::size_t i, double v) {
+  if (kSignals[i].name == "gear") return static_cast<int>(v);
+  if (kSignals[i].name == "engine_on") return v != 0.0;
+  return Num(v);
+}
+
+}  // namespace
+
+std::span<const TimeSeriesSignal> TimeSeriesSignals() { return kSignals; }
+std::span<const std::string_view> TimeSeriesCharts() { return kCharts; }
+
+Json TimeSeriesSignalsJson() {
+  Json signals = Json::array();
+  for (const TimeSeriesSignal& s : kSignals) {
+    signals.push_back({{"name", s.name}, {"unit", s.unit}, {"label", s.label}, {"chart", s.chart}, {"stepped", s.stepped}});
+  }
+  Json charts = Json::array();
+  for (const std::string_view chart : kCharts) charts.push_back(chart);
+  return Json{{"signals", std::move(signals)}, {"charts", std::move(charts)}};
+}
+
 std::string TimeSeriesToCsv(std::span<const TimeSeriesRow> rows) {
-  std::string out =
-      "time_s,target_speed_kph,speed_kph,app_pct,gear,engine_on,engine_speed_rpm,engine_torque_nm,fuel_gps,"
-      "motor_speed_rpm,motor_torque_nm,battery_current_a,battery_voltage_v,soc_pct,friction_brake_w,mode\n";
+  std::string out;
+  for (const TimeSeriesSignal& s : kSignals) {
+    if (!out.empty()) out += ',';
+    out += s.name;
+  }
+  out += '\n';
   out.reserve(out.size() + rows.size() * 160);
   for (const TimeSeriesRow& r : rows) {
-    const double values[] = {r.time_s,
-                             units::MpsToKph(r.target_speed_mps),
-                             units::MpsToKph(r.speed_mps),
-                             r.app * 100.0,
-                             static_cast<double>(r.gear),
-                             r.engine_on ? 1.0 : 0.0,
-                             units::RadpsToRpm(r.engine_speed_radps),
-                             r.engine_torque_nm,
-                             r.fuel_gps,
-                             units::RadpsToRpm(r.motor_speed_radps),
-                             r.motor_torque_nm,
-                             r.battery_current_a,
-                             r.battery_voltage_v,
-                             r.soc * 100.0,
-                             r.friction_brake_w};
-    for (double v : values) {
+    for (double v : Values(r)) {
       AppendNumber(&out, v);
       out += ',';
     }
@@ -119,33 +258,37 @@ std::string TimeSeriesToCsv(std::span<const TimeSeriesRow> rows) {
   return out;
 }
 
-Json TimeSeriesToJson(std::span<const TimeSeriesRow> rows) {
-  Json t = Json::array(), vt = Json::array(), v = Json::array(), app = Json::array(), gear = Json::array(),
-       on = Json::array(), we = Json::array(), te = Json::array(), fuel = Json::array(), wm = Json::array(),
-       tm = Json::array(), cur = Json::array(), volt = Json::array(), soc = Json::array(), brake = Json::array(),
-       mode = Json::array();
+namespace {
+
+// One JSON array per signal, in kSignals order.
+std::vector<Json> Columns(std::span<const TimeSeriesRow> rows) {
+  std::vector<Json> columns(std::size(kSignals), Json::array());
   for (const TimeSeriesRow& r : rows) {
-    t.push_back(Num(r.time_s));
-    vt.push_back(Num(units::MpsToKph(r.target_speed_mps)));
-    v.push_back(Num(units::MpsToKph(r.speed_mps)));
-    app.push_back(Num(r.app * 100.0));
-    gear.push_back(r.gear);
-    on.push_back(r.engine_on);
-    we.push_back(Num(units::RadpsToRpm(r.engine_speed_radps)));
-    te.push_back(Num(r.engine_torque_nm));
-    fuel.push_back(Num(r.fuel_gps));
-    wm.push_back(Num(units::RadpsToRpm(r.motor_speed_radps)));
-    tm.push_back(Num(r.motor_torque_nm));
-    cur.push_back(Num(r.battery_current_a));
-    volt.push_back(Num(r.battery_voltage_v));
-    soc.push_back(Num(r.soc * 100.0));
-    brake.push_back(Num(r.friction_brake_w));
-    mode.push_back(std::string(StepModeName(r.mode)));
+    const auto values = Values(r);
+    for (std::size_t i = 0; i < values.size(); ++i) columns[i].push_back(ValueJson(i, values[i]));
+    columns.back().push_back(std::string(StepModeName(r.mode)));
   }
-  return {{"time_s", t},           {"target_speed_kph", vt},  {"speed_kph", v},           {"app_pct", app},
-          {"gear", gear},          {"engine_on", on},         {"engine_speed_rpm", we},   {"engine_torque_nm", te},
-          {"fuel_gps", fuel},      {"motor_speed_rpm", wm},   {"motor_torque_nm", tm},    {"battery_current_a", cur},
-          {"battery_voltage_v", volt}, {"soc_pct", soc},      {"friction_brake_w", brake}, {"mode", mode}};
+  return columns;
+}
+
+}  // namespace
+
+Json TimeSeriesToJson(std::span<const TimeSeriesRow> rows) {
+  std::vector<Json> columns = Columns(rows);
+  Json j = Json::object();
+  for (std::size_t i = 0; i < columns.size(); ++i) j[std::string(kSignals[i].name)] = std::move(columns[i]);
+  return j;
+}
+
+Json TimeSeriesColumnsJson(std::span<const TimeSeriesRow> rows) {
+  std::vector<Json> columns = Columns(rows);
+  Json signals = Json::array();
+  Json data = Json::array();
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    signals.push_back({{"name", kSignals[i].name}, {"unit", kSignals[i].unit}});
+    data.push_back(std::move(columns[i]));
+  }
+  return Json{{"signals", std::move(signals)}, {"data", std::move(data)}};
 }
 
 Json SweepTableToJson(const SweepTable& t) {

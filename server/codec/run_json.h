@@ -55,12 +55,38 @@ struct RunLabels {
   std::vector<std::string> segment_names;  // composites
   std::vector<double> weights;             // fractions, one per segment
 };
+// The labels of a run of `cycle` (its name, and for composites the segments).
+RunLabels LabelsFor(const ReadyCycle& cycle, std::string calibration, std::string strategy);
 // The summary JSON of a run (see the file comment).
 Json SimulationSummaryToJson(const SimulationResult& r, const RunLabels& labels,
                              const MetricsParams& metrics = {});
+// JSON Schemas of the summary (from MetricFields()) and of a sweep table.
+Json SummarySchema();
+Json SimulationSummarySchema();
+Json SweepTableSchema();
+
+// The time-series signals, in CSV column order: the one list the CSV, both JSON forms,
+// GET /api/v1/signals and the web page's charts come from. `chart` names the chart of the
+// web page that draws the signal (empty: not drawn), `label` its line there.
+struct TimeSeriesSignal {
+  std::string_view name;
+  std::string_view unit;
+  std::string_view label;
+  std::string_view chart;
+  bool stepped = false;  // drawn as steps (gear)
+};
+std::span<const TimeSeriesSignal> TimeSeriesSignals();
+// The web page's charts, top to bottom (each signal's `chart` is one of them).
+std::span<const std::string_view> TimeSeriesCharts();
+// {"signals": [{"name", "unit", "label", "chart", "stepped"}, ...], "charts": [...]}
+Json TimeSeriesSignalsJson();
 
 std::string TimeSeriesToCsv(std::span<const TimeSeriesRow> rows);
+// {name: [values...], ...}
 Json TimeSeriesToJson(std::span<const TimeSeriesRow> rows);
+// {"signals": [{"name", "unit"}, ...], "data": [[...], ...]}: one column array per signal in
+// the CSV's order (uPlot's data layout).
+Json TimeSeriesColumnsJson(std::span<const TimeSeriesRow> rows);
 
 Json SweepTableToJson(const SweepTable& t);
 std::string SweepTableToCsv(const SweepTable& t);

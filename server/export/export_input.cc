@@ -91,6 +91,10 @@ std::vector<ExportScalar> ScalarsFromParams(const nlohmann::json& params) {
 
 Result<CalibrationExport> CalibrationExportFromJson(const nlohmann::json& document, std::string name, int version) {
   HEVCAL_ASSIGN_OR_RETURN(codec::CalibrationDocument d, codec::CalibrationDocumentFromJson(document));
+  return CalibrationExportFromDocument(std::move(d), std::move(name), version);
+}
+
+Result<CalibrationExport> CalibrationExportFromDocument(codec::CalibrationDocument d, std::string name, int version) {
   if (!name.empty()) d.calibration.name = std::move(name);
   if (d.calibration.name.empty()) return Status::FieldError("/name", "missing: the calibration needs a name");
   if (version < 0) return Status::FieldError("/version", "must be >= 0");

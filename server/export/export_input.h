@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/status.h"
+#include "server/codec/calibration_json.h"
 #include "server/export/calibration_export.h"
 
 namespace hevcal::exports {
@@ -36,6 +37,8 @@ namespace hevcal::exports {
 // are empty). `version` is its stored version (0 for a file that is not stored). Errors are
 // kInvalidArgument with the field's pointer ("/schedule/gear_map/0/3: ...").
 Result<CalibrationExport> CalibrationExportFromJson(const nlohmann::json& document, std::string name, int version);
+// The same from a document decoded already (a stored version from the service layer's cache).
+Result<CalibrationExport> CalibrationExportFromDocument(codec::CalibrationDocument d, std::string name, int version);
 
 // The scalars of a parameter object, in key order (see the file comment).
 std::vector<ExportScalar> ScalarsFromParams(const nlohmann::json& params);

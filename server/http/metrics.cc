@@ -6,7 +6,7 @@ namespace hevcal::http {
 
 void Metrics::Record(std::string_view method, std::string_view route, int status,
                      double duration_s) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   auto it = routes_.find(route);
   if (it == routes_.end()) it = routes_.emplace(std::string(route), RouteStats{}).first;
   RouteStats& stats = it->second;
@@ -27,7 +27,7 @@ void Metrics::Record(std::string_view method, std::string_view route, int status
 }
 
 void Metrics::AddCollector(std::function<void(std::string&)> collector) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   collectors_.push_back(std::move(collector));
 }
 
@@ -45,7 +45,7 @@ std::string Metrics::PrometheusText() const {
   std::string out;
   std::vector<std::function<void(std::string&)>> collectors;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     out += "# HELP hevcal_http_requests_total HTTP requests by method, route template and status.\n";
     out += "# TYPE hevcal_http_requests_total counter\n";
     for (const auto& [route, stats] : routes_) {

@@ -10,10 +10,11 @@
 #include <cstdint>
 #include <functional>
 #include <map>
-#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "core/mutex.h"
 
 namespace hevcal::http {
 
@@ -45,9 +46,9 @@ class Metrics {
     std::uint64_t count = 0;
     double sum_s = 0;
   };
-  mutable std::mutex mutex_;
-  std::map<std::string, RouteStats, std::less<>> routes_;  // GUARDED_BY(mutex_)
-  std::vector<std::function<void(std::string&)>> collectors_;  // GUARDED_BY(mutex_)
+  mutable Mutex mutex_;
+  std::map<std::string, RouteStats, std::less<>> routes_ GUARDED_BY(mutex_);
+  std::vector<std::function<void(std::string&)>> collectors_ GUARDED_BY(mutex_);
 };
 
 }  // namespace hevcal::http

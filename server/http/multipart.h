@@ -9,16 +9,11 @@
 #include <vector>
 
 #include "core/status.h"
+#include "server/codec/form_part.h"
 
 namespace hevcal::http {
 
-struct FormPart {
-  std::string name;          // the form field name
-  std::string filename;      // empty for plain fields
-  std::string content_type;  // empty when the part names none
-  std::string body;
-  bool is_file() const { return !filename.empty(); }
-};
+using FormPart = codec::FormPart;
 
 // `content_type` is the request's whole Content-Type header (with its boundary).
 Result<std::vector<FormPart>> ParseMultipart(std::string_view content_type, std::string_view body);

@@ -1,8 +1,6 @@
-// RFC 9457 problem details (application/problem+json) and the one table from Status codes
-// to HTTP status codes. A field error Status ("/fuel_gps/3/7: not finite") becomes
-//   {"type":"urn:hevcal:problem:invalid-argument","title":"Invalid argument","status":400,
-//    "detail":"/fuel_gps/3/7: not finite",
-//    "errors":[{"pointer":"/fuel_gps/3/7","detail":"not finite"}]}
+// Problem+json responses (RFC 9457). The body and the one table from Status codes to HTTP
+// status codes are server/codec/problem_json.h (the job queue stores a job's error with
+// the same body); this file turns them into HTTP responses.
 //
 // Free functions; thread-safe.
 #ifndef HEVCAL_SERVER_HTTP_PROBLEM_H_
@@ -13,9 +11,7 @@
 
 namespace hevcal::http {
 
-// kInvalidArgument 400, kUnauthenticated 401, kPermissionDenied 403, kNotFound 404,
-// kAlreadyExists / kFailedPrecondition / kCancelled 409, kResourceExhausted 413 (a request
-// over a limit), kUnavailable 503, kDeadlineExceeded 504, kDataLoss / kInternal 500.
+// codec::HttpStatusCodeFor() as a Beast status.
 HttpStatus HttpStatusFor(StatusCode code);
 
 // The problem+json body of a non-OK Status.

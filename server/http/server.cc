@@ -283,14 +283,14 @@ Result<std::unique_ptr<HttpServer>> HttpServer::Create(const ServerOptions& opti
 }
 
 void HttpServer::Register(Session* session, std::weak_ptr<Session> weak) {
-  std::lock_guard<std::mutex> lock(sessions_mutex_);
+  MutexLock lock(&sessions_mutex_);
   sessions_.emplace(session, std::move(weak));
 }
 
 void HttpServer::Unregister(Session* session) {
   bool last = false;
   {
-    std::lock_guard<std::mutex> lock(sessions_mutex_);
+    MutexLock lock(&sessions_mutex_);
     sessions_.erase(session);
     last = sessions_.empty();
   }
@@ -360,7 +360,7 @@ void HttpServer::BeginShutdown() {
   signals_.cancel(ignored);
   std::vector<std::shared_ptr<Session>> sessions;
   {
-    std::lock_guard<std::mutex> lock(sessions_mutex_);
+    MutexLock lock(&sessions_mutex_);
     for (auto& [raw, weak] : sessions_) {
       if (auto session = weak.lock()) sessions.push_back(std::move(session));
     }
@@ -376,7 +376,7 @@ void HttpServer::BeginShutdown() {
     util::LogWarning("drain timeout: closing the remaining connections");
     std::vector<std::shared_ptr<Session>> sessions;
     {
-      std::lock_guard<std::mutex> lock(sessions_mutex_);
+      MutexLock lock(&sessions_mutex_);
       for (auto& [raw, weak] : sessions_) {
         if (auto session = weak.lock()) sessions.push_back(std::move(session));
       }

@@ -16,7 +16,6 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <unordered_map>
 
@@ -26,6 +25,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/thread_pool.hpp>
 
+#include "core/mutex.h"
 #include "core/status.h"
 #include "server/http/message.h"
 
@@ -87,8 +87,8 @@ class HttpServer {
   std::atomic<bool> shutting_down_{false};
   std::atomic<bool> work_released_{false};
 
-  std::mutex sessions_mutex_;
-  std::unordered_map<Session*, std::weak_ptr<Session>> sessions_;  // GUARDED_BY(sessions_mutex_)
+  Mutex sessions_mutex_;
+  std::unordered_map<Session*, std::weak_ptr<Session>> sessions_ GUARDED_BY(sessions_mutex_);
 };
 
 }  // namespace hevcal::http

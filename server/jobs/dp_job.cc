@@ -9,12 +9,13 @@
 //                               to the optimum; its torque split and shift logic also drive
 //                               the derived schedule),
 //           "derived_calibration": "NAME" (optional), "note": "..."}
+// Inputs:  {"vehicle", "cycle", "calibration"?, "initial_soc_pct"}
 // Result:  {"summary": {DP result JSON: the optimal run's summary and "dp"},
 //           "calibration": {"name", "version", "fuel_g", "final_soc_pct",
 //                           "soc_corrected_fuel_g", "gap_to_dp_pct"}          (with "calibration"),
 //           "derived": {"calibration": {"name", "version", "sha256", "state", "created"},
 //                       "fuel_g", "final_soc_pct", "soc_corrected_fuel_g",
-//                       "gap_to_dp_pct"}}                                   (with "derived_calibration")
+//                       "gap_to_dp_pct"}                                   (with "derived_calibration")
 // The derived calibration's source records the vehicle and map versions, the cycle, the
 // initial SOC, the job, the DP's params and figures and its gap to the DP
 // ("gap_to_dp_pct"); its schedule has no generation params (it was not generated).
@@ -29,19 +30,111 @@
 #include "server/codec/calibration_json.h"
 #include "server/codec/dp_json.h"
 #include "server/codec/model_json.h"
-#include "server/codec/schedule_json.h"
-#include "server/jobs/job_inputs.h"
+#include "server/jobs/job_fields.h"
 #include "server/jobs/job_runner.h"
-#include "server/storage/calibration_repository.h"
-#include "server/storage/versioned_repository.h"
 
 namespace hevcal::jobs {
 namespace {
 
-Result<double> InitialSocPct(const Json& request) {
-  HEVCAL_ASSIGN_OR_RETURN(const Json list, InitialSocPctList(request));
-  if (list.size() != 1) return Status::FieldError("/initial_soc_pct", "expected one number");
-  return list[0].get<double>();
+using codec::Optional;
+using codec::Required;
+using codec::StructCodec;
+
+struct DpRequest : JobRequest {
+  std::optional<VersionReference> vehicle;
+  VersionReference cycle;
+  std::vector<double> initial_soc_pct = {35.0};  // exactly one
+  std::optional<Json> params;                    // read with the vehicle at submit
+  std::optional<VersionReference> calibration;
+  std::optional<std::string> derived_calibration;
+  std::string note;
+};
+
+struct DpInputs : JobInputs {
+  ResolvedVersion vehicle;
+  ResolvedCycle cycle;
+  std::optional<ResolvedVersion> calibration;
+  double initial_soc_pct = 35.0;
+};
+
+struct DpJobResult {
+  Json summary;
+  std::optional<Json> calibration;
+  std::optional<Json> derived;
+};
+
+Json GapFiguresSchema() {
+  return Json{{"type", "object"},
+              {"required", {"fuel_g", "final_soc_pct", "soc_corrected_fuel_g", "gap_to_dp_pct"}},
+              {"properties",
+               {{"name", {{"type", "string"}}},
+                {"version", {{"type", "integer"}}},
+                {"fuel_g", {{"type", "number"}}},
+                {"final_soc_pct", {{"type", "number"}}},
+                {"soc_corrected_fuel_g", {{"type", "number"}}},
+                {"vehicle_fuel_economy_mpgge", {{"type", "number"}}},
+                {"gap_to_dp_pct", {{"type", "number"}}},
+                {"calibration", StoredCalibrationCodec().Schema()}}}};
+}
+
+const StructCodec<DpRequest>& RequestFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<DpRequest>();
+    c->Member("cycle", &DpRequest::cycle, ReferenceType(), Required(), "a stored cycle, or eec / eec2")
+        .Add({"initial_soc_pct",
+              "initial SOC in %; default 35",
+              Optional(),
+              Json{{"type", "number"}, {"exclusiveMinimum", 0}, {"exclusiveMaximum", 100}},
+              [](const Json& v, const std::string& p, DpRequest& out) -> Status {
+                std::vector<double> list;
+                HEVCAL_RETURN_IF_ERROR(SocListType().read(v, p, list));
+                if (list.size() != 1) return Status::FieldError(p, "expected one number");
+                out.initial_soc_pct = std::move(list);
+                return Status::Ok();
+              },
+              [](const DpRequest& in) -> std::optional<Json> { return Json(in.initial_soc_pct.front()); }})
+        .Member("derived_calibration", &DpRequest::derived_calibration, NameType("expected a calibration name"),
+                "store the DP-derived schedule as the next version of this calibration")
+        .Member("note", &DpRequest::note, codec::StringType(), Optional(false), "a note for the derived version")
+        .Member("calibration", &DpRequest::calibration, ReferenceType(true),
+                "a calibration to compare with the optimum (its torque split also drives the derived schedule)")
+        .Member("vehicle", &DpRequest::vehicle, ReferenceType(),
+                "the vehicle; default the calibration's source vehicle")
+        .Member("params", &DpRequest::params,
+                codec::ObjectType("DP params (server/codec/dp_json.h): soc_step_pct, soc_window_pct, "
+                                  "motor_torque_levels, shift_penalty_g, engine_start_penalty_g, final_soc_min_pct, "
+                                  "initial_gear, max_step_s, threads, schedule"),
+                "DP params; checked against the vehicle at submit");
+    return c;
+  }();
+  return *codec;
+}
+
+const StructCodec<DpInputs>& InputFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<DpInputs>();
+    c->Member("initial_soc_pct", &DpInputs::initial_soc_pct, codec::AtLeastType(0, "expected a number"), Required(),
+              "initial SOC, %")
+        .Member("calibration", &DpInputs::calibration, ResolvedVersionType(), "the calibration version")
+        .Member("vehicle", &DpInputs::vehicle, ResolvedVersionType(), Required(), "the vehicle version")
+        .Member("cycle", &DpInputs::cycle, ResolvedCycleType(), Required(), "the cycle version(s)");
+    return c;
+  }();
+  return *codec;
+}
+
+const StructCodec<DpJobResult>& ResultFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<DpJobResult>();
+    c->Member("summary", &DpJobResult::summary, codec::JsonType(codec::DpResultSchema()), Required(),
+              "the optimal run's summary with \"dp\"")
+        .Member("calibration", &DpJobResult::calibration, codec::JsonType(GapFiguresSchema()),
+                "the calibration's figures and gap to the optimum")
+        .Member("derived", &DpJobResult::derived, codec::JsonType(GapFiguresSchema()),
+                "the DP-derived schedule's figures and its stored version");
+    return c;
+  }();
+  return *codec;
 }
 
 // Fuel figures of a run against the optimum.
@@ -55,7 +148,7 @@ Json GapFigures(const RunSummary& s, const Vehicle& vehicle, double dp_corrected
 }
 
 Result<SimulationResult> Simulate(const std::shared_ptr<const Vehicle>& vehicle, const Calibration& calibration,
-                                  const SweepCycle& cycle, double initial_soc, const JobContext& context) {
+                                  const ReadyCycle& cycle, double initial_soc, const JobContext& context) {
   HEVCAL_ASSIGN_OR_RETURN(const Simulator sim, Simulator::Create(vehicle, calibration));
   SimulationOptions o;
   o.initial_soc = initial_soc;
@@ -64,111 +157,118 @@ Result<SimulationResult> Simulate(const std::shared_ptr<const Vehicle>& vehicle,
   return sim.Run(cycle.cycle, o);
 }
 
-class DpRunner final : public JobRunner {
+// The request's DP params for `vehicle` (threads default to 1: the worker's thread).
+Result<codec::DpOptions> Options(const DpRequest& request, const Vehicle& vehicle) {
+  codec::DpOptions options;
+  options.dp.threads = 1;
+  if (request.params) {
+    HEVCAL_ASSIGN_OR_RETURN(options, codec::DpOptionsFromJson(*request.params, vehicle, "/params"));
+    if (!request.params->contains("threads")) options.dp.threads = 1;
+  }
+  return options;
+}
+
+class DpRunner final : public TypedJobRunner<DpRequest, DpInputs, DpJobResult> {
  public:
   std::string_view type() const override { return "dp"; }
+  std::string_view summary() const override {
+    return "the dynamic-programming optimum of a cycle, a calibration's gap to it, and the DP-derived schedule";
+  }
 
-  Result<Json> Prepare(storage::Database& db, const Json& request) const override {
-    HEVCAL_RETURN_IF_ERROR(CheckFields(request, {"type", "vehicle", "cycle", "initial_soc_pct", "params",
-                                                 "calibration", "derived_calibration", "note"}));
-    if (!request.contains("cycle")) return Status::FieldError("/cycle", "missing");
-    HEVCAL_ASSIGN_OR_RETURN(const double soc_pct, InitialSocPct(request));
-    if (const auto it = request.find("derived_calibration"); it != request.end()) {
-      if (!it->is_string()) return Status::FieldError("/derived_calibration", "expected a calibration name");
-      HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(it->get<std::string>()).Prefixed("/derived_calibration"));
+ protected:
+  const StructCodec<DpRequest>& RequestCodec() const override { return RequestFields(); }
+  const StructCodec<DpInputs>& InputsCodec() const override { return InputFields(); }
+  const StructCodec<DpJobResult>& ResultCodec() const override { return ResultFields(); }
+
+  Result<DpInputs> PrepareTyped(service::Catalog& catalog, storage::Database& db,
+                                const DpRequest& request) const override {
+    DpInputs inputs;
+    inputs.initial_soc_pct = request.initial_soc_pct.front();
+    if (request.calibration) {
+      HEVCAL_ASSIGN_OR_RETURN(inputs.calibration, catalog.ResolveCalibration(db, *request.calibration, "/calibration"));
     }
-    if (const auto it = request.find("note"); it != request.end() && !it->is_string()) {
-      return Status::FieldError("/note", "expected a string");
-    }
-    Json inputs{{"initial_soc_pct", soc_pct}};
-    Json vehicle_reference;
-    if (request.contains("calibration")) {
-      HEVCAL_ASSIGN_OR_RETURN(inputs["calibration"], ResolveCalibrationRef(db, request["calibration"], "/calibration"));
-    }
-    if (request.contains("vehicle")) {
-      vehicle_reference = request["vehicle"];
-    } else if (inputs.contains("calibration")) {
-      HEVCAL_ASSIGN_OR_RETURN(vehicle_reference, CalibrationSourceVehicle(db, inputs["calibration"]));
+    VersionReference vehicle;
+    if (request.vehicle) {
+      vehicle = *request.vehicle;
+    } else if (inputs.calibration) {
+      HEVCAL_ASSIGN_OR_RETURN(vehicle, catalog.SourceVehicle(db, *inputs.calibration, "/vehicle",
+                                                             "missing, and the calibration's source names no vehicle"));
     } else {
       return Status::FieldError("/vehicle", "missing (give a vehicle or a calibration)");
     }
-    HEVCAL_ASSIGN_OR_RETURN(inputs["vehicle"], ResolveVehicleRef(db, vehicle_reference, "/vehicle"));
-    HEVCAL_ASSIGN_OR_RETURN(inputs["cycle"], ResolveCycleRef(db, request["cycle"], "/cycle"));
+    HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, vehicle, "/vehicle"));
+    HEVCAL_ASSIGN_OR_RETURN(inputs.cycle, catalog.ResolveCycle(db, request.cycle, "/cycle"));
     // The params are checked against the resolved vehicle now, so that a bad one is a 400.
-    HEVCAL_ASSIGN_OR_RETURN(const LoadedVehicle vehicle, LoadVehicle(db, inputs["vehicle"]));
-    if (const auto it = request.find("params"); it != request.end() && !it->is_null()) {
-      HEVCAL_RETURN_IF_ERROR(codec::DpOptionsFromJson(*it, *vehicle.vehicle, "/params").status());
-    }
+    HEVCAL_ASSIGN_OR_RETURN(const auto decoded, catalog.Vehicle(db, inputs.vehicle.name, inputs.vehicle.version));
+    HEVCAL_RETURN_IF_ERROR(Options(request, *decoded->model).status());
     DpParams check;
-    check.initial_soc = units::PctToFraction(soc_pct);
-    HEVCAL_RETURN_IF_ERROR(ValidateDpParams(check, *vehicle.vehicle));
+    check.initial_soc = units::PctToFraction(inputs.initial_soc_pct);
+    HEVCAL_RETURN_IF_ERROR(ValidateDpParams(check, *decoded->model));
     return inputs;
   }
 
-  Result<Json> Run(const JobContext& context) const override {
-    const Json& request = context.request();
-    const Json& inputs = context.inputs();
+  Result<DpJobResult> RunTyped(const JobContext& context, const DpRequest& request,
+                               const DpInputs& inputs) const override {
+    service::Catalog& catalog = context.catalog();
     storage::Database& db = context.db();
-    HEVCAL_ASSIGN_OR_RETURN(const LoadedVehicle vehicle, LoadVehicle(db, inputs.at("vehicle")));
-    HEVCAL_ASSIGN_OR_RETURN(const SweepCycle cycle, LoadCycle(db, inputs.at("cycle")));
-    codec::DpOptions options;
-    options.dp.threads = 1;
-    if (const auto it = request.find("params"); it != request.end() && !it->is_null()) {
-      HEVCAL_ASSIGN_OR_RETURN(options, codec::DpOptionsFromJson(*it, *vehicle.vehicle, "/params"));
-      if (!it->contains("threads")) options.dp.threads = 1;
-    }
-    const double soc_pct = inputs.at("initial_soc_pct").get<double>();
+    HEVCAL_ASSIGN_OR_RETURN(const auto vehicle, catalog.Vehicle(db, inputs.vehicle.name, inputs.vehicle.version));
+    HEVCAL_ASSIGN_OR_RETURN(const auto cycle, catalog.Ready(db, inputs.cycle));
+    const Vehicle& model = *vehicle->model;
+    HEVCAL_ASSIGN_OR_RETURN(codec::DpOptions options, Options(request, model));
+    const double soc_pct = inputs.initial_soc_pct;
     options.dp.initial_soc = units::PctToFraction(soc_pct);
-    options.dp.segments = cycle.segments;
+    options.dp.segments = cycle->segments;
     options.dp.cancel = context.cancel_flag();
-    const bool more = inputs.contains("calibration") || request.contains("derived_calibration");
+    const bool more = inputs.calibration || request.derived_calibration;
     const double dp_share = more ? 0.8 : 0.99;
     options.dp.progress = [&context, dp_share](double f) { context.ReportProgress(dp_share * f); };
 
     const auto t0 = std::chrono::steady_clock::now();
-    HEVCAL_ASSIGN_OR_RETURN(const Powertrain powertrain, Powertrain::Create(vehicle.vehicle));
-    HEVCAL_ASSIGN_OR_RETURN(const DpResult dp, SolveDp(powertrain, cycle.cycle, options.dp));
+    HEVCAL_ASSIGN_OR_RETURN(const Powertrain powertrain, Powertrain::Create(vehicle->model));
+    HEVCAL_ASSIGN_OR_RETURN(const DpResult dp, SolveDp(powertrain, cycle->cycle, options.dp));
     const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const codec::RunLabels labels{cycle.name, "dp-optimum", "dp", cycle.segment_names, cycle.weights};
-    Json result{{"summary", codec::DpResultToJson(dp, options.dp, *vehicle.vehicle, labels, elapsed_s)}};
-    const double dp_corrected = SocCorrectedFuelG(dp.run.summary, *vehicle.vehicle);
+    DpJobResult result;
+    result.summary = codec::DpResultToJson(dp, options.dp, model, codec::LabelsFor(*cycle, "dp-optimum", "dp"), elapsed_s);
+    const double dp_corrected = SocCorrectedFuelG(dp.run.summary, model);
 
     Calibration online;
-    if (inputs.contains("calibration")) {
-      HEVCAL_ASSIGN_OR_RETURN(online, LoadCalibration(db, inputs["calibration"]));
+    if (inputs.calibration) {
+      HEVCAL_ASSIGN_OR_RETURN(const auto calibration,
+                              catalog.Calibration(db, inputs.calibration->name, inputs.calibration->version));
+      online = calibration->document.calibration;
       HEVCAL_ASSIGN_OR_RETURN(const SimulationResult run,
-                              Simulate(vehicle.vehicle, online, cycle, options.dp.initial_soc, context));
-      Json figures = GapFigures(run.summary, *vehicle.vehicle, dp_corrected);
-      figures["name"] = inputs["calibration"]["name"];
-      figures["version"] = inputs["calibration"]["version"];
-      result["calibration"] = std::move(figures);
+                              Simulate(vehicle->model, online, *cycle, options.dp.initial_soc, context));
+      Json figures = GapFigures(run.summary, model, dp_corrected);
+      figures["name"] = inputs.calibration->name;
+      figures["version"] = inputs.calibration->version;
+      result.calibration = std::move(figures);
       context.ReportProgress(0.9);
     }
-    if (const auto it = request.find("derived_calibration"); it != request.end()) {
-      HEVCAL_ASSIGN_OR_RETURN(const ShiftSchedule schedule,
-                              DpDerivedSchedule(*vehicle.vehicle, dp.votes, options.schedule));
+    if (request.derived_calibration) {
+      HEVCAL_ASSIGN_OR_RETURN(const ShiftSchedule schedule, DpDerivedSchedule(model, dp.votes, options.schedule));
       Calibration derived = online;
-      derived.name = it->get<std::string>();
+      derived.name = *request.derived_calibration;
       derived.schedule = schedule;
       HEVCAL_ASSIGN_OR_RETURN(const SimulationResult run,
-                              Simulate(vehicle.vehicle, derived, cycle, options.dp.initial_soc, context));
-      Json figures = GapFigures(run.summary, *vehicle.vehicle, dp_corrected);
-      Json source = vehicle.maps;
+                              Simulate(vehicle->model, derived, *cycle, options.dp.initial_soc, context));
+      Json figures = GapFigures(run.summary, model, dp_corrected);
+      Json source = vehicle->MapsJson();
       source["kind"] = "dp_derived";
-      source["vehicle"] = inputs["vehicle"];
-      source["cycle"] = inputs["cycle"];
+      source["vehicle"] = codec::ResolvedVersionToJson(inputs.vehicle);
+      source["cycle"] = codec::ResolvedCycleToJson(inputs.cycle);
       source["initial_soc_pct"] = soc_pct;
       source["job_id"] = context.job_id();
-      if (inputs.contains("calibration")) source["torque_split_from"] = inputs["calibration"];
+      if (inputs.calibration) source["torque_split_from"] = codec::ResolvedVersionToJson(*inputs.calibration);
       source["dp_fuel_g"] = codec::RoundSignificant(dp.run.summary.fuel_g);
       source["dp_soc_corrected_fuel_g"] = codec::RoundSignificant(dp_corrected);
       source["gap_to_dp_pct"] = figures["gap_to_dp_pct"];
       source["dp_params"] = codec::DpOptionsToJson(options);
       const Json document = codec::CalibrationToJson(derived, source);
-      HEVCAL_ASSIGN_OR_RETURN(figures["calibration"], PutJobCalibration(db, context.job_id(), context.created_by(),
-                                                                        derived.name, document,
-                                                                        request.value("note", "")));
-      result["derived"] = std::move(figures);
+      HEVCAL_ASSIGN_OR_RETURN(const StoredCalibration stored,
+                              PutJobCalibration(catalog, db, context.job_id(), context.created_by(), derived.name,
+                                                document, request.note));
+      figures["calibration"] = StoredCalibrationCodec().Write(stored);
+      result.derived = std::move(figures);
     }
     return result;
   }

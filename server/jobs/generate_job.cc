@@ -4,107 +4,127 @@
 // Request: {"type": "generate", "vehicle": REF, "calibration": "NAME",
 //           "soc_dependent": false, "params": {generation params}, "torque_split": {...},
 //           "shift_logic": {"min_time_in_gear_s": 2}, "note": "..."}
-// Result:  {"calibration": {"name", "version", "sha256", "created"}}  created = false when
-//          the same content was already stored as that version.
+// Inputs:  {"vehicle": {"name", "version", "sha256"}, "calibration": "NAME"}
+// Result:  {"calibration": {"name", "version", "sha256", "state", "created"}}  created = false
+//          when the same content was already stored as that version.
 // The calibration's source records the vehicle and map versions, the job id, and the
 // generator.
 #include "core/schedule_generator.h"
 #include "server/codec/calibration_json.h"
 #include "server/codec/schedule_json.h"
-#include "server/jobs/job_inputs.h"
+#include "server/jobs/job_fields.h"
 #include "server/jobs/job_runner.h"
-#include "server/storage/calibration_repository.h"
-#include "server/storage/versioned_repository.h"
 
 namespace hevcal::jobs {
 namespace {
 
-struct GenerateRequest {
+using codec::Optional;
+using codec::Required;
+using codec::StructCodec;
+
+struct GenerateRequest : JobRequest {
+  VersionReference vehicle;
+  std::string calibration;
   bool soc_dependent = false;
   GenerationParams params;
-  Calibration calibration;  // name, shift logic and torque split; the schedule comes later
+  TorqueSplitParams torque_split;
+  ShiftLogicParams shift_logic;
   std::string note;
 };
 
-Result<GenerateRequest> ParseRequest(const Json& request) {
-  HEVCAL_RETURN_IF_ERROR(CheckFields(request, {"type", "vehicle", "calibration", "soc_dependent", "params",
-                                               "torque_split", "shift_logic", "note"}));
-  GenerateRequest parsed;
-  const auto name = request.find("calibration");
-  if (name == request.end() || !name->is_string()) {
-    return Status::FieldError("/calibration", "expected the calibration's name (a string)");
-  }
-  parsed.calibration.name = name->get<std::string>();
-  HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(parsed.calibration.name).Prefixed("/calibration"));
-  if (const auto it = request.find("soc_dependent"); it != request.end()) {
-    if (!it->is_boolean()) return Status::FieldError("/soc_dependent", "expected true or false");
-    parsed.soc_dependent = it->get<bool>();
-  }
-  if (const auto it = request.find("params"); it != request.end() && !it->is_null()) {
-    auto params = codec::GenerationParamsFromJson(*it);
-    if (!params.ok()) return params.status().Prefixed("/params");
-    parsed.params = std::move(params).value();
-  }
-  if (const auto it = request.find("torque_split"); it != request.end() && !it->is_null()) {
-    HEVCAL_ASSIGN_OR_RETURN(parsed.calibration.torque_split, codec::TorqueSplitParamsFromJson(*it, "/torque_split"));
-  }
-  if (const auto it = request.find("shift_logic"); it != request.end() && !it->is_null()) {
-    HEVCAL_RETURN_IF_ERROR(CheckFields(*it, {"min_time_in_gear_s"}).Prefixed("/shift_logic"));
-    const auto t = it->find("min_time_in_gear_s");
-    if (t != it->end()) {
-      if (!t->is_number() || !(t->get<double>() >= 0)) {
-        return Status::FieldError("/shift_logic/min_time_in_gear_s", "expected a number >= 0");
-      }
-      parsed.calibration.shift_logic.min_time_in_gear_s = t->get<double>();
-    }
-  }
-  if (const auto it = request.find("note"); it != request.end() && !it->is_null()) {
-    if (!it->is_string()) return Status::FieldError("/note", "expected a string");
-    parsed.note = it->get<std::string>();
-  }
-  return parsed;
+struct GenerateInputs : JobInputs {
+  ResolvedVersion vehicle;
+  std::string calibration;
+};
+
+struct GenerateResult {
+  StoredCalibration calibration;
+};
+
+// The order of the fields is the order their errors are reported in.
+const StructCodec<GenerateRequest>& RequestFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<GenerateRequest>();
+    c->Member("calibration", &GenerateRequest::calibration, NameType("expected the calibration's name (a string)"),
+              Required("expected the calibration's name (a string)"),
+              "the calibration to store the schedule as (its next version)")
+        .Member("soc_dependent", &GenerateRequest::soc_dependent, codec::BoolType(), Optional(false),
+                "true: a SOC-dependent (3-D) schedule; default false")
+        .Member("params", &GenerateRequest::params, GenerationParamsType(), Optional(),
+                "generation parameters; defaults of core/schedule_generator.h")
+        .Member("torque_split", &GenerateRequest::torque_split, TorqueSplitType(), Optional(),
+                "the torque split stored with the calibration; default the paper's cost function")
+        .Member("shift_logic", &GenerateRequest::shift_logic, ShiftLogicType(), Optional(), "the shift logic")
+        .Member("note", &GenerateRequest::note, codec::StringType(), Optional(), "a note stored with the version")
+        .Member("vehicle", &GenerateRequest::vehicle, ReferenceType(), Required(), "the vehicle (name or {name, version})");
+    return c;
+  }();
+  return *codec;
 }
 
-class GenerateRunner final : public JobRunner {
+const StructCodec<GenerateInputs>& InputFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<GenerateInputs>();
+    c->Member("vehicle", &GenerateInputs::vehicle, ResolvedVersionType(), Required(), "the vehicle version")
+        .Member("calibration", &GenerateInputs::calibration, codec::StringType(), Required(), "the calibration name");
+    return c;
+  }();
+  return *codec;
+}
+
+const StructCodec<GenerateResult>& ResultFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<GenerateResult>();
+    c->Member("calibration", &GenerateResult::calibration, codec::StructType(StoredCalibrationCodec()), Required(),
+              "the stored calibration version");
+    return c;
+  }();
+  return *codec;
+}
+
+class GenerateRunner final : public TypedJobRunner<GenerateRequest, GenerateInputs, GenerateResult> {
  public:
   std::string_view type() const override { return "generate"; }
-
-  Result<Json> Prepare(storage::Database& db, const Json& request) const override {
-    HEVCAL_RETURN_IF_ERROR(ParseRequest(request).status());
-    if (!request.contains("vehicle")) return Status::FieldError("/vehicle", "missing");
-    HEVCAL_ASSIGN_OR_RETURN(const Json vehicle, ResolveVehicleRef(db, request["vehicle"], "/vehicle"));
-    return Json{{"vehicle", vehicle}, {"calibration", request["calibration"]}};
+  std::string_view summary() const override {
+    return "a shift schedule for a vehicle by exhaustive search, stored as the next version of a calibration";
   }
 
-  Result<Json> Run(const JobContext& context) const override {
-    HEVCAL_ASSIGN_OR_RETURN(GenerateRequest request, ParseRequest(context.request()));
-    const Json& vehicle_ref = context.inputs().at("vehicle");
-    HEVCAL_ASSIGN_OR_RETURN(const LoadedVehicle loaded, LoadVehicle(context.db(), vehicle_ref));
+ protected:
+  const StructCodec<GenerateRequest>& RequestCodec() const override { return RequestFields(); }
+  const StructCodec<GenerateInputs>& InputsCodec() const override { return InputFields(); }
+  const StructCodec<GenerateResult>& ResultCodec() const override { return ResultFields(); }
+
+  Result<GenerateInputs> PrepareTyped(service::Catalog& catalog, storage::Database& db,
+                                      const GenerateRequest& request) const override {
+    GenerateInputs inputs;
+    HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, request.vehicle, "/vehicle"));
+    inputs.calibration = request.calibration;
+    return inputs;
+  }
+
+  Result<GenerateResult> RunTyped(const JobContext& context, const GenerateRequest& request,
+                                  const GenerateInputs& inputs) const override {
+    HEVCAL_ASSIGN_OR_RETURN(const auto vehicle,
+                            context.catalog().Vehicle(context.db(), inputs.vehicle.name, inputs.vehicle.version));
     GenerationControl control;
     control.cancel = context.cancel_flag();
     control.progress = [&context](double fraction) { context.ReportProgress(0.99 * fraction); };
-    HEVCAL_ASSIGN_OR_RETURN(request.calibration.schedule,
-                            GenerateSchedule(*loaded.vehicle, request.params, request.soc_dependent, control));
-    Json source = loaded.maps;
-    source["vehicle"] = vehicle_ref;
+    Calibration calibration;
+    calibration.name = request.calibration;
+    calibration.torque_split = request.torque_split;
+    calibration.shift_logic = request.shift_logic;
+    HEVCAL_ASSIGN_OR_RETURN(calibration.schedule,
+                            GenerateSchedule(*vehicle->model, request.params, request.soc_dependent, control));
+    Json source = vehicle->MapsJson();
+    source["vehicle"] = codec::ResolvedVersionToJson(inputs.vehicle);
     source["job_id"] = context.job_id();
     source["generator"] = "hevcal generate job";
-    const Json document =
-        codec::CalibrationToJson(request.calibration, source, codec::GenerationParamsToJson(request.params));
-    storage::NewCalibration calibration;
-    calibration.name = request.calibration.name;
-    calibration.content = document.dump();
-    calibration.source = source.dump();
-    calibration.job_id = context.job_id();
-    calibration.note = request.note;
-    calibration.created_by = context.created_by();
-    HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationPut put, storage::PutCalibration(context.db(), calibration));
-    return Json{{"calibration",
-                 {{"name", put.info.name},
-                  {"version", put.info.version},
-                  {"sha256", put.info.sha256},
-                  {"state", put.info.state},
-                  {"created", put.created}}}};
+    const Json document = codec::CalibrationToJson(calibration, source, codec::GenerationParamsToJson(request.params));
+    GenerateResult result;
+    HEVCAL_ASSIGN_OR_RETURN(result.calibration,
+                            PutJobCalibration(context.catalog(), context.db(), context.job_id(), context.created_by(),
+                                              request.calibration, document, request.note));
+    return result;
   }
 };
 

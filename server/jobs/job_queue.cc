@@ -4,12 +4,14 @@
 #include <cstdio>
 #include <exception>
 
-#include "server/http/problem.h"
+#include "server/codec/problem_json.h"
 #include "server/storage/job_repository.h"
 #include "server/util/log.h"
 
 namespace hevcal::jobs {
 namespace {
+
+using storage::JobStatus;
 
 // A write that failed because another connection held the lock long past the busy
 // timeout is tried again a few times before the job's outcome is given up on.
@@ -39,10 +41,15 @@ void JobContext::ReportProgress(double fraction) const {
 JobQueue::JobQueue(JobQueueOptions options, std::vector<std::unique_ptr<JobRunner>> runners)
     : options_(std::move(options)), runners_(std::move(runners)) {}
 
+const util::Clock& JobQueue::clock() const {
+  return options_.db_options.clock != nullptr ? *options_.db_options.clock : util::SystemClock();
+}
+
 Result<std::unique_ptr<JobQueue>> JobQueue::Start(JobQueueOptions options,
                                                   std::vector<std::unique_ptr<JobRunner>> runners) {
   if (options.workers < 1) return Status::InvalidArgument("job queue: workers must be >= 1");
   if (options.max_queued < 1) return Status::InvalidArgument("job queue: max_queued must be >= 1");
+  if (options.catalog == nullptr) return Status::InvalidArgument("job queue: no catalog");
   std::unique_ptr<JobQueue> queue(new JobQueue(std::move(options), std::move(runners)));
   for (int i = 0; i < queue->options_.workers + 1; ++i) {
     HEVCAL_ASSIGN_OR_RETURN(std::unique_ptr<storage::Database> db,
@@ -57,10 +64,13 @@ Result<std::unique_ptr<JobQueue>> JobQueue::Start(JobQueueOptions options,
   for (const std::int64_t id : recovered.failed) {
     util::LogWarning(Id(id) + " was interrupted again; marked failed");
   }
-  const auto now = std::chrono::steady_clock::now();
-  for (const std::int64_t id : recovered.waiting) {
-    queue->waiting_.push_back(id);
-    queue->queued_at_[id] = now;
+  {
+    MutexLock lock(&queue->mutex_);
+    const auto now = queue->clock().SteadyNow();
+    for (const std::int64_t id : recovered.waiting) {
+      queue->waiting_.push_back(id);
+      queue->queued_at_[id] = now;
+    }
   }
   for (int i = 0; i < queue->options_.workers; ++i) {
     storage::Database* db = queue->connections_[static_cast<std::size_t>(i)].get();
@@ -75,12 +85,12 @@ JobQueue::~JobQueue() { Shutdown(); }
 
 void JobQueue::Shutdown() {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     stopping_ = true;
     for (auto& [id, job] : running_) job->cancel.store(true);
   }
-  wake_.notify_all();
-  flush_wake_.notify_all();
+  wake_.SignalAll();
+  flush_wake_.SignalAll();
   for (std::thread& thread : threads_) {
     if (thread.joinable()) thread.join();
   }
@@ -102,12 +112,12 @@ std::vector<std::string> JobQueue::types() const {
 }
 
 int JobQueue::waiting() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return static_cast<int>(waiting_.size());
 }
 
 int JobQueue::running() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return static_cast<int>(running_.size());
 }
 
@@ -121,9 +131,11 @@ Result<SubmittedJob> JobQueue::Submit(storage::Database& db, const Json& request
     for (const std::string& name : types()) known += (known.empty() ? "" : ", ") + name;
     return Status::FieldError("/type", "must be one of " + known);
   }
-  HEVCAL_ASSIGN_OR_RETURN(const Json inputs, runner->Prepare(db, request));
+  Prepared prepared;
+  HEVCAL_ASSIGN_OR_RETURN(prepared.request, runner->ReadRequest(request));
+  HEVCAL_ASSIGN_OR_RETURN(prepared.inputs, runner->Prepare(*options_.catalog, db, *prepared.request));
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     if (stopping_) return Status::Unavailable("the service is shutting down");
     if (static_cast<int>(waiting_.size()) + reserved_ >= options_.max_queued) {
       return Status::ResourceExhausted("the job queue is full (" + std::to_string(options_.max_queued) +
@@ -131,24 +143,26 @@ Result<SubmittedJob> JobQueue::Submit(storage::Database& db, const Json& request
     }
     ++reserved_;
   }
-  Result<std::int64_t> id = storage::InsertJob(db, runner->type(), request.dump(), inputs.dump(), created_by);
+  Result<std::int64_t> id = storage::InsertJob(db, runner->type(), runner->RequestJson(*prepared.request).dump(),
+                                               runner->InputsJson(*prepared.inputs).dump(), created_by);
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     --reserved_;
     if (id.ok()) {
       waiting_.push_back(*id);
-      queued_at_[*id] = std::chrono::steady_clock::now();
+      queued_at_[*id] = clock().SteadyNow();
+      prepared_[*id] = std::move(prepared);
     }
   }
   if (!id.ok()) return id.status();
-  wake_.notify_one();
-  return SubmittedJob{*id, "queued"};
+  wake_.Signal();
+  return SubmittedJob{*id, JobStatus::kQueued};
 }
 
 Result<CancelOutcome> JobQueue::Cancel(storage::Database& db, std::int64_t id) {
   CancelOutcome outcome;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     const auto it = running_.find(id);
     if (it != running_.end()) {
       it->second->user_cancelled.store(true);
@@ -159,9 +173,10 @@ Result<CancelOutcome> JobQueue::Cancel(storage::Database& db, std::int64_t id) {
   }
   HEVCAL_ASSIGN_OR_RETURN(const bool was_waiting, storage::CancelWaitingJob(db, id));
   if (was_waiting) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     waiting_.erase(std::remove(waiting_.begin(), waiting_.end(), id), waiting_.end());
     queued_at_.erase(id);
+    prepared_.erase(id);
     ++cancelled_;
     outcome.changed = true;
     outcome.cancel_requested = false;
@@ -177,32 +192,40 @@ void JobQueue::WorkerLoop(storage::Database* db) {
   while (true) {
     std::int64_t id = 0;
     std::shared_ptr<RunningJob> job;
+    Prepared prepared;
     {
-      std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [this] { return stopping_ || !waiting_.empty(); });
+      MutexLock lock(&mutex_);
+      wake_.Wait(&mutex_, [this] {
+        mutex_.AssertHeld();
+        return stopping_ || !waiting_.empty();
+      });
       if (stopping_) return;
       id = waiting_.front();
       waiting_.pop_front();
       const auto queued = queued_at_.find(id);
       if (queued != queued_at_.end()) {
-        wait_seconds_sum_ +=
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - queued->second).count();
+        wait_seconds_sum_ += std::chrono::duration<double>(clock().SteadyNow() - queued->second).count();
         queued_at_.erase(queued);
+      }
+      if (const auto it = prepared_.find(id); it != prepared_.end()) {
+        prepared = std::move(it->second);
+        prepared_.erase(it);
       }
       ++started_;
       // Registered before the claim, so that a Cancel() from now on finds the flag.
       job = std::make_shared<RunningJob>();
       running_[id] = job;
     }
-    RunOne(*db, id, job);
+    RunOne(*db, id, job, std::move(prepared));
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       running_.erase(id);
     }
   }
 }
 
-void JobQueue::RunOne(storage::Database& db, std::int64_t id, const std::shared_ptr<RunningJob>& job) {
+void JobQueue::RunOne(storage::Database& db, std::int64_t id, const std::shared_ptr<RunningJob>& job,
+                      Prepared prepared) {
   Result<std::optional<int>> claimed = storage::ClaimJob(db, id);
   if (!claimed.ok()) {
     util::LogError(Id(id) + ": cannot start: " + claimed.status().ToString());
@@ -218,15 +241,28 @@ void JobQueue::RunOne(storage::Database& db, std::int64_t id, const std::shared_
   Result<Json> result = Status::Internal("no runner for job type '" + record->type + "'");
   if (runner != nullptr) {
     try {
-      JobContext context(id, Json::parse(record->request), Json::parse(record->inputs), record->created_by, &db,
-                         &job->cancel, &job->progress);
-      result = job->cancel.load() ? Result<Json>(Status::Cancelled("cancelled before it started"))
-                                  : runner->Run(context);
+      // Queued before this process started: the typed values come back from the stored JSON.
+      if (!prepared.request) {
+        auto request = runner->ReadRequest(Json::parse(record->request));
+        auto inputs = request.ok() ? runner->ReadInputs(Json::parse(record->inputs))
+                                   : Result<std::shared_ptr<const JobInputs>>(request.status());
+        if (request.ok() && inputs.ok()) {
+          prepared.request = *request;
+          prepared.inputs = *inputs;
+        } else {
+          result = Status::Internal("the stored job cannot be read: " + inputs.status().message());
+        }
+      }
+      if (prepared.request) {
+        JobContext context(id, record->created_by, &db, options_.catalog, &job->cancel, &job->progress);
+        result = job->cancel.load() ? Result<Json>(Status::Cancelled("cancelled before it started"))
+                                    : runner->Run(context, *prepared.request, *prepared.inputs);
+      }
     } catch (const std::exception& e) {
       result = Status::Internal(std::string("job failed unexpectedly: ") + e.what());
     }
   }
-  std::string status = "succeeded";
+  JobStatus status = JobStatus::kSucceeded;
   std::string result_json;
   std::string error_json;
   if (result.ok()) {
@@ -238,43 +274,47 @@ void JobQueue::RunOne(storage::Database& db, std::int64_t id, const std::shared_
       if (!requeued.ok()) util::LogError(Id(id) + ": cannot put back in the queue: " + requeued.ToString());
       return;
     }
-    status = "cancelled";
-    error_json = http::ProblemJson(result.status()).dump();
+    status = JobStatus::kCancelled;
+    error_json = codec::ProblemJson(result.status()).dump();
   } else {
-    status = "failed";
-    error_json = http::ProblemJson(result.status()).dump();
+    status = JobStatus::kFailed;
+    error_json = codec::ProblemJson(result.status()).dump();
     util::LogInfo(Id(id) + " (" + record->type + ") failed: " + result.status().ToString());
   }
   const Status finished = WithRetries([&] { return storage::FinishJob(db, id, status, result_json, error_json); });
   if (!finished.ok()) {
-    util::LogError(Id(id) + ": cannot record its outcome (" + status + "): " + finished.ToString());
+    util::LogError(Id(id) + ": cannot record its outcome (" + std::string(storage::JobStatusName(status)) +
+                   "): " + finished.ToString());
     return;
   }
   CountFinished(status);
 }
 
-void JobQueue::CountFinished(std::string_view status) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (status == "succeeded") ++succeeded_;
-  if (status == "failed") ++failed_;
-  if (status == "cancelled") ++cancelled_;
+void JobQueue::CountFinished(JobStatus status) {
+  MutexLock lock(&mutex_);
+  if (status == JobStatus::kSucceeded) ++succeeded_;
+  if (status == JobStatus::kFailed) ++failed_;
+  if (status == JobStatus::kCancelled) ++cancelled_;
 }
 
 void JobQueue::FlusherLoop(storage::Database* db) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (!stopping_) {
-    flush_wake_.wait_for(lock, options_.progress_interval, [this] { return stopping_; });
-    if (stopping_) return;
-    lock.unlock();
+  while (true) {
+    {
+      MutexLock lock(&mutex_);
+      flush_wake_.WaitFor(&mutex_, options_.progress_interval, [this] {
+        mutex_.AssertHeld();
+        return stopping_;
+      });
+      if (stopping_) return;
+    }
     FlushProgress(*db);
-    lock.lock();
   }
 }
 
 void JobQueue::FlushProgress(storage::Database& db) {
   std::vector<std::pair<std::int64_t, std::shared_ptr<RunningJob>>> jobs;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     jobs.assign(running_.begin(), running_.end());
   }
   for (const auto& [id, job] : jobs) {
@@ -290,7 +330,7 @@ void JobQueue::FlushProgress(storage::Database& db) {
 }
 
 void JobQueue::AppendMetrics(std::string& out) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.6f", wait_seconds_sum_);
   out += "# HELP hevcal_jobs_waiting Jobs queued and not yet started.\n# TYPE hevcal_jobs_waiting gauge\n";

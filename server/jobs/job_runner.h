@@ -1,17 +1,30 @@
 // What the job queue (server/jobs/job_queue.h) runs: one JobRunner per job type
 // ("generate", "simulate", "sweep", "dp", "optimize"), and the JobContext a running job sees.
 //
+// A job type has typed values at every seam: a request struct (read once from the POST
+// body by one reader), an inputs struct (every reference resolved to a stored version) and
+// a result struct, each declared once as a field list (codec/struct_json.h). The same list
+// reads the value, writes its canonical JSON (the job's stored `request`, `inputs` and
+// `result`) and gives its JSON Schema (the OpenAPI document's), so they cannot drift.
+//
 // A runner has two halves:
-// - Prepare() runs at submit time on an HTTP handler thread: it validates the request
-//   body and resolves every input to a stored version ("latest" becomes a number), so
-//   that a bad request is answered 400 at once and a job records exactly what it used.
-//   It returns the `inputs` JSON stored with the job.
-// - Run() runs later on a worker thread with the stored request and inputs; it returns the
-//   job's `result` JSON or an error Status (kCancelled when the cancel flag stopped it).
+// - At submit, on an HTTP handler thread: ReadRequest() reads the body (every field error
+//   at once) and Prepare() resolves every reference ("latest" becomes a number) and checks
+//   what can be checked before running, so a bad request is answered 400 at once and a job
+//   records exactly what it used.
+// - Later, on a worker: Run() with the typed request and inputs (the queue hands over the
+//   ones decoded at submit; after a restart it reads them back from the stored JSON). It
+//   returns the job's result JSON or an error Status (kCancelled when the cancel flag
+//   stopped it).
+// Documents come from the service layer (server/service/catalog.h), decoded once per process.
+//
+// To add a job type: a file server/jobs/<type>_job.cc with its request, inputs and result
+// structs, their StructCodecs and a TypedJobRunner; its Make...Runner() declared below and
+// added to DefaultRunners() (generate_job.cc).
 //
 // JobRunner implementations are immutable; safe to share across threads. JobContext is
-// thread-safe for ReportProgress() and cancelled(); db() belongs to the worker thread
-// that runs the job.
+// thread-safe for ReportProgress() and cancelled(); db() belongs to the worker thread that
+// runs the job.
 #ifndef HEVCAL_SERVER_JOBS_JOB_RUNNER_H_
 #define HEVCAL_SERVER_JOBS_JOB_RUNNER_H_
 
@@ -26,30 +39,38 @@
 #include <nlohmann/json.hpp>
 
 #include "core/status.h"
+#include "server/codec/struct_json.h"
+#include "server/service/catalog.h"
 #include "server/storage/database.h"
 
 namespace hevcal::jobs {
 
 using Json = nlohmann::json;
 
+// Bases of the per-type structs, so that the queue can hold them without knowing them.
+struct JobRequest {
+  virtual ~JobRequest() = default;
+};
+struct JobInputs {
+  virtual ~JobInputs() = default;
+};
+
 class JobContext {
  public:
-  JobContext(std::int64_t job_id, Json request, Json inputs, std::string created_by, storage::Database* db,
+  JobContext(std::int64_t job_id, std::string created_by, storage::Database* db, service::Catalog* catalog,
              const std::atomic<bool>* cancel, std::atomic<double>* progress)
       : job_id_(job_id),
-        request_(std::move(request)),
-        inputs_(std::move(inputs)),
         created_by_(std::move(created_by)),
         db_(db),
+        catalog_(catalog),
         cancel_(cancel),
         progress_(progress) {}
 
   std::int64_t job_id() const { return job_id_; }
-  const Json& request() const { return request_; }
-  const Json& inputs() const { return inputs_; }
   const std::string& created_by() const { return created_by_; }
   // The worker's own connection.
   storage::Database& db() const { return *db_; }
+  service::Catalog& catalog() const { return *catalog_; }
   // For the core's GenerationControl / SimulationOptions / SweepSpec.
   const std::atomic<bool>* cancel_flag() const { return cancel_; }
   bool cancelled() const { return cancel_->load(std::memory_order_relaxed); }
@@ -59,10 +80,9 @@ class JobContext {
 
  private:
   std::int64_t job_id_;
-  Json request_;
-  Json inputs_;
   std::string created_by_;
   storage::Database* db_;
+  service::Catalog* catalog_;
   const std::atomic<bool>* cancel_;
   std::atomic<double>* progress_;
 };
@@ -71,10 +91,76 @@ class JobRunner {
  public:
   virtual ~JobRunner() = default;
   virtual std::string_view type() const = 0;
-  // Validates `request` (the whole POST body, "type" included) and returns the resolved
-  // inputs. Field errors carry pointers into the body ("/vehicle/version: ...").
-  virtual Result<Json> Prepare(storage::Database& db, const Json& request) const = 0;
-  virtual Result<Json> Run(const JobContext& context) const = 0;
+  // One line for the OpenAPI document.
+  virtual std::string_view summary() const = 0;
+  // JSON Schemas: the request body ("type" included), the stored inputs and the result.
+  virtual Json RequestSchema() const = 0;
+  virtual Json InputsSchema() const = 0;
+  virtual Json ResultSchema() const = 0;
+
+  // Reads the whole POST body ("type" included); every field error at once, with pointers
+  // into the body ("/vehicle/version: ...").
+  virtual Result<std::shared_ptr<const JobRequest>> ReadRequest(const Json& body) const = 0;
+  // The canonical request JSON stored with the job ("type" included); reads back equal.
+  virtual Json RequestJson(const JobRequest& request) const = 0;
+  // Resolves and checks, at submit.
+  virtual Result<std::shared_ptr<const JobInputs>> Prepare(service::Catalog& catalog, storage::Database& db,
+                                                           const JobRequest& request) const = 0;
+  virtual Json InputsJson(const JobInputs& inputs) const = 0;
+  virtual Result<std::shared_ptr<const JobInputs>> ReadInputs(const Json& stored) const = 0;
+  virtual Result<Json> Run(const JobContext& context, const JobRequest& request, const JobInputs& inputs) const = 0;
+};
+
+// The type erasure of JobRunner for a job with structs Request, Inputs and ResultT: a job
+// supplies the three codecs and the typed Prepare/Run.
+template <typename Request, typename Inputs, typename ResultT>
+class TypedJobRunner : public JobRunner {
+  static_assert(std::is_base_of_v<JobRequest, Request> && std::is_base_of_v<JobInputs, Inputs>);
+
+ public:
+  Json RequestSchema() const final {
+    return RequestCodec().Schema(Json{{"type", {{"const", std::string(type())}, {"description", "the job type"}}}},
+                                 {"type"});
+  }
+  Json InputsSchema() const final { return InputsCodec().Schema(); }
+  Json ResultSchema() const final { return ResultCodec().Schema(); }
+
+  Result<std::shared_ptr<const JobRequest>> ReadRequest(const Json& body) const final {
+    Json fields = body;
+    if (fields.is_object()) fields.erase("type");
+    HEVCAL_ASSIGN_OR_RETURN(Request request, RequestCodec().Read(fields));
+    return std::shared_ptr<const JobRequest>(std::make_shared<const Request>(std::move(request)));
+  }
+  Json RequestJson(const JobRequest& request) const final {
+    Json j = RequestCodec().Write(static_cast<const Request&>(request));
+    j["type"] = std::string(type());
+    return j;
+  }
+  Result<std::shared_ptr<const JobInputs>> Prepare(service::Catalog& catalog, storage::Database& db,
+                                                   const JobRequest& request) const final {
+    HEVCAL_ASSIGN_OR_RETURN(Inputs inputs, PrepareTyped(catalog, db, static_cast<const Request&>(request)));
+    return std::shared_ptr<const JobInputs>(std::make_shared<const Inputs>(std::move(inputs)));
+  }
+  Json InputsJson(const JobInputs& inputs) const final {
+    return InputsCodec().Write(static_cast<const Inputs&>(inputs));
+  }
+  Result<std::shared_ptr<const JobInputs>> ReadInputs(const Json& stored) const final {
+    HEVCAL_ASSIGN_OR_RETURN(Inputs inputs, InputsCodec().Read(stored));
+    return std::shared_ptr<const JobInputs>(std::make_shared<const Inputs>(std::move(inputs)));
+  }
+  Result<Json> Run(const JobContext& context, const JobRequest& request, const JobInputs& inputs) const final {
+    HEVCAL_ASSIGN_OR_RETURN(ResultT result, RunTyped(context, static_cast<const Request&>(request),
+                                                     static_cast<const Inputs&>(inputs)));
+    return ResultCodec().Write(result);
+  }
+
+ protected:
+  virtual const codec::StructCodec<Request>& RequestCodec() const = 0;
+  virtual const codec::StructCodec<Inputs>& InputsCodec() const = 0;
+  virtual const codec::StructCodec<ResultT>& ResultCodec() const = 0;
+  virtual Result<Inputs> PrepareTyped(service::Catalog& catalog, storage::Database& db,
+                                      const Request& request) const = 0;
+  virtual Result<ResultT> RunTyped(const JobContext& context, const Request& request, const Inputs& inputs) const = 0;
 };
 
 // generate, simulate, sweep, dp and optimize (server/jobs/*_job.cc).

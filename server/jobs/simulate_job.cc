@@ -4,6 +4,7 @@
 // Request: {"type": "simulate", "vehicle": REF (optional: the calibration's source
 //           vehicle), "calibration": REF, "cycle": "udds" | {"name","version"} | "eec" |
 //           "eec2", "initial_soc_pct": 35, "timeseries": true}
+// Inputs:  {"vehicle", "calibration", "cycle" (resolved), "initial_soc_pct"}
 // Result:  {"run_id": 42, "summary": {summary JSON, server/codec/run_json.h}}
 #include <span>
 #include <utility>
@@ -11,117 +12,151 @@
 #include "core/simulator.h"
 #include "core/units.h"
 #include "server/codec/run_json.h"
-#include "server/jobs/job_inputs.h"
+#include "server/jobs/job_fields.h"
 #include "server/jobs/job_runner.h"
-#include "server/storage/calibration_repository.h"
 #include "server/storage/run_repository.h"
-#include "server/storage/versioned_repository.h"
 
 namespace hevcal::jobs {
 namespace {
 
-constexpr double kDefaultInitialSocPct = 35.0;
+using codec::Optional;
+using codec::Required;
+using codec::StructCodec;
 
-// The time-series CSV columns, in order, with their units.
-constexpr std::pair<const char*, const char*> kSignals[] = {
-    {"time_s", "s"},          {"target_speed_kph", "km/h"}, {"speed_kph", "km/h"},
-    {"app_pct", "%"},         {"gear", "-"},                {"engine_on", "-"},
-    {"engine_speed_rpm", "rpm"}, {"engine_torque_nm", "N·m"}, {"fuel_gps", "g/s"},
-    {"motor_speed_rpm", "rpm"}, {"motor_torque_nm", "N·m"},  {"battery_current_a", "A"},
-    {"battery_voltage_v", "V"}, {"soc_pct", "%"},            {"friction_brake_w", "W"},
-    {"mode", "-"}};
+struct SimulateRequest : JobRequest {
+  std::optional<VersionReference> vehicle;
+  VersionReference calibration;
+  VersionReference cycle;
+  double initial_soc_pct = 35.0;
+  bool timeseries = true;
+};
 
-// {"signals": [{"name", "unit"}, ...], "data": [[...], ...]}: one column array per signal
-// in the CSV's order (uPlot's data layout), from the codec's name -> array object.
-Json TimeSeriesColumns(std::span<const TimeSeriesRow> rows) {
-  Json by_name = codec::TimeSeriesToJson(rows);
-  Json signals = Json::array();
-  Json data = Json::array();
-  for (const auto& [name, unit] : kSignals) {
-    signals.push_back({{"name", name}, {"unit", unit}});
-    data.push_back(std::move(by_name[name]));
-  }
-  return Json{{"signals", std::move(signals)}, {"data", std::move(data)}};
+struct SimulateInputs : JobInputs {
+  ResolvedVersion vehicle;
+  ResolvedVersion calibration;
+  ResolvedCycle cycle;
+  double initial_soc_pct = 35.0;
+};
+
+struct SimulateResult {
+  std::int64_t run_id = 0;
+  Json summary;
+};
+
+const StructCodec<SimulateRequest>& RequestFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<SimulateRequest>();
+    c->Member("calibration", &SimulateRequest::calibration, ReferenceType(true), Required(),
+              "the calibration (name, {name, version}; version may be \"released\")")
+        .Member("cycle", &SimulateRequest::cycle, ReferenceType(), Required(),
+                "a stored cycle, or the composite eec or eec2 (needs the stored udds, hwfet and us06)")
+        .Member("initial_soc_pct", &SimulateRequest::initial_soc_pct,
+                codec::OpenIntervalType(0, 100, "expected a number between 0 and 100 (exclusive)"), Optional(),
+                "initial SOC in %, inside the battery's window; default 35")
+        .Member("timeseries", &SimulateRequest::timeseries, codec::BoolType(), Optional(false),
+                "store the per-step time series; default true")
+        .Member("vehicle", &SimulateRequest::vehicle, ReferenceType(),
+                "the vehicle; default the calibration's source vehicle");
+    return c;
+  }();
+  return *codec;
 }
 
-Result<double> InitialSocPct(const Json& request) {
-  const auto it = request.find("initial_soc_pct");
-  if (it == request.end() || it->is_null()) return kDefaultInitialSocPct;
-  if (!it->is_number() || !(it->get<double>() > 0 && it->get<double>() < 100)) {
-    return Status::FieldError("/initial_soc_pct", "expected a number between 0 and 100 (exclusive)");
-  }
-  return it->get<double>();
+const StructCodec<SimulateInputs>& InputFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<SimulateInputs>();
+    c->Member("vehicle", &SimulateInputs::vehicle, ResolvedVersionType(), Required(), "the vehicle version")
+        .Member("calibration", &SimulateInputs::calibration, ResolvedVersionType(), Required(),
+                "the calibration version")
+        .Member("cycle", &SimulateInputs::cycle, ResolvedCycleType(), Required(), "the cycle version(s)")
+        .Member("initial_soc_pct", &SimulateInputs::initial_soc_pct, codec::AtLeastType(0, "expected a number"),
+                Required(), "initial SOC, %");
+    return c;
+  }();
+  return *codec;
 }
 
-class SimulateRunner final : public JobRunner {
+const StructCodec<SimulateResult>& ResultFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<SimulateResult>();
+    c->Member("run_id", &SimulateResult::run_id, codec::IntegerType(1, "expected a run id"), Required(),
+              "the stored run (GET /api/v1/runs/{id})")
+        .Member("summary", &SimulateResult::summary, codec::JsonType(codec::SimulationSummarySchema()), Required(),
+                "the run's summary");
+    return c;
+  }();
+  return *codec;
+}
+
+class SimulateRunner final : public TypedJobRunner<SimulateRequest, SimulateInputs, SimulateResult> {
  public:
   std::string_view type() const override { return "simulate"; }
-
-  Result<Json> Prepare(storage::Database& db, const Json& request) const override {
-    HEVCAL_RETURN_IF_ERROR(
-        CheckFields(request, {"type", "vehicle", "calibration", "cycle", "initial_soc_pct", "timeseries"}));
-    if (!request.contains("calibration")) return Status::FieldError("/calibration", "missing");
-    if (!request.contains("cycle")) return Status::FieldError("/cycle", "missing");
-    HEVCAL_ASSIGN_OR_RETURN(const double soc_pct, InitialSocPct(request));
-    if (request.contains("timeseries") && !request["timeseries"].is_boolean()) {
-      return Status::FieldError("/timeseries", "expected true or false");
-    }
-    HEVCAL_ASSIGN_OR_RETURN(const Json calibration,
-                            ResolveCalibrationRef(db, request["calibration"], "/calibration"));
-    Json vehicle_reference;
-    if (request.contains("vehicle")) {
-      vehicle_reference = request["vehicle"];
-    } else {
-      HEVCAL_ASSIGN_OR_RETURN(vehicle_reference, CalibrationSourceVehicle(db, calibration));
-    }
-    HEVCAL_ASSIGN_OR_RETURN(const Json vehicle, ResolveVehicleRef(db, vehicle_reference, "/vehicle"));
-    HEVCAL_ASSIGN_OR_RETURN(const Json cycle, ResolveCycleRef(db, request["cycle"], "/cycle"));
-    HEVCAL_RETURN_IF_ERROR(CheckInitialSocWindow(db, vehicle, soc_pct));
-    return Json{{"vehicle", vehicle}, {"calibration", calibration}, {"cycle", cycle}, {"initial_soc_pct", soc_pct}};
+  std::string_view summary() const override {
+    return "one drive-cycle simulation of a calibration on a vehicle, stored as a run with its time series";
   }
 
-  Result<Json> Run(const JobContext& context) const override {
-    const Json& inputs = context.inputs();
+ protected:
+  const StructCodec<SimulateRequest>& RequestCodec() const override { return RequestFields(); }
+  const StructCodec<SimulateInputs>& InputsCodec() const override { return InputFields(); }
+  const StructCodec<SimulateResult>& ResultCodec() const override { return ResultFields(); }
+
+  Result<SimulateInputs> PrepareTyped(service::Catalog& catalog, storage::Database& db,
+                                      const SimulateRequest& request) const override {
+    SimulateInputs inputs;
+    inputs.initial_soc_pct = request.initial_soc_pct;
+    HEVCAL_ASSIGN_OR_RETURN(inputs.calibration, catalog.ResolveCalibration(db, request.calibration, "/calibration"));
+    VersionReference vehicle;
+    if (request.vehicle) {
+      vehicle = *request.vehicle;
+    } else {
+      HEVCAL_ASSIGN_OR_RETURN(vehicle, catalog.SourceVehicle(db, inputs.calibration, "/vehicle",
+                                                             "missing, and the calibration's source names no vehicle"));
+    }
+    HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, vehicle, "/vehicle"));
+    HEVCAL_ASSIGN_OR_RETURN(inputs.cycle, catalog.ResolveCycle(db, request.cycle, "/cycle"));
+    HEVCAL_RETURN_IF_ERROR(catalog.CheckSocInWindow(db, inputs.vehicle, inputs.initial_soc_pct, "/initial_soc_pct"));
+    return inputs;
+  }
+
+  Result<SimulateResult> RunTyped(const JobContext& context, const SimulateRequest& request,
+                                  const SimulateInputs& inputs) const override {
+    service::Catalog& catalog = context.catalog();
     storage::Database& db = context.db();
-    HEVCAL_ASSIGN_OR_RETURN(const LoadedVehicle vehicle, LoadVehicle(db, inputs.at("vehicle")));
-    HEVCAL_ASSIGN_OR_RETURN(const Calibration calibration, LoadCalibration(db, inputs.at("calibration")));
-    HEVCAL_ASSIGN_OR_RETURN(const SweepCycle cycle, LoadCycle(db, inputs.at("cycle")));
-    HEVCAL_ASSIGN_OR_RETURN(const Simulator simulator, Simulator::Create(vehicle.vehicle, calibration));
-    const double soc_pct = inputs.at("initial_soc_pct").get<double>();
-    const bool timeseries = context.request().value("timeseries", true);
+    HEVCAL_ASSIGN_OR_RETURN(const auto vehicle, catalog.Vehicle(db, inputs.vehicle.name, inputs.vehicle.version));
+    HEVCAL_ASSIGN_OR_RETURN(const auto calibration,
+                            catalog.Calibration(db, inputs.calibration.name, inputs.calibration.version));
+    HEVCAL_ASSIGN_OR_RETURN(const auto cycle, catalog.Ready(db, inputs.cycle));
+    const Calibration& cal = calibration->document.calibration;
+    HEVCAL_ASSIGN_OR_RETURN(const Simulator simulator, Simulator::Create(vehicle->model, cal));
 
     SimulationOptions options;
-    options.initial_soc = units::PctToFraction(soc_pct);
-    options.record_timeseries = timeseries;
-    options.segments = cycle.segments;
+    options.initial_soc = units::PctToFraction(inputs.initial_soc_pct);
+    options.record_timeseries = request.timeseries;
+    options.segments = cycle->segments;
     options.cancel = context.cancel_flag();
     options.progress = [&context](double fraction) { context.ReportProgress(0.98 * fraction); };
-    HEVCAL_ASSIGN_OR_RETURN(const SimulationResult result, simulator.Run(cycle.cycle, options));
+    HEVCAL_ASSIGN_OR_RETURN(const SimulationResult result, simulator.Run(cycle->cycle, options));
 
-    codec::RunLabels labels;
-    labels.cycle = cycle.name;
-    labels.calibration = calibration.name;
-    labels.strategy = std::string(StrategyName(calibration.torque_split.strategy));
-    labels.segment_names = cycle.segment_names;
-    labels.weights = cycle.weights;
-    const Json summary = codec::SimulationSummaryToJson(result, labels);
+    const codec::RunLabels labels = codec::LabelsFor(*cycle, cal.name, std::string(StrategyName(cal.torque_split.strategy)));
+    SimulateResult out;
+    out.summary = codec::SimulationSummaryToJson(result, labels);
 
     storage::RunRecord run;
     run.job_id = context.job_id();
-    run.vehicle_name = inputs["vehicle"]["name"].get<std::string>();
-    run.vehicle_version = inputs["vehicle"]["version"].get<std::int64_t>();
-    run.calibration_name = inputs["calibration"]["name"].get<std::string>();
-    run.calibration_version = inputs["calibration"]["version"].get<std::int64_t>();
-    run.cycle = cycle.name;
-    run.cycle_inputs = inputs["cycle"].dump();
-    run.initial_soc_pct = soc_pct;
-    run.summary = summary.dump();
+    run.vehicle_name = inputs.vehicle.name;
+    run.vehicle_version = inputs.vehicle.version;
+    run.calibration_name = inputs.calibration.name;
+    run.calibration_version = inputs.calibration.version;
+    run.cycle = cycle->name;
+    run.cycle_inputs = codec::ResolvedCycleToJson(inputs.cycle).dump();
+    run.initial_soc_pct = inputs.initial_soc_pct;
+    run.summary = out.summary.dump();
     run.created_by = context.created_by();
-    const std::string csv = timeseries ? codec::TimeSeriesToCsv(result.timeseries) : std::string();
-    const std::string json = TimeSeriesColumns(timeseries ? std::span<const TimeSeriesRow>(result.timeseries)
-                                                                  : std::span<const TimeSeriesRow>()).dump();
-    HEVCAL_ASSIGN_OR_RETURN(const std::int64_t run_id, storage::InsertRun(db, run, csv, json));
-    return Json{{"run_id", run_id}, {"summary", summary}};
+    const std::span<const TimeSeriesRow> rows =
+        request.timeseries ? std::span<const TimeSeriesRow>(result.timeseries) : std::span<const TimeSeriesRow>();
+    const std::string csv = request.timeseries ? codec::TimeSeriesToCsv(result.timeseries) : std::string();
+    HEVCAL_ASSIGN_OR_RETURN(out.run_id, storage::InsertRun(db, run, csv, codec::TimeSeriesColumnsJson(rows).dump()));
+    return out;
   }
 };
 

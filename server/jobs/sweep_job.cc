@@ -6,116 +6,174 @@
 // Request: {"type": "sweep", "vehicle": REF (optional: the first calibration's source
 //           vehicle), "calibrations": [REF, ...], "cycles": [CYCLE, ...],
 //           "initial_soc_pct": [30, 35, 40] (or one number; default [35]), "reference": 0}
+// Inputs:  {"vehicle", "calibrations": [...], "cycles": [...], "initial_soc_pct": [...], "reference"}
 // Result:  {"table": {sweep table JSON, server/codec/run_json.h}, "csv": "..."}
 #include "core/sweep.h"
 #include "core/units.h"
 #include "server/codec/run_json.h"
-#include "server/jobs/job_inputs.h"
+#include "server/jobs/job_fields.h"
 #include "server/jobs/job_runner.h"
-#include "server/storage/calibration_repository.h"
 
 namespace hevcal::jobs {
 namespace {
 
+using codec::Optional;
+using codec::Required;
+using codec::StructCodec;
+
 constexpr std::size_t kMaxColumns = 20000;
 
-Result<const Json*> NonEmptyArray(const Json& request, const char* key) {
-  const auto it = request.find(key);
-  if (it == request.end() || !it->is_array() || it->empty()) {
-    return Status::FieldError(std::string("/") + key, "expected a non-empty array");
-  }
-  return &*it;
+struct SweepRequest : JobRequest {
+  std::optional<VersionReference> vehicle;
+  std::vector<VersionReference> calibrations;
+  std::vector<VersionReference> cycles;
+  std::vector<double> initial_soc_pct = {35.0};
+  Json reference = 0;  // checked against the number of columns at submit
+};
+
+struct SweepInputs : JobInputs {
+  ResolvedVersion vehicle;
+  std::vector<ResolvedVersion> calibrations;
+  std::vector<ResolvedCycle> cycles;
+  std::vector<double> initial_soc_pct;
+  std::int64_t reference = 0;
+};
+
+struct SweepResult {
+  Json table;
+  std::string csv;
+};
+
+const StructCodec<SweepRequest>& RequestFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<SweepRequest>();
+    c->Member("calibrations", &SweepRequest::calibrations,
+              codec::ArrayType(ReferenceType(true), "expected a non-empty array"), Required("expected a non-empty array"),
+              "the calibrations, each named once")
+        .Member("cycles", &SweepRequest::cycles, codec::ArrayType(ReferenceType(), "expected a non-empty array"),
+                Required("expected a non-empty array"), "the cycles (stored, or eec / eec2), each named once")
+        .Member("initial_soc_pct", &SweepRequest::initial_soc_pct, SocListType(), Optional(),
+                "initial SOCs in %: a number or a list; default [35]")
+        .Member("reference", &SweepRequest::reference,
+                codec::JsonType(Json{{"type", "integer"}, {"minimum", 0}}), Optional(),
+                "the column the differences are against (columns: calibration-major, then cycle, then SOC); default 0")
+        .Member("vehicle", &SweepRequest::vehicle, ReferenceType(),
+                "the vehicle; default the first calibration's source vehicle");
+    return c;
+  }();
+  return *codec;
 }
 
-class SweepRunner final : public JobRunner {
+const StructCodec<SweepInputs>& InputFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<SweepInputs>();
+    c->Member("vehicle", &SweepInputs::vehicle, ResolvedVersionType(), Required(), "the vehicle version")
+        .Member("calibrations", &SweepInputs::calibrations, codec::ArrayType(ResolvedVersionType(), "expected versions"),
+                Required(), "the calibration versions")
+        .Member("cycles", &SweepInputs::cycles, codec::ArrayType(ResolvedCycleType(), "expected cycles"), Required(),
+                "the cycle versions")
+        .Member("initial_soc_pct", &SweepInputs::initial_soc_pct, SocListType(), Required(), "initial SOCs, %")
+        .Member("reference", &SweepInputs::reference, codec::IntegerType(0, "expected a column index"), Required(),
+                "the reference column");
+    return c;
+  }();
+  return *codec;
+}
+
+const StructCodec<SweepResult>& ResultFields() {
+  static const auto* codec = [] {
+    auto* c = new StructCodec<SweepResult>();
+    c->Member("table", &SweepResult::table, codec::JsonType(codec::SweepTableSchema()), Required(), "the table")
+        .Member("csv", &SweepResult::csv, codec::StringType(), Required(), "the same table as CSV");
+    return c;
+  }();
+  return *codec;
+}
+
+class SweepRunner final : public TypedJobRunner<SweepRequest, SweepInputs, SweepResult> {
  public:
   std::string_view type() const override { return "sweep"; }
+  std::string_view summary() const override {
+    return "every calibration x cycle x initial SOC simulated into one table with % differences";
+  }
 
-  Result<Json> Prepare(storage::Database& db, const Json& request) const override {
-    HEVCAL_RETURN_IF_ERROR(
-        CheckFields(request, {"type", "vehicle", "calibrations", "cycles", "initial_soc_pct", "reference"}));
-    HEVCAL_ASSIGN_OR_RETURN(const Json* calibration_refs, NonEmptyArray(request, "calibrations"));
-    HEVCAL_ASSIGN_OR_RETURN(const Json* cycle_refs, NonEmptyArray(request, "cycles"));
-    HEVCAL_ASSIGN_OR_RETURN(const Json socs, InitialSocPctList(request));
-    Json calibrations = Json::array();
-    for (std::size_t i = 0; i < calibration_refs->size(); ++i) {
-      HEVCAL_ASSIGN_OR_RETURN(
-          Json resolved, ResolveCalibrationRef(db, (*calibration_refs)[i], "/calibrations/" + std::to_string(i)));
-      for (const Json& earlier : calibrations) {
-        if (earlier == resolved) {
-          return Status::FieldError("/calibrations/" + std::to_string(i), "names a calibration version twice");
+ protected:
+  const StructCodec<SweepRequest>& RequestCodec() const override { return RequestFields(); }
+  const StructCodec<SweepInputs>& InputsCodec() const override { return InputFields(); }
+  const StructCodec<SweepResult>& ResultCodec() const override { return ResultFields(); }
+
+  Result<SweepInputs> PrepareTyped(service::Catalog& catalog, storage::Database& db,
+                                   const SweepRequest& request) const override {
+    SweepInputs inputs;
+    inputs.initial_soc_pct = request.initial_soc_pct;
+    for (std::size_t i = 0; i < request.calibrations.size(); ++i) {
+      const std::string pointer = "/calibrations/" + std::to_string(i);
+      HEVCAL_ASSIGN_OR_RETURN(ResolvedVersion resolved, catalog.ResolveCalibration(db, request.calibrations[i], pointer));
+      for (const ResolvedVersion& earlier : inputs.calibrations) {
+        if (earlier.name == resolved.name && earlier.version == resolved.version) {
+          return Status::FieldError(pointer, "names a calibration version twice");
         }
       }
-      calibrations.push_back(std::move(resolved));
+      inputs.calibrations.push_back(std::move(resolved));
     }
-    Json cycles = Json::array();
-    for (std::size_t i = 0; i < cycle_refs->size(); ++i) {
-      HEVCAL_ASSIGN_OR_RETURN(Json resolved, ResolveCycleRef(db, (*cycle_refs)[i], "/cycles/" + std::to_string(i)));
-      for (const Json& earlier : cycles) {
-        if (earlier["name"] == resolved["name"]) {
-          return Status::FieldError("/cycles/" + std::to_string(i), "names a cycle twice");
-        }
+    for (std::size_t i = 0; i < request.cycles.size(); ++i) {
+      const std::string pointer = "/cycles/" + std::to_string(i);
+      HEVCAL_ASSIGN_OR_RETURN(ResolvedCycle resolved, catalog.ResolveCycle(db, request.cycles[i], pointer));
+      for (const ResolvedCycle& earlier : inputs.cycles) {
+        if (earlier.name == resolved.name) return Status::FieldError(pointer, "names a cycle twice");
       }
-      cycles.push_back(std::move(resolved));
+      inputs.cycles.push_back(std::move(resolved));
     }
-    const std::size_t columns = calibrations.size() * cycles.size() * socs.size();
+    const std::size_t columns = inputs.calibrations.size() * inputs.cycles.size() * inputs.initial_soc_pct.size();
     if (columns > kMaxColumns) {
       return Status::InvalidArgument("a sweep has at most " + std::to_string(kMaxColumns) + " columns, this one " +
                                      std::to_string(columns));
     }
-    int reference = 0;
-    if (const auto it = request.find("reference"); it != request.end() && !it->is_null()) {
-      if (!it->is_number_integer() || it->get<std::int64_t>() < 0 ||
-          it->get<std::int64_t>() >= static_cast<std::int64_t>(columns)) {
-        return Status::FieldError("/reference", "expected a column index 0.." + std::to_string(columns - 1));
-      }
-      reference = it->get<int>();
+    const Json& reference = request.reference;
+    if (!reference.is_number_integer() || reference.get<std::int64_t>() < 0 ||
+        reference.get<std::int64_t>() >= static_cast<std::int64_t>(columns)) {
+      return Status::FieldError("/reference", "expected a column index 0.." + std::to_string(columns - 1));
     }
-    Json vehicle_reference;
-    if (request.contains("vehicle")) {
-      vehicle_reference = request["vehicle"];
+    inputs.reference = reference.get<std::int64_t>();
+    VersionReference vehicle;
+    if (request.vehicle) {
+      vehicle = *request.vehicle;
     } else {
-      HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationInfo first,
-                              storage::GetCalibrationInfo(db, calibrations[0]["name"].get<std::string>(),
-                                                          calibrations[0]["version"].get<std::int64_t>()));
-      const Json source = Json::parse(first.source, nullptr, false);
-      if (!source.is_object() || !source.contains("vehicle") || !source["vehicle"].is_object()) {
-        return Status::FieldError("/vehicle", "missing, and the first calibration's source names no vehicle");
-      }
-      vehicle_reference = source["vehicle"];
-      vehicle_reference.erase("sha256");
+      HEVCAL_ASSIGN_OR_RETURN(vehicle,
+                              catalog.SourceVehicle(db, inputs.calibrations[0], "/vehicle",
+                                                    "missing, and the first calibration's source names no vehicle"));
     }
-    HEVCAL_ASSIGN_OR_RETURN(const Json vehicle, ResolveVehicleRef(db, vehicle_reference, "/vehicle"));
-    HEVCAL_RETURN_IF_ERROR(CheckInitialSocWindow(db, vehicle, socs));
-    return Json{{"vehicle", vehicle},
-                {"calibrations", calibrations},
-                {"cycles", cycles},
-                {"initial_soc_pct", socs},
-                {"reference", reference}};
+    HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, vehicle, "/vehicle"));
+    for (std::size_t i = 0; i < inputs.initial_soc_pct.size(); ++i) {
+      HEVCAL_RETURN_IF_ERROR(catalog.CheckSocInWindow(db, inputs.vehicle, inputs.initial_soc_pct[i],
+                                                      "/initial_soc_pct/" + std::to_string(i)));
+    }
+    return inputs;
   }
 
-  Result<Json> Run(const JobContext& context) const override {
-    const Json& inputs = context.inputs();
+  Result<SweepResult> RunTyped(const JobContext& context, const SweepRequest&,
+                               const SweepInputs& inputs) const override {
+    service::Catalog& catalog = context.catalog();
     storage::Database& db = context.db();
-    HEVCAL_ASSIGN_OR_RETURN(const LoadedVehicle vehicle, LoadVehicle(db, inputs.at("vehicle")));
+    HEVCAL_ASSIGN_OR_RETURN(const auto vehicle, catalog.Vehicle(db, inputs.vehicle.name, inputs.vehicle.version));
     SweepSpec spec;
-    for (const Json& calibration : inputs.at("calibrations")) {
-      HEVCAL_ASSIGN_OR_RETURN(Calibration loaded, LoadCalibration(db, calibration));
-      spec.calibrations.push_back(std::move(loaded));
+    for (const ResolvedVersion& c : inputs.calibrations) {
+      HEVCAL_ASSIGN_OR_RETURN(const auto calibration, catalog.Calibration(db, c.name, c.version));
+      spec.calibrations.push_back(calibration->document.calibration);
     }
-    for (const Json& cycle : inputs.at("cycles")) {
-      HEVCAL_ASSIGN_OR_RETURN(SweepCycle loaded, LoadCycle(db, cycle));
-      spec.cycles.push_back(std::move(loaded));
+    for (const ResolvedCycle& c : inputs.cycles) {
+      HEVCAL_ASSIGN_OR_RETURN(const auto cycle, catalog.Ready(db, c));
+      spec.cycles.push_back(*cycle);
     }
-    for (const Json& soc : inputs.at("initial_soc_pct")) spec.initial_socs.push_back(units::PctToFraction(soc.get<double>()));
-    spec.reference_column = inputs.at("reference").get<int>();
+    for (const double soc : inputs.initial_soc_pct) spec.initial_socs.push_back(units::PctToFraction(soc));
+    spec.reference_column = static_cast<int>(inputs.reference);
     spec.threads = 1;
     spec.cancel = context.cancel_flag();
     spec.progress = [&context](int done, int total) {
       context.ReportProgress(total > 0 ? 0.99 * done / total : 0.0);
     };
-    HEVCAL_ASSIGN_OR_RETURN(const SweepTable table, RunSweep(vehicle.vehicle, spec));
-    return Json{{"table", codec::SweepTableToJson(table)}, {"csv", codec::SweepTableToCsv(table)}};
+    HEVCAL_ASSIGN_OR_RETURN(const SweepTable table, RunSweep(vehicle->model, spec));
+    return SweepResult{codec::SweepTableToJson(table), codec::SweepTableToCsv(table)};
   }
 };
 

@@ -485,11 +485,11 @@ Result<OptimizeResult> OptimizeCalibration(const OptimizeSpec& spec_in) {
 }
 
 Result<double> DpOptimumCorrectedFuelG(const std::shared_ptr<const Vehicle>& vehicle,
-                                       const std::vector<SweepCycle>& cycles, const std::vector<double>& initial_socs,
+                                       const std::vector<ReadyCycle>& cycles, const std::vector<double>& initial_socs,
                                        const DpParams& base) {
   HEVCAL_ASSIGN_OR_RETURN(Powertrain pt, Powertrain::Create(vehicle));
   double total = 0.0;
-  for (const SweepCycle& c : cycles) {
+  for (const ReadyCycle& c : cycles) {
     for (double soc : initial_socs) {
       DpParams p = base;
       p.initial_soc = soc;

@@ -85,7 +85,7 @@ struct OptimizeSpec {
   Calibration start;                       // cost-function strategy; its schedule is regenerated
   GenerationParams generation;             // the start's generation parameters
   bool soc_dependent = true;               // regenerate a 3-D (true) or 2-D schedule
-  std::vector<SweepCycle> cycles;          // at least one
+  std::vector<ReadyCycle> cycles;          // at least one
   std::vector<double> initial_socs = {0.35};
   std::vector<OptimizeParameter> parameters = DefaultOptimizeParameters();
   std::vector<int> k_exp_values;           // odd, 1..15; empty = 1, 3, 5 and the start's
@@ -152,7 +152,7 @@ std::vector<double> StartValues(const OptimizeSpec& spec);
 // segments) on every cycle × initial SOC, its SOC-corrected fuel summed over the runs in
 // the optimizer's order. Compare with Evaluation::corrected_fuel_g (GapToOptimumPct).
 Result<double> DpOptimumCorrectedFuelG(const std::shared_ptr<const Vehicle>& vehicle,
-                                       const std::vector<SweepCycle>& cycles, const std::vector<double>& initial_socs,
+                                       const std::vector<ReadyCycle>& cycles, const std::vector<double>& initial_socs,
                                        const DpParams& base = {});
 
 }  // namespace hevcal::optimize

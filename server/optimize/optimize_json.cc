@@ -162,7 +162,7 @@ Status ApplyStartCalibration(const codec::CalibrationDocument& start, OptimizeSp
 Json OptimizedSource(const OptimizeResult& r, const OptimizeSpec& spec, const Json& start_source,
                      std::optional<double> dp_corrected_fuel_g) {
   Json cycles = Json::array();
-  for (const SweepCycle& c : spec.cycles) cycles.push_back(c.name);
+  for (const ReadyCycle& c : spec.cycles) cycles.push_back(c.name);
   Json socs = Json::array();
   for (double s : spec.initial_socs) socs.push_back(RoundSignificant(units::FractionToPct(s)));
   Json j = {{"kind", "optimized"},
@@ -182,6 +182,34 @@ Json OptimizedSource(const OptimizeResult& r, const OptimizeSpec& spec, const Js
         RoundSignificant(GapToOptimumPct(r.start_evaluation.corrected_fuel_g, *dp_corrected_fuel_g));
   }
   return j;
+}
+
+Json OptimizeReportSchema() {
+  const Json number{{"type", "number"}};
+  const Json evaluation{{"type", "object"},
+                        {"required", {"objective", "soc_corrected_fuel_g", "max_abs_soc_change_pct", "feasible"}},
+                        {"properties",
+                         {{"objective", number},
+                          {"soc_corrected_fuel_g", number},
+                          {"max_abs_soc_change_pct", number},
+                          {"feasible", {{"type", "boolean"}}},
+                          {"runs", {{"type", "array"}, {"items", {{"type", "object"}}}}}}}};
+  return Json{{"type", "object"},
+              {"required", {"kind", "algorithm", "evaluations", "parameters", "start", "best", "history"}},
+              {"properties",
+               {{"kind", {{"const", "optimize_report"}}},
+                {"algorithm", {{"type", "string"}}},
+                {"evaluations", {{"type", "integer"}}},
+                {"elapsed_s", number},
+                {"search_results", {{"type", "array"}}},
+                {"max_abs_soc_change_pct", number},
+                {"soc_dependent", {{"type", "boolean"}}},
+                {"parameters", {{"type", "array"}, {"items", {{"type", "object"}}}}},
+                {"k_exp", {{"type", "object"}}},
+                {"start", evaluation},
+                {"best", evaluation},
+                {"improvement_pct", number},
+                {"history", {{"type", "array"}, {"items", {{"type", "object"}}}}}}}};
 }
 
 }  // namespace hevcal::optimize

@@ -48,6 +48,8 @@ using Json = nlohmann::json;
 Status OptimizeOptionsFromJson(const Json& j, OptimizeSpec* spec, const std::string& pointer = "");
 Json OptimizeOptionsToJson(const OptimizeSpec& spec);
 Json OptimizeReportToJson(const OptimizeResult& r, const OptimizeSpec& spec);
+// The JSON Schema of the report.
+Json OptimizeReportSchema();
 // The figures of one evaluation's runs ("runs" of the report).
 Json RunFiguresToJson(const std::vector<RunFigures>& runs);
 

@@ -2,7 +2,6 @@
 
 #include "server/storage/versioned_repository.h"
 #include "server/util/sha256.h"
-#include "server/util/time.h"
 
 namespace hevcal::storage {
 namespace {
@@ -73,7 +72,7 @@ Result<CalibrationPut> PutInTransaction(Database& db, const NewCalibration& c) {
   info.job_id = c.job_id;
   info.note = c.note;
   info.created_by = c.created_by;
-  info.created_at = util::NowRfc3339();
+  info.created_at = db.clock().NowRfc3339();
   HEVCAL_ASSIGN_OR_RETURN(
       Statement insert,
       db.Prepare("INSERT INTO calibrations (name, version, sha256, content, source, state, job_id, note, "
@@ -166,7 +165,7 @@ Result<CalibrationInfo> ReleaseCalibration(Database& db, std::string_view name, 
   }
   info.state = "released";
   info.released_by = std::string(released_by);
-  info.released_at = util::NowRfc3339();
+  info.released_at = db.clock().NowRfc3339();
   info.release_note = std::string(note);
   HEVCAL_ASSIGN_OR_RETURN(Statement update,
                           db.Prepare("UPDATE calibrations SET state = 'released', released_by = ?3, released_at = ?4, "

@@ -136,7 +136,8 @@ bool Statement::ColumnIsNull(int column) const {
 
 // ---- Database ----
 
-Database::Database(sqlite3* handle, std::string path) : handle_(handle), path_(std::move(path)) {}
+Database::Database(sqlite3* handle, std::string path, const util::Clock* clock)
+    : handle_(handle), path_(std::move(path)), clock_(clock != nullptr ? clock : &util::SystemClock()) {}
 
 Database::~Database() {
   for (auto& [sql, entry] : cache_) sqlite3_finalize(entry->stmt);
@@ -156,7 +157,7 @@ Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
     return SqliteStatus(code, "cannot open " + path + ": " + message);
   }
   sqlite3_extended_result_codes(handle, 1);
-  std::unique_ptr<Database> db(new Database(handle, path));
+  std::unique_ptr<Database> db(new Database(handle, path, options.clock));
   sqlite3_busy_timeout(handle, options.busy_timeout_ms);
   HEVCAL_ASSIGN_OR_RETURN(Statement journal, db->Prepare("PRAGMA journal_mode=WAL"));
   HEVCAL_ASSIGN_OR_RETURN(const bool row, journal.Step());
@@ -250,14 +251,17 @@ Result<std::unique_ptr<DatabasePool>> DatabasePool::Open(const std::string& path
   std::unique_ptr<DatabasePool> pool(new DatabasePool(path));
   for (int i = 0; i < std::max(size, 1); ++i) {
     HEVCAL_ASSIGN_OR_RETURN(std::unique_ptr<Database> db, Database::Open(path, options));
-    pool->idle_.push_back(std::move(db));
+    pool->Release(std::move(db));
   }
   return pool;
 }
 
 DatabasePool::Lease DatabasePool::Acquire() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  available_.wait(lock, [this] { return !idle_.empty(); });
+  MutexLock lock(&mutex_);
+  available_.Wait(&mutex_, [this] {
+    mutex_.AssertHeld();
+    return !idle_.empty();
+  });
   std::unique_ptr<Database> db = std::move(idle_.back());
   idle_.pop_back();
   return Lease(this, std::move(db));
@@ -265,10 +269,10 @@ DatabasePool::Lease DatabasePool::Acquire() {
 
 void DatabasePool::Release(std::unique_ptr<Database> db) {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     idle_.push_back(std::move(db));
   }
-  available_.notify_one();
+  available_.Signal();
 }
 
 DatabasePool::Lease::~Lease() {

@@ -20,7 +20,9 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/mutex.h"
 #include "core/status.h"
+#include "server/util/clock.h"
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -35,6 +37,9 @@ struct DatabaseOptions {
   int busy_timeout_ms = 5000;
   // Open an existing database only (no create). Default false.
   bool must_exist = false;
+  // What stamps stored rows (created_at, ...); null = util::SystemClock(). Not owned; it
+  // must outlive the connection.
+  const util::Clock* clock = nullptr;
 };
 
 class Database;
@@ -114,6 +119,8 @@ class Database {
   Result<std::int64_t> QueryInt(std::string_view sql);
 
   std::int64_t LastInsertRowId() const;
+  // The clock of DatabaseOptions::clock: the repositories stamp rows with it.
+  const util::Clock& clock() const { return *clock_; }
   // True inside BEGIN ... COMMIT.
   bool InTransaction() const;
   const std::string& path() const { return path_; }
@@ -126,10 +133,11 @@ class Database {
     sqlite3_stmt* stmt = nullptr;
     bool in_use = false;
   };
-  Database(sqlite3* handle, std::string path);
+  Database(sqlite3* handle, std::string path, const util::Clock* clock);
 
   sqlite3* handle_;
   std::string path_;
+  const util::Clock* clock_;
   std::unordered_map<std::string, std::unique_ptr<CachedStatement>> cache_;
 };
 
@@ -184,9 +192,9 @@ class DatabasePool {
   void Release(std::unique_ptr<Database> db);
 
   std::string path_;
-  std::mutex mutex_;
-  std::condition_variable available_;
-  std::vector<std::unique_ptr<Database>> idle_;  // GUARDED_BY(mutex_)
+  Mutex mutex_;
+  CondVar available_;
+  std::vector<std::unique_ptr<Database>> idle_ GUARDED_BY(mutex_);
 };
 
 }  // namespace hevcal::storage

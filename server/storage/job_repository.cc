@@ -1,6 +1,5 @@
 #include "server/storage/job_repository.h"
 
-#include "server/util/time.h"
 
 namespace hevcal::storage {
 namespace {
@@ -13,7 +12,7 @@ JobRecord ReadJob(const Statement& row) {
   JobRecord job;
   job.id = row.ColumnInt(0);
   job.type = row.ColumnString(1);
-  job.status = row.ColumnString(2);
+  job.status = ParseJobStatus(row.ColumnText(2)).value_or(JobStatus::kFailed);
   job.progress = row.ColumnDouble(3);
   job.request = row.ColumnString(4);
   job.inputs = row.ColumnString(5);
@@ -45,13 +44,32 @@ Result<std::vector<std::int64_t>> Ids(Database& db, std::string_view sql, std::i
 
 }  // namespace
 
-bool IsFinishedJobStatus(std::string_view status) {
-  return status == "succeeded" || status == "failed" || status == "cancelled";
+std::string_view JobStatusName(JobStatus status) {
+  switch (status) {
+    case JobStatus::kQueued: return "queued";
+    case JobStatus::kRunning: return "running";
+    case JobStatus::kSucceeded: return "succeeded";
+    case JobStatus::kFailed: return "failed";
+    case JobStatus::kCancelled: return "cancelled";
+    case JobStatus::kInterrupted: return "interrupted";
+  }
+  return "failed";
+}
+
+std::optional<JobStatus> ParseJobStatus(std::string_view name) {
+  for (const JobStatus status : kJobStatuses) {
+    if (JobStatusName(status) == name) return status;
+  }
+  return std::nullopt;
+}
+
+bool IsFinishedJobStatus(JobStatus status) {
+  return status == JobStatus::kSucceeded || status == JobStatus::kFailed || status == JobStatus::kCancelled;
 }
 
 Result<std::int64_t> InsertJob(Database& db, std::string_view type, std::string_view request_json,
                                std::string_view inputs_json, std::string_view created_by) {
-  const std::string now = util::NowRfc3339();
+  const std::string now = db.clock().NowRfc3339();
   HEVCAL_ASSIGN_OR_RETURN(
       Statement insert,
       db.Prepare("INSERT INTO jobs (type, status, request, inputs, history, created_by, created_at) "
@@ -78,7 +96,8 @@ Result<std::vector<JobRecord>> ListJobs(Database& db, const JobFilter& filter) {
       db.Prepare("SELECT " + std::string(kColumns) +
                  " FROM jobs WHERE (?1 = '' OR status = ?1) AND (?2 = '' OR type = ?2) "
                  "AND (?3 <= 0 OR id < ?3) ORDER BY id DESC LIMIT ?4"));
-  select.BindAll(filter.status, filter.type, filter.before_id, static_cast<std::int64_t>(filter.limit));
+  const std::string_view status = filter.status ? JobStatusName(*filter.status) : std::string_view();
+  select.BindAll(status, filter.type, filter.before_id, static_cast<std::int64_t>(filter.limit));
   std::vector<JobRecord> jobs;
   while (true) {
     HEVCAL_ASSIGN_OR_RETURN(const bool row, select.Step());
@@ -96,7 +115,7 @@ Result<std::optional<int>> ClaimJob(Database& db, std::int64_t id) {
                  "history = json_insert(history, '$[#]', "
                  "json_object('status', 'running', 'at', ?2, 'attempt', attempts + 1)) "
                  "WHERE id = ?1 AND status IN ('queued', 'interrupted') RETURNING attempts"));
-  update.BindAll(id, util::NowRfc3339());
+  update.BindAll(id, db.clock().NowRfc3339());
   HEVCAL_ASSIGN_OR_RETURN(const bool row, update.Step());
   if (!row) return std::optional<int>();
   const int attempt = static_cast<int>(update.ColumnInt(0));
@@ -112,9 +131,9 @@ Status SetJobProgress(Database& db, std::int64_t id, double progress) {
   return update.Run();
 }
 
-Status FinishJob(Database& db, std::int64_t id, std::string_view status, std::string_view result_json,
+Status FinishJob(Database& db, std::int64_t id, JobStatus status, std::string_view result_json,
                  std::string_view error_json) {
-  if (!IsFinishedJobStatus(status)) return Status::Internal("FinishJob with status " + std::string(status));
+  if (!IsFinishedJobStatus(status)) return Status::Internal("FinishJob with status " + std::string(JobStatusName(status)));
   HEVCAL_ASSIGN_OR_RETURN(
       Statement update,
       db.Prepare("UPDATE jobs SET status = ?2, finished_at = ?3, "
@@ -122,7 +141,7 @@ Status FinishJob(Database& db, std::int64_t id, std::string_view status, std::st
                  "result = nullif(?4, ''), error = nullif(?5, ''), "
                  "history = json_insert(history, '$[#]', json_object('status', ?2, 'at', ?3)) "
                  "WHERE id = ?1 AND status = 'running'"));
-  update.BindAll(id, status, util::NowRfc3339(), result_json, error_json);
+  update.BindAll(id, JobStatusName(status), db.clock().NowRfc3339(), result_json, error_json);
   return update.Run();
 }
 
@@ -133,7 +152,7 @@ Status RequeueJob(Database& db, std::int64_t id) {
                  "history = json_insert(history, '$[#]', "
                  "json_object('status', 'queued', 'at', ?2, 'reason', 'server shutdown')) "
                  "WHERE id = ?1 AND status = 'running'"));
-  update.BindAll(id, util::NowRfc3339());
+  update.BindAll(id, db.clock().NowRfc3339());
   return update.Run();
 }
 
@@ -143,7 +162,7 @@ Result<bool> CancelWaitingJob(Database& db, std::int64_t id) {
       db.Prepare("UPDATE jobs SET status = 'cancelled', finished_at = ?2, cancel_requested = 1, "
                  "history = json_insert(history, '$[#]', json_object('status', 'cancelled', 'at', ?2)) "
                  "WHERE id = ?1 AND status IN ('queued', 'interrupted') RETURNING id"));
-  update.BindAll(id, util::NowRfc3339());
+  update.BindAll(id, db.clock().NowRfc3339());
   HEVCAL_ASSIGN_OR_RETURN(const bool row, update.Step());
   if (row) HEVCAL_RETURN_IF_ERROR(update.Run());
   return row;
@@ -159,7 +178,7 @@ Status MarkJobCancelRequested(Database& db, std::int64_t id) {
 Result<RecoveredJobs> RecoverJobs(Database& db, int max_interruptions) {
   HEVCAL_ASSIGN_OR_RETURN(Transaction transaction, Transaction::Begin(db));
   RecoveredJobs recovered;
-  const std::string now = util::NowRfc3339();
+  const std::string now = db.clock().NowRfc3339();
   HEVCAL_ASSIGN_OR_RETURN(
       recovered.failed,
       Ids(db, "SELECT id FROM jobs WHERE status = 'running' AND interruptions + 1 >= ?1 ORDER BY id",

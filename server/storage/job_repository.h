@@ -23,15 +23,20 @@
 
 namespace hevcal::storage {
 
-inline constexpr std::string_view kJobStatuses[] = {"queued",    "running",  "succeeded",
-                                                    "failed",    "cancelled", "interrupted"};
+enum class JobStatus { kQueued, kRunning, kSucceeded, kFailed, kCancelled, kInterrupted };
+inline constexpr JobStatus kJobStatuses[] = {JobStatus::kQueued,    JobStatus::kRunning,   JobStatus::kSucceeded,
+                                             JobStatus::kFailed,    JobStatus::kCancelled, JobStatus::kInterrupted};
+// The one string conversion: "queued", "running", "succeeded", "failed", "cancelled",
+// "interrupted" (the column's values and the API's).
+std::string_view JobStatusName(JobStatus status);
+std::optional<JobStatus> ParseJobStatus(std::string_view name);
 // True for succeeded, failed and cancelled.
-bool IsFinishedJobStatus(std::string_view status);
+bool IsFinishedJobStatus(JobStatus status);
 
 struct JobRecord {
   std::int64_t id = 0;
   std::string type;
-  std::string status;
+  JobStatus status = JobStatus::kQueued;
   double progress = 0.0;  // 0..1
   std::string request;    // JSON text
   std::string inputs;     // JSON text
@@ -54,7 +59,7 @@ Result<std::int64_t> InsertJob(Database& db, std::string_view type, std::string_
 Result<JobRecord> GetJob(Database& db, std::int64_t id);
 
 struct JobFilter {
-  std::string status;  // empty: any
+  std::optional<JobStatus> status;  // empty: any
   std::string type;    // empty: any
   int limit = 50;
   std::int64_t before_id = 0;  // > 0: only ids below (paging)
@@ -67,7 +72,7 @@ Result<std::vector<JobRecord>> ListJobs(Database& db, const JobFilter& filter);
 Result<std::optional<int>> ClaimJob(Database& db, std::int64_t id);
 Status SetJobProgress(Database& db, std::int64_t id, double progress);
 // running -> succeeded (progress 1, `result_json`), failed (`error_json`) or cancelled.
-Status FinishJob(Database& db, std::int64_t id, std::string_view status, std::string_view result_json,
+Status FinishJob(Database& db, std::int64_t id, JobStatus status, std::string_view result_json,
                  std::string_view error_json);
 // running -> queued, for a graceful shutdown.
 Status RequeueJob(Database& db, std::int64_t id);

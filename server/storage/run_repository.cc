@@ -1,6 +1,5 @@
 #include "server/storage/run_repository.h"
 
-#include "server/util/time.h"
 
 namespace hevcal::storage {
 namespace {
@@ -40,7 +39,7 @@ Result<std::int64_t> InsertRun(Database& db, const RunRecord& run, std::string_v
                    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11) RETURNING id"));
     insert.BindAll(run.job_id, run.vehicle_name, run.vehicle_version, run.calibration_name, run.calibration_version,
                    run.cycle, run.cycle_inputs, run.initial_soc_pct, run.summary, run.created_by,
-                   util::NowRfc3339());
+                   db.clock().NowRfc3339());
     HEVCAL_ASSIGN_OR_RETURN(const bool row, insert.Step());
     if (!row) return Status::Internal("INSERT INTO runs returned no id");
     id = insert.ColumnInt(0);

@@ -2,7 +2,6 @@
 
 #include "server/util/random.h"
 #include "server/util/sha256.h"
-#include "server/util/time.h"
 
 namespace hevcal::storage {
 namespace {
@@ -43,7 +42,7 @@ Result<CreatedToken> CreateToken(Database& db, std::string_view role, std::strin
     created.record.name = std::string(name);
   }
   created.record.created_by = std::string(created_by);
-  created.record.created_at = util::NowRfc3339();
+  created.record.created_at = db.clock().NowRfc3339();
   HEVCAL_ASSIGN_OR_RETURN(
       Statement insert,
       db.Prepare("INSERT INTO tokens (name, role, token_sha256, created_by, created_at) "
@@ -85,7 +84,7 @@ Status RevokeToken(Database& db, std::int64_t id) {
   HEVCAL_ASSIGN_OR_RETURN(
       Statement update,
       db.Prepare("UPDATE tokens SET revoked_at = ?1 WHERE id = ?2 AND revoked_at IS NULL"));
-  update.BindAll(util::NowRfc3339(), id);
+  update.BindAll(db.clock().NowRfc3339(), id);
   HEVCAL_RETURN_IF_ERROR(update.Run());
   HEVCAL_ASSIGN_OR_RETURN(const std::int64_t changed, db.QueryInt("SELECT changes()"));
   if (changed == 0) return Status::NotFound("token " + std::to_string(id) + " not found");

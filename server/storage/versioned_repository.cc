@@ -1,7 +1,6 @@
 #include "server/storage/versioned_repository.h"
 
 #include "server/util/sha256.h"
-#include "server/util/time.h"
 
 namespace hevcal::storage {
 
@@ -102,7 +101,7 @@ Result<PutOutcome> VersionedRepository::Put(Database& db, std::string_view kind,
     outcome.info.version = (row ? max.ColumnInt(0) : 0) + 1;
   }
   outcome.info.created_by = std::string(created_by);
-  outcome.info.created_at = util::NowRfc3339();
+  outcome.info.created_at = db.clock().NowRfc3339();
   HEVCAL_ASSIGN_OR_RETURN(Statement insert, db.Prepare(sql_insert_));
   const int index = BindKey(insert, kind, name);
   insert.Bind(index, outcome.info.version);

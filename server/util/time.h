@@ -1,4 +1,5 @@
-// Wall-clock helpers for stored timestamps.
+// The system clock as RFC 3339 text, for log lines. Stored timestamps go through a Clock
+// (server/util/clock.h) instead, so that tests can fix them.
 //
 // Free functions; thread-safe.
 #ifndef HEVCAL_SERVER_UTIL_TIME_H_

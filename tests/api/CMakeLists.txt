@@ -14,3 +14,14 @@ if(TARGET hevcal_api_tests)
   find_package(pugixml REQUIRED)
   target_link_libraries(hevcal_api_tests PRIVATE hevcal_export_checks)
 endif()
+
+# The OpenAPI document against an independent validator and live answers against their
+# schemas (ajv, draft 2020-12); the npm packages come from package-lock.json (deploy/web-setup.sh).
+find_program(HEVCAL_NODE node)
+if(HEVCAL_NODE)
+  add_test(NAME api.openapi
+           COMMAND ${HEVCAL_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/openapi_test.mjs
+                   --binary $<TARGET_FILE:hevcal> --web ${PROJECT_SOURCE_DIR}/web --shared ${HEVCAL_SHARED_DIR}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(api.openapi PROPERTIES TIMEOUT 600)
+endif()

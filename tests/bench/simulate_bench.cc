@@ -80,7 +80,7 @@ void BM_Sweep1000Eec2(benchmark::State& state) {
   SweepSpec spec;
   spec.calibrations = {Generated(false), Generated(true)};
   for (int i = 0; i < 500; ++i) spec.initial_socs.push_back(0.30 + 0.10 * i / 499.0);
-  SweepCycle cycle;
+  ReadyCycle cycle;
   cycle.name = "eec2";
   cycle.cycle = Eec2().cycle;
   cycle.segments = Eec2().spans;

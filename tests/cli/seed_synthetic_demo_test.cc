@@ -6,10 +6,10 @@
 #include <gtest/gtest.h>
 
 #include "core/schedule_generator.h"
-#include "server/api/catalog.h"
 #include "server/cli/command.h"
 #include "server/cli/seed.h"
 #include "server/codec/model_json.h"
+#include "server/service/catalog.h"
 
 namespace hevcal::cli {
 namespace {
@@ -23,9 +23,10 @@ TEST(SeedSyntheticDemo, StoresTheDemoVehicleOnceAndItGeneratesASchedule) {
     ASSERT_TRUE(db.ok()) << db.status().ToString();
     ASSERT_TRUE(RunSeedSteps(**db).ok());
     ASSERT_TRUE(RunSeedSteps(**db).ok());  // idempotent: still version 1
-    auto vehicle = api::LoadResolvedVehicle(**db, "p3-synthetic-demo", 1);
+    service::Catalog catalog;
+    auto vehicle = catalog.ResolvedVehicleJson(**db, "p3-synthetic-demo", 1);
     ASSERT_TRUE(vehicle.ok()) << vehicle.status().ToString();
-    EXPECT_EQ(api::LoadResolvedVehicle(**db, "p3-synthetic-demo", 2).status().code(), StatusCode::kNotFound);
+    EXPECT_EQ(catalog.ResolvedVehicleJson(**db, "p3-synthetic-demo", 2).status().code(), StatusCode::kNotFound);
     auto model = codec::VehicleModelFromJson(*vehicle);
     ASSERT_TRUE(model.ok()) << model.status().ToString();
     EXPECT_EQ(model->engine().spec().name, "synthetic-si-2p4l");

@@ -1,14 +1,14 @@
-#include "server/api/map_form.h"
+#include "server/codec/map_form.h"
 
 #include <gtest/gtest.h>
 
 #include "server/http/multipart.h"
 
-namespace hevcal::api {
+namespace hevcal::codec {
 namespace {
 
 using Json = nlohmann::json;
-using http::FormPart;
+using codec::FormPart;
 
 FormPart File(std::string name, std::string body) { return {std::move(name), "f.csv", "text/csv", std::move(body)}; }
 FormPart Field(std::string name, std::string value) { return {std::move(name), "", "", std::move(value)}; }
@@ -111,4 +111,4 @@ TEST(Multipart, SplitsParts) {
 }
 
 }  // namespace
-}  // namespace hevcal::api
+}  // namespace hevcal::codec

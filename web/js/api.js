@@ -23,17 +23,14 @@ export const session = {
     if (value) sessionStorage.setItem(TOKEN_KEY, value);
     else sessionStorage.removeItem(TOKEN_KEY);
   },
-  user: null,  // {name, role} once signed in
+  user: null,  // {name, role, access} once signed in (GET /api/v1/whoami)
 };
 
-const ROLE_RANK = {vehicle: 0, viewer: 1, engineer: 2, releaser: 3, admin: 4};
-
-// True when the signed-in role may do `what`: 'read' | 'write' | 'release' | 'admin'.
+// True when the signed-in role may do `what`: 'read' | 'write' | 'release' | 'admin'. The
+// server says which access levels the role has (whoami's `access`); the page ranks nothing.
 export function can(what) {
-  const role = session.user ? session.user.role : '';
-  const rank = ROLE_RANK[role] ?? -1;
-  const need = {read: 1, write: 2, release: 3, admin: 4}[what] ?? 99;
-  return rank >= need;
+  const access = session.user && Array.isArray(session.user.access) ? session.user.access : [];
+  return access.includes(what);
 }
 
 let onUnauthorized = () => {};

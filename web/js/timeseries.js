@@ -1,6 +1,7 @@
 // A run's time series as stacked uPlot charts sharing one time axis: drag across a chart to
 // zoom all of them, double-click to reset; buttons zoom and pan by keyboard too.
 import uPlot from '../vendor/uPlot.esm.js';
+import {getJson} from './api.js';
 import {h} from './dom.js';
 
 // Accepts {signals:[{name,unit}], data:[[...], ...]} (uPlot layout) or {name: [...], ...}
@@ -16,30 +17,39 @@ export function normaliseSeries(body) {
   return {time: timeKey ? columns.get(timeKey) : [], columns};
 }
 
-// The charts: [title, unit, [[signal name candidates], label, colour, dash?, stepped?]...]
-const CHARTS = [
-  ['Vehicle speed', 'km/h', [
-    [['target_speed_kph', 'v_target_kph'], 'target', '#6b7280', [6, 4]],
-    [['speed_kph', 'v_kph'], 'actual', '#0072B2']]],
-  ['Gear', '', [[['gear'], 'gear', '#D55E00', null, true]]],
-  ['Battery SOC', '%', [[['soc_pct'], 'SOC', '#009E73']]],
-  ['Torque', 'N·m', [
-    [['engine_torque_nm'], 'engine', '#E69F00'],
-    [['motor_torque_nm'], 'motor', '#5B3A8C']]],
-  ['Shaft speeds', 'rpm', [
-    [['engine_speed_rpm'], 'engine', '#E69F00'],
-    [['motor_speed_rpm'], 'motor', '#5B3A8C']]],
-  ['Pedal', '%', [[['app_pct'], 'APP', '#CC79A7']]],
-  ['Battery current', 'A', [[['battery_current_a'], 'current', '#56B4E9']]],
-];
-
-function pick(columns, names) {
-  for (const n of names) if (columns.has(n)) return n;
-  return null;
+// The signals and the charts they are drawn in come from the server (GET /api/v1/signals:
+// each signal's name, unit, label and chart, chart empty = not drawn; the charts top to
+// bottom), read once per page load. The page
+// only picks the colours: the first line of a chart is dashed when the chart has two
+// (target against actual speed).
+const COLOURS = ['#0072B2', '#E69F00', '#5B3A8C', '#009E73', '#D55E00', '#CC79A7', '#56B4E9'];
+let signalsPromise = null;
+export function chartSignals() {
+  if (!signalsPromise) signalsPromise = getJson('/api/v1/signals').catch((err) => {
+    signalsPromise = null;
+    throw err;
+  });
+  return signalsPromise;
 }
 
-// Builds the charts into `el`; returns {charts, signals, destroy()}.
-export function runCharts(el, series) {
+// [title, unit, [[name, label, colour, dash?, stepped?]...]] in the server's chart order.
+function chartsOf({signals, charts: titles}) {
+  const charts = new Map(titles.map((title) => [title, {unit: '', lines: []}]));
+  for (const s of signals) {
+    const chart = charts.get(s.chart);
+    if (!chart) continue;
+    if (!chart.lines.length) chart.unit = s.unit === '-' ? '' : s.unit;
+    chart.lines.push(s);
+  }
+  let colour = 0;
+  return [...charts].filter(([, {lines}]) => lines.length).map(([title, {unit, lines}]) => [title, unit, lines.map((s, i) => [s.name, s.label,
+    lines.length > 1 && i === 0 && s.name.startsWith('target') ? '#6b7280' : COLOURS[colour++ % COLOURS.length],
+    lines.length > 1 && i === 0 && s.name.startsWith('target') ? [6, 4] : null, s.stepped])]);
+}
+
+// Builds the charts of `signals` (what chartSignals() resolves to) into `el`; returns
+// {charts, signals, destroy()}.
+export function runCharts(el, series, signals) {
   const {time, columns} = series;
   const charts = [];
   let signals = 0;
@@ -56,8 +66,8 @@ export function runCharts(el, series) {
     syncing = false;
   };
 
-  for (const [title, unit, lines] of CHARTS) {
-    const present = lines.map((line) => [pick(columns, line[0]), ...line.slice(1)]).filter(([name]) => name);
+  for (const [title, unit, lines] of chartsOf(signals)) {
+    const present = lines.filter(([name]) => columns.has(name));
     if (!present.length) continue;
     const data = [time, ...present.map(([name]) => columns.get(name))];
     signals += present.length;

@@ -4,7 +4,7 @@
 import {getJson, request} from '../api.js';
 import {h, mount, table, fmtDate, fmt, errorBox, saveBlob} from '../dom.js';
 import {summaryTable} from '../summary.js';
-import {normaliseSeries, runCharts} from '../timeseries.js';
+import {chartSignals, normaliseSeries, runCharts} from '../timeseries.js';
 import {newPlot, purge, baseLayout, axis, PALETTE} from '../plots.js';
 import {perf} from '../perf.js';
 
@@ -57,10 +57,10 @@ async function renderRun(container, {id}) {
       h('h2', {id: 'segments-title'}, 'Segments'),
       summaryTable(segments.map((s, i) => ({label: `${s.name || `segment ${i + 1}`}${s.weight_pct ? ` (${fmt(s.weight_pct, 0)} %)` : ''}`,
         summary: s})), {allMetrics: false, diffs: false})) : null);
-  const body = await getJson(`/api/v1/runs/${id}/timeseries?format=json`);
+  const [body, signals] = await Promise.all([getJson(`/api/v1/runs/${id}/timeseries?format=json`), chartSignals()]);
   const t0 = performance.now();
   const series = normaliseSeries(body);
-  const charts = runCharts(chartsEl, series);
+  const charts = runCharts(chartsEl, series, signals);
   await new Promise(requestAnimationFrame);
   const ms = performance.now() - t0;
   perf.record('run_render_ms', ms);

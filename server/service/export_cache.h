@@ -10,19 +10,21 @@
 // emptied when it would grow beyond.
 //
 // Thread-safe.
-#ifndef HEVCAL_SERVER_API_EXPORT_CACHE_H_
-#define HEVCAL_SERVER_API_EXPORT_CACHE_H_
+#ifndef HEVCAL_SERVER_SERVICE_EXPORT_CACHE_H_
+#define HEVCAL_SERVER_SERVICE_EXPORT_CACHE_H_
 
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
-#include <shared_mutex>
 #include <string>
 #include <string_view>
 #include <unordered_map>
 
-namespace hevcal::api {
+#include "core/mutex.h"
+#include "server/util/clock.h"
+
+namespace hevcal::service {
 
 // The bytes served for one (name, version, what), in two representations: identity and,
 // when it is smaller, gzip (Content-Encoding: gzip), each compressed once when cached and
@@ -43,8 +45,9 @@ CachedBytes MakeCachedBytes(std::string bytes, std::string content_type, std::st
 class ExportCache {
  public:
   explicit ExportCache(std::size_t max_entries = 512,
-                       std::chrono::milliseconds released_ttl = std::chrono::seconds(2))
-      : max_entries_(max_entries), released_ttl_(released_ttl) {}
+                       std::chrono::milliseconds released_ttl = std::chrono::seconds(2),
+                       const util::Clock* clock = &util::SystemClock())
+      : max_entries_(max_entries), released_ttl_(released_ttl), clock_(clock) {}
 
   std::shared_ptr<const CachedBytes> Find(std::string_view name, std::int64_t version, std::string_view what) const;
   void Insert(std::string_view name, std::int64_t version, std::string_view what,
@@ -63,9 +66,10 @@ class ExportCache {
 
   const std::size_t max_entries_;
   const std::chrono::milliseconds released_ttl_;
-  mutable std::shared_mutex mutex_;
-  std::unordered_map<std::string, std::shared_ptr<const CachedBytes>> entries_;  // GUARDED_BY(mutex_)
-  std::unordered_map<std::string, ReleasedEntry> released_;                     // GUARDED_BY(mutex_)
+  const util::Clock* const clock_;
+  mutable SharedMutex mutex_;
+  std::unordered_map<std::string, std::shared_ptr<const CachedBytes>> entries_ GUARDED_BY(mutex_);
+  std::unordered_map<std::string, ReleasedEntry> released_ GUARDED_BY(mutex_);
 };
 
 // "\"<hex>\"" for the bytes.
@@ -77,6 +81,6 @@ std::string GzipEtag(std::string_view identity_etag);
 // True when an If-None-Match header value ("\"a\", W/\"b\"" or "*") matches `etag`.
 bool IfNoneMatchMatches(std::string_view header, std::string_view etag);
 
-}  // namespace hevcal::api
+}  // namespace hevcal::service
 
-#endif  // HEVCAL_SERVER_API_EXPORT_CACHE_H_
+#endif  // HEVCAL_SERVER_SERVICE_EXPORT_CACHE_H_

@@ -1,4 +1,4 @@
-#include "server/api/map_form.h"
+#include "server/codec/map_form.h"
 
 #include <algorithm>
 #include <charconv>
@@ -8,82 +8,20 @@
 #include <numbers>
 #include <optional>
 
-namespace hevcal::api {
+#include "server/codec/csv.h"
+
+namespace hevcal::codec {
 namespace {
 
 using Json = nlohmann::json;
 
-struct Line {
-  int number;  // 1-based, in the original text
-  std::string_view text;
-};
-
-std::vector<Line> ContentLines(std::string_view text) {
-  if (text.starts_with("\xef\xbb\xbf")) text.remove_prefix(3);  // UTF-8 byte order mark
-  std::vector<Line> lines;
-  int number = 0;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    ++number;
-    const bool blank = line.find_first_not_of(" \t") == std::string_view::npos;
-    if (!blank && line.front() != '#') lines.push_back({number, line});
-    start = end + 1;
-  }
-  return lines;
-}
-
-std::vector<std::string> SplitCsv(std::string_view line) {
-  std::vector<std::string> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    std::string_view field = line.substr(start, comma == std::string_view::npos ? line.npos
-                                                                                : comma - start);
-    while (!field.empty() && (field.front() == ' ' || field.front() == '\t' || field.front() == '"')) {
-      field.remove_prefix(1);
-    }
-    while (!field.empty() && (field.back() == ' ' || field.back() == '\t' || field.back() == '"')) {
-      field.remove_suffix(1);
-    }
-    fields.emplace_back(field);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
-
-// A number; "nan"/"inf" are read too so that the codec can name them at their pointer.
-std::optional<double> ParseNumber(std::string_view text) {
-  if (text.empty()) return std::nullopt;
-  if (text.front() == '+') text.remove_prefix(1);
-  double value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec == std::errc() && end == text.data() + text.size()) return value;
-  const std::string copy(text);
-  char* stop = nullptr;
-  value = std::strtod(copy.c_str(), &stop);
-  if (stop != copy.c_str() + copy.size()) return std::nullopt;
-  return value;
-}
-
-std::string Lower(std::string_view text) {
-  std::string out(text);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
-
-Status CellError(const Line& line, std::size_t column, std::string_view cell) {
+Status CellError(const TextLine& line, std::size_t column, std::string_view cell) {
   return Status::InvalidArgument("line " + std::to_string(line.number) + ", column " +
                                  std::to_string(column + 1) + ": not a number ('" +
                                  std::string(cell) + "')");
 }
 
-Result<std::vector<double>> ParseRow(const Line& line, const std::vector<std::string>& fields,
+Result<std::vector<double>> ParseRow(const TextLine& line, const std::vector<std::string>& fields,
                                      std::size_t first) {
   std::vector<double> values;
   values.reserve(fields.size() - std::min(first, fields.size()));
@@ -98,9 +36,9 @@ Result<std::vector<double>> ParseRow(const Line& line, const std::vector<std::st
 }  // namespace
 
 Result<GridCsv> ParseGridCsv(std::string_view text) {
-  const std::vector<Line> lines = ContentLines(text);
+  const std::vector<TextLine> lines = ContentLines(text);
   if (lines.empty()) return Status::InvalidArgument("empty file");
-  const std::vector<std::string> header = SplitCsv(lines[0].text);
+  const std::vector<std::string> header = SplitCsvLine(lines[0].text);
   const std::size_t backslash = header[0].find('\\');
   if (backslash == std::string::npos) {
     return Status::InvalidArgument("line " + std::to_string(lines[0].number) +
@@ -113,7 +51,7 @@ Result<GridCsv> ParseGridCsv(std::string_view text) {
   if (header.size() < 2) return Status::InvalidArgument("line 1: the header has no column breakpoints");
   HEVCAL_ASSIGN_OR_RETURN(grid.cols, ParseRow(lines[0], header, 1));
   for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::vector<std::string> fields = SplitCsv(lines[i].text);
+    const std::vector<std::string> fields = SplitCsvLine(lines[i].text);
     if (fields.size() != header.size()) {
       return Status::InvalidArgument("line " + std::to_string(lines[i].number) + ": expected " +
                                      std::to_string(header.size()) + " cells like the header, got " +
@@ -129,13 +67,13 @@ Result<GridCsv> ParseGridCsv(std::string_view text) {
 }
 
 Result<TableCsv> ParseTableCsv(std::string_view text) {
-  const std::vector<Line> lines = ContentLines(text);
+  const std::vector<TextLine> lines = ContentLines(text);
   if (lines.empty()) return Status::InvalidArgument("empty file");
   TableCsv table;
-  table.names = SplitCsv(lines[0].text);
+  table.names = SplitCsvLine(lines[0].text);
   table.columns.resize(table.names.size());
   for (std::size_t i = 1; i < lines.size(); ++i) {
-    const std::vector<std::string> fields = SplitCsv(lines[i].text);
+    const std::vector<std::string> fields = SplitCsvLine(lines[i].text);
     if (fields.size() != table.names.size()) {
       return Status::InvalidArgument("line " + std::to_string(lines[i].number) + ": expected " +
                                      std::to_string(table.names.size()) + " cells like the header, got " +
@@ -171,7 +109,7 @@ const KindLayout* LayoutFor(std::string_view kind) {
 // name is not an axis of that kind.
 std::optional<std::vector<double>> ToContractAxis(std::string_view axis_field, std::string_view axis,
                                                   const std::vector<double>& values) {
-  const std::string name = Lower(axis);
+  const std::string name = AsciiLower(axis);
   double scale = 0;
   if (axis_field == "speed_rpm") {
     if (name == "speed_rad_s" || name == "speed_radps") scale = 30.0 / std::numbers::pi;
@@ -227,7 +165,7 @@ class FormBuilder {
               const std::map<std::string, std::string>& fields)
       : kind_(kind), layout_(layout), fields_(fields) {}
 
-  Status AddFile(const http::FormPart& part, Json& map) {
+  Status AddFile(const FormPart& part, Json& map) {
     const std::string pointer = "/" + part.name;
     const bool is_grid_field = std::find(layout_.grids.begin(), layout_.grids.end(), part.name) != layout_.grids.end();
     const bool is_table_field = std::find(layout_.tables.begin(), layout_.tables.end(), part.name) != layout_.tables.end();
@@ -239,16 +177,16 @@ class FormBuilder {
       return Status::FieldError(pointer, "not a table of a " + std::string(kind_) +
                                              " map (expected one of " + expected + ")");
     }
-    const std::vector<Line> lines = ContentLines(part.body);
+    const std::vector<TextLine> lines = ContentLines(part.body);
     const bool looks_like_grid =
-        !lines.empty() && SplitCsv(lines[0].text)[0].find('\\') != std::string::npos;
+        !lines.empty() && SplitCsvLine(lines[0].text)[0].find('\\') != std::string::npos;
     Status status = looks_like_grid && is_grid_field    ? AddGrid(part, map)
                     : looks_like_grid                   ? AddTemperatureGrid(part, map)
                     : is_table_field                    ? AddTable(part, map)
                                                         : Status::InvalidArgument(
                                                               "expected a 2-D grid CSV whose corner cell names both axes "
                                                               "(e.g. speed_rad_s\\torque_Nm)");
-    return status.ok() ? status : Status(status.code(), pointer + ": " + status.message());
+    return status.Prefixed(pointer);
   }
 
   void Finish(Json& map) const {
@@ -269,13 +207,13 @@ class FormBuilder {
     return Status::Ok();
   }
 
-  Status AddGrid(const http::FormPart& part, Json& map) {
+  Status AddGrid(const FormPart& part, Json& map) {
     HEVCAL_ASSIGN_OR_RETURN(const GridCsv grid, ParseGridCsv(part.body));
     auto rows = ToContractAxis(layout_.axis_field, grid.row_axis, grid.rows);
     if (!rows) {
       return Status::InvalidArgument("row axis '" + grid.row_axis + "' is not " + AxisNames(layout_.axis_field));
     }
-    if (Lower(grid.col_axis) != "torque_nm") {
+    if (AsciiLower(grid.col_axis) != "torque_nm") {
       return Status::InvalidArgument("column axis '" + grid.col_axis + "' is not torque_Nm");
     }
     HEVCAL_RETURN_IF_ERROR(SetAxis(std::move(*rows), part.name));
@@ -290,9 +228,9 @@ class FormBuilder {
     return Status::Ok();
   }
 
-  Status AddTemperatureGrid(const http::FormPart& part, Json& map) {
+  Status AddTemperatureGrid(const FormPart& part, Json& map) {
     HEVCAL_ASSIGN_OR_RETURN(const GridCsv grid, ParseGridCsv(part.body));
-    if (!layout_.temperature_grids || Lower(grid.col_axis) != "temp_c") {
+    if (!layout_.temperature_grids || AsciiLower(grid.col_axis) != "temp_c") {
       return Status::InvalidArgument("expected a 1-D table with a header row, not a grid");
     }
     auto rows = ToContractAxis(layout_.axis_field, grid.row_axis, grid.rows);
@@ -318,7 +256,7 @@ class FormBuilder {
     return Status::InvalidArgument("no column for temperature_c=" + field->second + " (have " + have + ")");
   }
 
-  Status AddTable(const http::FormPart& part, Json& map) {
+  Status AddTable(const FormPart& part, Json& map) {
     HEVCAL_ASSIGN_OR_RETURN(const TableCsv table, ParseTableCsv(part.body));
     std::optional<std::size_t> axis_column;
     std::optional<std::vector<double>> axis;
@@ -327,7 +265,7 @@ class FormBuilder {
       auto converted = ToContractAxis(layout_.axis_field, table.names[c], table.columns[c]);
       if (converted) {
         // Prefer the column already in the contract unit (speed_rpm over speed_rad_s).
-        const bool exact = Lower(table.names[c]) == layout_.axis_field;
+        const bool exact = AsciiLower(table.names[c]) == layout_.axis_field;
         if (!axis_column || exact) {
           axis_column = c;
           axis = std::move(converted);
@@ -343,12 +281,12 @@ class FormBuilder {
     const auto chosen = fields_.find("columns." + part.name);
     if (chosen != fields_.end()) {
       for (const std::size_t c : candidates) {
-        if (Lower(table.names[c]) == Lower(chosen->second)) value_column = c;
+        if (AsciiLower(table.names[c]) == AsciiLower(chosen->second)) value_column = c;
       }
       if (!value_column) return Status::InvalidArgument("no column named '" + chosen->second + "'");
     } else {
       for (const std::size_t c : candidates) {
-        if (Lower(table.names[c]) == part.name) value_column = c;
+        if (AsciiLower(table.names[c]) == part.name) value_column = c;
       }
       if (!value_column && candidates.size() == 1) value_column = candidates.front();
       if (!value_column) {
@@ -375,14 +313,14 @@ class FormBuilder {
 }  // namespace
 
 Result<Json> MapJsonFromForm(std::string_view kind, std::string_view name,
-                             const std::vector<http::FormPart>& parts) {
+                             const std::vector<FormPart>& parts) {
   const KindLayout* layout = LayoutFor(kind);
   if (layout == nullptr) return Status::FieldError("/kind", "must be engine, motor or battery");
   Json map = Json::object();
   map["kind"] = std::string(kind);
   map["name"] = std::string(name);
   std::map<std::string, std::string> fields;
-  for (const http::FormPart& part : parts) {
+  for (const FormPart& part : parts) {
     if (part.is_file()) continue;
     if (!fields.emplace(part.name, part.body).second) {
       return Status::FieldError("/" + part.name, "given twice");
@@ -397,7 +335,7 @@ Result<Json> MapJsonFromForm(std::string_view kind, std::string_view name,
   }
   FormBuilder builder(kind, *layout, fields);
   bool any_file = false;
-  for (const http::FormPart& part : parts) {
+  for (const FormPart& part : parts) {
     if (!part.is_file()) continue;
     any_file = true;
     HEVCAL_RETURN_IF_ERROR(builder.AddFile(part, map));
@@ -409,4 +347,4 @@ Result<Json> MapJsonFromForm(std::string_view kind, std::string_view name,
   return map;
 }
 
-}  // namespace hevcal::api
+}  // namespace hevcal::codec

@@ -1,6 +1,7 @@
-// Builds the contract JSON of a map from a multipart/form-data upload of grid CSVs (the
-// layout of ../shared/data/README.md) and scalar form fields, so that a CSV upload and a
-// JSON upload of the same data canonicalise to the same content and SHA-256.
+// Builds the contract JSON of a map from the parts of a multipart/form-data upload of grid
+// CSVs (the layout of ../shared/data/README.md) and scalar form fields, so that a CSV upload
+// and a JSON upload of the same data canonicalise to the same content and SHA-256. The
+// HTTP map upload and `hevcal import` both use it. Lines and fields are cut by csv.h.
 //
 // Parts:
 //  - A file part is named after the contract field it fills.
@@ -23,8 +24,8 @@
 // codec's canonical form rounds them to 12 significant digits.
 //
 // Free functions; thread-safe.
-#ifndef HEVCAL_SERVER_API_MAP_FORM_H_
-#define HEVCAL_SERVER_API_MAP_FORM_H_
+#ifndef HEVCAL_SERVER_CODEC_MAP_FORM_H_
+#define HEVCAL_SERVER_CODEC_MAP_FORM_H_
 
 #include <string>
 #include <string_view>
@@ -33,9 +34,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/status.h"
-#include "server/http/multipart.h"
+#include "server/codec/form_part.h"
 
-namespace hevcal::api {
+namespace hevcal::codec {
 
 // A parsed 2-D grid CSV.
 struct GridCsv {
@@ -59,8 +60,8 @@ Result<TableCsv> ParseTableCsv(std::string_view text);
 // The contract map JSON of `kind` ("engine" | "motor" | "battery") named `name`. Errors
 // carry the part as pointer ("/fuel_gps: line 3, column 5: not a number ('x')").
 Result<nlohmann::json> MapJsonFromForm(std::string_view kind, std::string_view name,
-                                       const std::vector<http::FormPart>& parts);
+                                       const std::vector<FormPart>& parts);
 
-}  // namespace hevcal::api
+}  // namespace hevcal::codec
 
-#endif  // HEVCAL_SERVER_API_MAP_FORM_H_
+#endif  // HEVCAL_SERVER_CODEC_MAP_FORM_H_

@@ -1,12 +1,10 @@
-#include "server/api/export_cache.h"
-
-#include <mutex>
+#include "server/service/export_cache.h"
 
 #include "server/util/gzip.h"
 #include "server/util/log.h"
 #include "server/util/sha256.h"
 
-namespace hevcal::api {
+namespace hevcal::service {
 
 std::string ExportCache::Key(std::string_view name, std::int64_t version, std::string_view what) {
   std::string key(name);
@@ -20,7 +18,7 @@ std::string ExportCache::Key(std::string_view name, std::int64_t version, std::s
 std::shared_ptr<const CachedBytes> ExportCache::Find(std::string_view name, std::int64_t version,
                                                      std::string_view what) const {
   const std::string key = Key(name, version, what);
-  std::shared_lock<std::shared_mutex> lock(mutex_);
+  ReaderLock lock(&mutex_);
   const auto it = entries_.find(key);
   return it == entries_.end() ? nullptr : it->second;
 }
@@ -28,23 +26,23 @@ std::shared_ptr<const CachedBytes> ExportCache::Find(std::string_view name, std:
 void ExportCache::Insert(std::string_view name, std::int64_t version, std::string_view what,
                          std::shared_ptr<const CachedBytes> entry) {
   std::string key = Key(name, version, what);
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  WriterLock lock(&mutex_);
   if (entries_.size() >= max_entries_ && entries_.find(key) == entries_.end()) entries_.clear();
   entries_[std::move(key)] = std::move(entry);
 }
 
 std::optional<std::int64_t> ExportCache::Released(std::string_view name) const {
   const std::string key(name);
-  std::shared_lock<std::shared_mutex> lock(mutex_);
+  ReaderLock lock(&mutex_);
   const auto it = released_.find(key);
-  if (it == released_.end() || it->second.expires < std::chrono::steady_clock::now()) return std::nullopt;
+  if (it == released_.end() || it->second.expires < clock_->SteadyNow()) return std::nullopt;
   return it->second.version;
 }
 
 void ExportCache::SetReleased(std::string_view name, std::int64_t version) {
-  std::unique_lock<std::shared_mutex> lock(mutex_);
+  WriterLock lock(&mutex_);
   if (released_.size() >= max_entries_) released_.clear();
-  released_[std::string(name)] = ReleasedEntry{version, std::chrono::steady_clock::now() + released_ttl_};
+  released_[std::string(name)] = ReleasedEntry{version, clock_->SteadyNow() + released_ttl_};
 }
 
 CachedBytes MakeCachedBytes(std::string bytes, std::string content_type, std::string file_name) {
@@ -90,4 +88,4 @@ bool IfNoneMatchMatches(std::string_view header, std::string_view etag) {
   return false;
 }
 
-}  // namespace hevcal::api
+}  // namespace hevcal::service

@@ -1,0 +1,152 @@
+#include "server/jobs/job_fields.h"
+
+#include "server/codec/calibration_json.h"
+#include "server/codec/schedule_json.h"
+#include "server/service/catalog.h"
+#include "server/storage/versioned_repository.h"
+
+namespace hevcal::jobs {
+
+using codec::Json;
+using codec::ValueType;
+
+ValueType<VersionReference> ReferenceType(bool allow_released) {
+  return {[allow_released](const Json& v, const std::string& p, VersionReference& out) -> Status {
+            HEVCAL_ASSIGN_OR_RETURN(out, codec::VersionReferenceFromJson(v, p, allow_released));
+            return Status::Ok();
+          },
+          [](const VersionReference& r) { return codec::VersionReferenceToJson(r); },
+          codec::VersionReferenceSchema(allow_released)};
+}
+
+ValueType<ResolvedVersion> ResolvedVersionType() {
+  return {[](const Json& v, const std::string& p, ResolvedVersion& out) -> Status {
+            HEVCAL_ASSIGN_OR_RETURN(out, codec::ResolvedVersionFromJson(v, p));
+            return Status::Ok();
+          },
+          [](const ResolvedVersion& r) { return codec::ResolvedVersionToJson(r); }, codec::ResolvedVersionSchema()};
+}
+
+ValueType<ResolvedCycle> ResolvedCycleType() {
+  return {[](const Json& v, const std::string& p, ResolvedCycle& out) -> Status {
+            HEVCAL_ASSIGN_OR_RETURN(out, codec::ResolvedCycleFromJson(v, p));
+            return Status::Ok();
+          },
+          [](const ResolvedCycle& c) { return codec::ResolvedCycleToJson(c); }, codec::ResolvedCycleSchema()};
+}
+
+ValueType<std::string> NameType(std::string wrong_type) {
+  return {[wrong_type](const Json& v, const std::string& p, std::string& out) -> Status {
+            if (!v.is_string()) return Status::FieldError(p, wrong_type);
+            HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(v.get<std::string>()).Prefixed(p));
+            out = v.get<std::string>();
+            return Status::Ok();
+          },
+          [](const std::string& s) { return Json(s); },
+          Json{{"type", "string"}, {"pattern", "^[A-Za-z0-9][A-Za-z0-9._-]{0,127}$"}}};
+}
+
+ValueType<std::vector<double>> SocListType() {
+  return {[](const Json& v, const std::string& p, std::vector<double>& out) -> Status {
+            Json list = Json::array();
+            if (v.is_number()) {
+              list.push_back(v);
+            } else if (v.is_array() && !v.empty()) {
+              list = v;
+            } else {
+              return Status::FieldError(p, "expected a number or a non-empty array of numbers");
+            }
+            std::vector<double> socs;
+            for (std::size_t i = 0; i < list.size(); ++i) {
+              if (!list[i].is_number() || !(list[i].get<double>() > 0 && list[i].get<double>() < 100)) {
+                return Status::FieldError(p + "/" + std::to_string(i), "expected a number between 0 and 100");
+              }
+              socs.push_back(list[i].get<double>());
+            }
+            out = std::move(socs);
+            return Status::Ok();
+          },
+          [](const std::vector<double>& socs) { return Json(socs); },
+          Json{{"oneOf",
+                {Json{{"type", "number"}, {"exclusiveMinimum", 0}, {"exclusiveMaximum", 100}},
+                 Json{{"type", "array"},
+                      {"minItems", 1},
+                      {"items", {{"type", "number"}, {"exclusiveMinimum", 0}, {"exclusiveMaximum", 100}}}}}}}};
+}
+
+ValueType<GenerationParams> GenerationParamsType() {
+  return {[](const Json& v, const std::string& p, GenerationParams& out) -> Status {
+            auto params = codec::GenerationParamsFromJson(v);
+            if (!params.ok()) return params.status().Prefixed(p);
+            out = std::move(params).value();
+            return Status::Ok();
+          },
+          [](const GenerationParams& params) { return codec::GenerationParamsToJson(params); },
+          Json{{"type", "object"},
+               {"description", "generation parameters (core/schedule_generator.h; README \"Data formats\")"}}};
+}
+
+ValueType<TorqueSplitParams> TorqueSplitType() {
+  return {[](const Json& v, const std::string& p, TorqueSplitParams& out) -> Status {
+            HEVCAL_ASSIGN_OR_RETURN(out, codec::TorqueSplitParamsFromJson(v, p));
+            return Status::Ok();
+          },
+          [](const TorqueSplitParams& params) { return codec::TorqueSplitParamsToJson(params); },
+          Json{{"type", "object"}, {"description", "torque-split parameters (cost_function or ecms)"}}};
+}
+
+ValueType<ShiftLogicParams> ShiftLogicType() {
+  return {[](const Json& v, const std::string& p, ShiftLogicParams& out) -> Status {
+            if (!v.is_object()) return Status::FieldError("", "expected an object").Prefixed(p);
+            for (const auto& [key, value] : v.items()) {
+              if (key != "min_time_in_gear_s") return Status::FieldError(p + "/" + key, "unknown field");
+            }
+            const auto t = v.find("min_time_in_gear_s");
+            if (t != v.end()) {
+              if (!t->is_number() || !(t->get<double>() >= 0)) {
+                return Status::FieldError(p + "/min_time_in_gear_s", "expected a number >= 0");
+              }
+              out.min_time_in_gear_s = t->get<double>();
+            }
+            return Status::Ok();
+          },
+          [](const ShiftLogicParams& s) { return Json{{"min_time_in_gear_s", s.min_time_in_gear_s}}; },
+          Json{{"type", "object"},
+               {"additionalProperties", false},
+               {"properties", {{"min_time_in_gear_s", {{"type", "number"}, {"minimum", 0}}}}}}};
+}
+
+StoredCalibration StoredCalibrationOf(const storage::CalibrationPut& put) {
+  return {put.info.name, put.info.version, put.info.sha256, put.info.state, put.created};
+}
+
+const codec::StructCodec<StoredCalibration>& StoredCalibrationCodec() {
+  static const codec::StructCodec<StoredCalibration>* codec = [] {
+    auto* c = new codec::StructCodec<StoredCalibration>();
+    c->Member("name", &StoredCalibration::name, codec::StringType(), codec::Required(), "the calibration's name")
+        .Member("version", &StoredCalibration::version, codec::IntegerType(1, "expected a version"), codec::Required(),
+                "its version")
+        .Member("sha256", &StoredCalibration::sha256, codec::StringType(), codec::Required(), "SHA-256 of its content")
+        .Member("state", &StoredCalibration::state, codec::StringType(), codec::Required(), "draft or released")
+        .Member("created", &StoredCalibration::created, codec::BoolType(), codec::Required(),
+                "false when that content was already stored as that version");
+    return c;
+  }();
+  return *codec;
+}
+
+Result<StoredCalibration> PutJobCalibration(service::Catalog& catalog, storage::Database& db, std::int64_t job_id,
+                                            const std::string& created_by, const std::string& name,
+                                            const Json& document, const std::string& note) {
+  storage::NewCalibration record;
+  record.name = name;
+  record.content = document.dump();
+  record.source = document.value("source", Json::object()).dump();
+  record.job_id = job_id;
+  record.note = note;
+  record.created_by = created_by;
+  HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationPut put, catalog.StoreCalibration(db, record));
+  return StoredCalibrationOf(put);
+}
+
+}  // namespace hevcal::jobs

@@ -1,0 +1,88 @@
+// The immutable domain objects of stored versions, as the service layer (catalog.h) hands
+// them out: each decoded once from its stored content and shared read-only by every
+// request and job that needs it. Mutable facts about a version (a calibration's draft or
+// released state) are not part of them; read those from storage when they matter.
+//
+// Immutable after construction; safe to share across threads.
+#ifndef HEVCAL_SERVER_SERVICE_VERSIONS_H_
+#define HEVCAL_SERVER_SERVICE_VERSIONS_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include <nlohmann/json.hpp>
+
+#include "core/battery.h"
+#include "core/drive_cycle.h"
+#include "core/engine.h"
+#include "core/motor.h"
+#include "core/vehicle.h"
+#include "server/codec/calibration_json.h"
+#include "server/codec/model_json.h"
+#include "server/storage/versioned_repository.h"
+
+namespace hevcal::service {
+
+using Json = nlohmann::json;
+
+// The kinds of stored documents, for decode counting.
+enum class DocumentKind { kEngine, kMotor, kBattery, kVehicle, kCycle, kCalibration };
+inline constexpr DocumentKind kDocumentKinds[] = {DocumentKind::kEngine,  DocumentKind::kMotor,
+                                                  DocumentKind::kBattery, DocumentKind::kVehicle,
+                                                  DocumentKind::kCycle,   DocumentKind::kCalibration};
+// "engine", "motor", "battery", "vehicle", "cycle", "calibration".
+std::string_view DocumentKindName(DocumentKind kind);
+DocumentKind MapDocumentKind(codec::MapKind kind);
+
+struct PinnedMap {
+  std::string name;
+  std::int64_t version = 0;
+};
+
+// An engine, motor or battery map version: its info, stored content and validated spec.
+struct MapVersion {
+  storage::VersionInfo info;
+  std::shared_ptr<const Json> content;
+  std::variant<EngineSpec, MotorSpec, BatterySpec> spec;
+};
+
+// A vehicle version with the maps it pins, as one model.
+struct VehicleVersion {
+  storage::VersionInfo info;
+  std::shared_ptr<const Json> content;   // as stored: maps as pinned references
+  std::shared_ptr<const Vehicle> model;  // built with the pinned maps
+  PinnedMap engine, motor, battery;
+  // The battery window, fractions (the model's battery()).
+  double soc_min() const { return model->battery().soc_min(); }
+  double soc_max() const { return model->battery().soc_max(); }
+  // {"battery": {"name","version"}, "engine": .., "motor": ..}: what a calibration's
+  // source records.
+  Json MapsJson() const;
+};
+
+struct CycleVersion {
+  storage::VersionInfo info;
+  std::shared_ptr<const Json> content;
+  DriveCycle cycle;
+};
+
+// A calibration version's immutable part: its identity, where it came from and the
+// decoded document.
+struct CalibrationVersion {
+  std::string name;
+  std::int64_t version = 0;
+  std::string sha256;
+  std::string created_by;
+  std::string created_at;
+  std::int64_t job_id = 0;
+  std::string note;
+  std::shared_ptr<const Json> content;
+  codec::CalibrationDocument document;  // document.calibration.name is "name vN"
+};
+
+}  // namespace hevcal::service
+
+#endif  // HEVCAL_SERVER_SERVICE_VERSIONS_H_
