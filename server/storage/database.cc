@@ -95,8 +95,10 @@ Statement& Statement::Bind(int index, double value) {
 }
 
 Statement& Statement::Bind(int index, std::string_view text) {
-  RecordBindError(sqlite3_bind_text64(stmt_, index, text.data(), text.size(), SQLITE_TRANSIENT,
-                                      SQLITE_UTF8));
+  // A default-constructed view has no data pointer, which SQLite would bind as NULL; text
+  // binds are always text ('' for an empty view), so `?1 = ''` filters work.
+  RecordBindError(sqlite3_bind_text64(stmt_, index, text.data() != nullptr ? text.data() : "", text.size(),
+                                      SQLITE_TRANSIENT, SQLITE_UTF8));
   return *this;
 }
 

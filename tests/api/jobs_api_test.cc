@@ -95,6 +95,10 @@ TEST_F(JobsApiTest, SubmitValidatesAndResolvesEveryInputToAVersion) {
   ASSERT_EQ(listed["jobs"].size(), 1u);
   EXPECT_EQ(listed["jobs"][0]["id"], id);
   EXPECT_FALSE(listed["jobs"][0].contains("result"));
+  // Without filters every job is listed (no filter means none, not "status = ''").
+  const Json all = server().Get("/api/v1/jobs").Json();
+  ASSERT_GE(all["jobs"].size(), 1u);
+  EXPECT_EQ(all["jobs"][0]["id"], id);
   EXPECT_EQ(server().Get("/api/v1/jobs?status=bogus").status, 400);
   EXPECT_EQ(server().Get("/api/v1/jobs/999").status, 404);
 }

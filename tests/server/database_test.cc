@@ -51,6 +51,17 @@ TEST(Database, BindsParametersAndReadsColumns) {
   EXPECT_FALSE(*select->Step());
 }
 
+TEST(Database, AnEmptyTextViewBindsAsEmptyTextNotNull) {
+  TempDir dir;
+  auto db = OpenOrDie(dir.File("a.db"));
+  auto select = db->Prepare("SELECT ?1 = '', ?1 IS NULL");
+  ASSERT_TRUE(select.ok());
+  select->Bind(1, std::string_view());
+  ASSERT_TRUE(*select->Step());
+  EXPECT_EQ(select->ColumnInt(0), 1);
+  EXPECT_EQ(select->ColumnInt(1), 0);
+}
+
 TEST(Database, BindErrorsAreReportedByStep) {
   TempDir dir;
   auto db = OpenOrDie(dir.File("a.db"));

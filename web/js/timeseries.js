@@ -47,9 +47,9 @@ function chartsOf({signals, charts: titles}) {
     lines.length > 1 && i === 0 && s.name.startsWith('target') ? [6, 4] : null, s.stepped])]);
 }
 
-// Builds the charts of `signals` (what chartSignals() resolves to) into `el`; returns
-// {charts, signals, destroy()}.
-export function runCharts(el, series, signals) {
+// Builds the charts of `signalList` (what chartSignals() resolves to) into `el`; returns
+// {charts, signals (how many were drawn), destroy()}.
+export function runCharts(el, series, signalList) {
   const {time, columns} = series;
   const charts = [];
   let signals = 0;
@@ -66,7 +66,7 @@ export function runCharts(el, series, signals) {
     syncing = false;
   };
 
-  for (const [title, unit, lines] of chartsOf(signals)) {
+  for (const [title, unit, lines] of chartsOf(signalList)) {
     const present = lines.filter(([name]) => columns.has(name));
     if (!present.length) continue;
     const data = [time, ...present.map(([name]) => columns.get(name))];
