@@ -79,7 +79,7 @@ constexpr ComparisonColumn kColumns[] = {
 
 std::span<const ComparisonColumn> ComparisonColumns() { return kColumns; }
 
-Result<DpResult> SolveDpAtEndSoc(const Powertrain& powertrain, const SweepCycle& cycle, const DpParams& base,
+Result<DpResult> SolveDpAtEndSoc(const Powertrain& powertrain, const ReadyCycle& cycle, const DpParams& base,
                                  double initial_soc, double final_soc, double soc_target, double window_margin) {
   DpParams p = base;
   p.initial_soc = initial_soc;
@@ -97,7 +97,7 @@ Result<DpResult> SolveDpAtEndSoc(const Powertrain& powertrain, const SweepCycle&
 
 Result<std::vector<ReachableEnds>> ReachableEndSocs(const std::shared_ptr<const Vehicle>& vehicle,
                                                     const Calibration& calibration,
-                                                    const std::vector<SweepCycle>& cycles,
+                                                    const std::vector<ReadyCycle>& cycles,
                                                     const std::vector<double>& initial_socs, int threads,
                                                     const std::atomic<bool>* cancel) {
   SweepSpec sweep;

@@ -67,7 +67,7 @@ struct ComparisonEntry {
 // Plain data.
 struct ComparisonSpec {
   std::vector<ComparisonEntry> entries;     // at least one
-  std::vector<SweepCycle> cycles;           // at least one, names unique
+  std::vector<ReadyCycle> cycles;           // at least one, names unique
   std::vector<double> initial_socs;         // fractions, at least one
   double soc_target = 0.35;                 // fraction
   double soc_band = 0.005;                  // ± fraction for charge_sustaining
@@ -125,13 +125,13 @@ struct ReachableEnds {
 };
 Result<std::vector<ReachableEnds>> ReachableEndSocs(const std::shared_ptr<const Vehicle>& vehicle,
                                                     const Calibration& calibration,
-                                                    const std::vector<SweepCycle>& cycles,
+                                                    const std::vector<ReadyCycle>& cycles,
                                                     const std::vector<double>& initial_socs, int threads,
                                                     const std::atomic<bool>* cancel = nullptr);
 
 // The DP at the same end SOC for one run (the per-row DP above), exposed for callers that
 // compare single runs: SolveDp from initial_soc with SOC_N ≥ final_soc.
-Result<DpResult> SolveDpAtEndSoc(const Powertrain& powertrain, const SweepCycle& cycle, const DpParams& base,
+Result<DpResult> SolveDpAtEndSoc(const Powertrain& powertrain, const ReadyCycle& cycle, const DpParams& base,
                                  double initial_soc, double final_soc, double soc_target, double window_margin);
 
 }  // namespace hevcal

@@ -88,7 +88,7 @@ int RunCalibrateCommand(const std::vector<std::string>& argv, std::ostream& out,
   auto vehicle = LoadVehicle(*args->Get("vehicle"));
   if (!vehicle.ok()) return Fail(vehicle.status(), err);
   spec.vehicle = *vehicle;
-  auto cycles = LoadSweepCycles(args->GetOr("cycles", "udds,hwfet,us06,eec2"), args->GetOr("cycles-dir", DefaultCyclesDir()));
+  auto cycles = LoadCycles(args->GetOr("cycles", "udds,hwfet,us06,eec2"), args->GetOr("cycles-dir", DefaultCyclesDir()));
   if (!cycles.ok()) return Fail(cycles.status(), err);
   spec.cycles = std::move(cycles).value();
   if (const Status s = optimize::ValidateCalibrateSpec(spec); !s.ok()) {

@@ -80,7 +80,7 @@ int RunCompareCommand(const std::vector<std::string>& argv, std::ostream& out, s
   auto vehicle = LoadVehicle(*args->Get("vehicle"));
   if (!vehicle.ok()) return Fail(vehicle.status(), err);
   const std::string cycles_dir = args->GetOr("cycles-dir", DefaultCyclesDir());
-  auto cycles = LoadSweepCycles(args->GetOr("cycles", "eec2,udds,hwfet,us06,sc03,nycc"), cycles_dir);
+  auto cycles = LoadCycles(args->GetOr("cycles", "eec2,udds,hwfet,us06,sc03,nycc"), cycles_dir);
   if (!cycles.ok()) return Fail(cycles.status(), err);
   spec.cycles = std::move(cycles).value();
   for (size_t i = 0; i < spec.initial_socs.size(); ++i) {
@@ -92,7 +92,7 @@ int RunCompareCommand(const std::vector<std::string>& argv, std::ostream& out, s
   generation.soc_target = spec.soc_target;
   std::vector<GearVote> votes;
   if (need_votes && !strategies.empty()) {
-    auto dp_cycles = LoadSweepCycles(args->GetOr("dp-cycles", "udds,hwfet,us06,eec2"), cycles_dir);
+    auto dp_cycles = LoadCycles(args->GetOr("dp-cycles", "udds,hwfet,us06,eec2"), cycles_dir);
     if (!dp_cycles.ok()) return Fail(dp_cycles.status(), err);
     auto v = optimize::TargetDpVotes(*vehicle, *dp_cycles, spec.soc_target, spec.dp, spec.threads);
     if (!v.ok()) return Fail(v.status(), err);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "server/cli/command.h"
 #include "server/codec/json_parse.h"
 #include "server/codec/model_json.h"
 
@@ -79,20 +80,15 @@ Result<codec::CalibrationDocument> LoadCalibration(const std::string& path) {
   return std::move(d).value();
 }
 
-Result<LoadedCycle> LoadCycle(const std::string& argument, const std::string& cycles_dir) {
-  LoadedCycle out;
+Result<ReadyCycle> LoadCycle(const std::string& argument, const std::string& cycles_dir) {
   if (auto composite = BuiltInComposite(argument)) {
     auto r = ResolveComposite(*composite, [&](const std::string& name) { return NamedCycle(name, cycles_dir); });
     if (!r.ok()) return r.status();
-    out.name = argument;
-    out.cycle = std::move(r->cycle);
-    out.spans = std::move(r->spans);
-    out.segment_names = std::move(r->segment_names);
-    out.weights = std::move(r->weights);
-    return out;
+    return CompositeReadyCycle(argument, std::move(r).value());
   }
   const fs::path p(argument);
   const std::string ext = p.extension().string();
+  ReadyCycle out;
   if (ext == ".csv" || ext == ".json" || ext == ".txt") {
     HEVCAL_ASSIGN_OR_RETURN(out.cycle, ReadCycleFile(argument));
   } else {
@@ -102,19 +98,14 @@ Result<LoadedCycle> LoadCycle(const std::string& argument, const std::string& cy
   return out;
 }
 
-Result<std::vector<SweepCycle>> LoadSweepCycles(const std::string& list, const std::string& cycles_dir) {
-  std::vector<SweepCycle> out;
-  size_t start = 0;
-  while (start <= list.size()) {
-    const size_t end = std::min(list.find(',', start), list.size());
-    const std::string item = list.substr(start, end - start);
-    start = end + 1;
-    if (item.empty()) continue;
-    HEVCAL_ASSIGN_OR_RETURN(LoadedCycle c, LoadCycle(item, cycles_dir));
-    for (const SweepCycle& seen : out) {
+Result<std::vector<ReadyCycle>> LoadCycles(const std::string& list, const std::string& cycles_dir) {
+  std::vector<ReadyCycle> out;
+  for (const std::string& item : SplitCommaList(list)) {
+    HEVCAL_ASSIGN_OR_RETURN(ReadyCycle c, LoadCycle(item, cycles_dir));
+    for (const ReadyCycle& seen : out) {
       if (seen.name == c.name) return Status::InvalidArgument("cycle '" + c.name + "' given twice");
     }
-    out.push_back({c.name, std::move(c.cycle), std::move(c.spans), std::move(c.segment_names), std::move(c.weights)});
+    out.push_back(std::move(c));
   }
   if (out.empty()) return Status::InvalidArgument("no cycle given");
   return out;

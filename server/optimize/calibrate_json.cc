@@ -19,7 +19,7 @@ Json Pct(double fraction) { return Num(units::FractionToPct(fraction)); }
 
 Json CycleNames(const CalibrateSpec& spec) {
   Json names = Json::array();
-  for (const SweepCycle& c : spec.cycles) names.push_back(c.name);
+  for (const ReadyCycle& c : spec.cycles) names.push_back(c.name);
   return names;
 }
 

@@ -199,7 +199,7 @@ Status BuildReferences(const CalibrateSpec& spec, const Powertrain& pt, const Ca
       [&](size_t task) -> Status {
         RunTarget& t = ctx->targets[task / 2];
         const bool hi = task % 2 == 1;
-        const SweepCycle& cycle = spec.cycles[task / 2 / nsoc];
+        const ReadyCycle& cycle = spec.cycles[task / 2 / nsoc];
         auto r = SolveDpAtEndSoc(pt, cycle, base, t.initial_soc, hi ? t.dp_hi_soc : t.dp_lo_soc, t.target_soc,
                                  kDefaultDpWindowMargin);
         if (!r.ok()) {
@@ -248,7 +248,7 @@ Result<ShiftSchedule> CandidateSchedule(const Vehicle& vehicle, const std::strin
 }
 
 Result<std::vector<GearVote>> TargetDpVotes(const std::shared_ptr<const Vehicle>& vehicle,
-                                            const std::vector<SweepCycle>& cycles, double soc_target,
+                                            const std::vector<ReadyCycle>& cycles, double soc_target,
                                             const DpParams& dp, int threads, const std::atomic<bool>* cancel) {
   HEVCAL_ASSIGN_OR_RETURN(Powertrain pt, Powertrain::Create(vehicle));
   std::vector<std::vector<GearVote>> votes(cycles.size());

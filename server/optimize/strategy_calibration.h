@@ -101,7 +101,7 @@ Result<ShiftSchedule> CandidateSchedule(const Vehicle& vehicle, const std::strin
 // resolution) on each cycle, pooled: what the dp-* schedules of `hevcal compare` are
 // derived from.
 Result<std::vector<GearVote>> TargetDpVotes(const std::shared_ptr<const Vehicle>& vehicle,
-                                            const std::vector<SweepCycle>& cycles, double soc_target,
+                                            const std::vector<ReadyCycle>& cycles, double soc_target,
                                             const DpParams& dp, int threads, const std::atomic<bool>* cancel = nullptr);
 
 // DpParams with 0.2 % SOC steps and 21 motor-torque levels (the references' default).
@@ -111,7 +111,7 @@ DpParams CoarseDpParams();
 struct CalibrateSpec {
   std::shared_ptr<const Vehicle> vehicle;
   std::string strategy = "adaptive_ecms";
-  std::vector<SweepCycle> cycles;                          // tuning cycles, at least one
+  std::vector<ReadyCycle> cycles;                          // tuning cycles, at least one
   std::vector<double> initial_socs = {0.30, 0.35, 0.40};   // fractions
   double soc_target = 0.35;                                // fraction
   double soc_band = 0.005;                                 // ± fraction

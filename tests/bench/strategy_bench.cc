@@ -11,18 +11,10 @@
 #include <benchmark/benchmark.h>
 
 #include "server/optimize/strategy_calibration.h"
-#include "tests/sim/sim_fixture.h"
+#include "tests/sim/strategy_fixture.h"
 
 namespace hevcal {
 namespace {
-
-SweepCycle Cycle(const std::string& name) {
-  if (BuiltInComposite(name)) {
-    ResolvedComposite c = testing::SharedComposite(name);
-    return {name, std::move(c.cycle), std::move(c.spans), std::move(c.segment_names), std::move(c.weights)};
-  }
-  return {name, testing::SharedCycle(name), {}, {}, {}};
-}
 
 Simulator Make(const StrategyParams& strategy) {
   Calibration c = testing::GeneratedCalibration(false);
@@ -30,7 +22,7 @@ Simulator Make(const StrategyParams& strategy) {
   return testing::MakeSimulator(c);
 }
 
-double RunOnce(const Simulator& sim, const SweepCycle& eec2) {
+double RunOnce(const Simulator& sim, const ReadyCycle& eec2) {
   SimulationOptions o;
   o.initial_soc = 0.35;
   o.segments = eec2.segments;
@@ -41,7 +33,7 @@ double RunOnce(const Simulator& sim, const SweepCycle& eec2) {
 
 void RunEec2(benchmark::State& state, const StrategyParams& strategy) {
   const Simulator sim = Make(strategy);
-  const SweepCycle eec2 = Cycle("eec2");
+  const ReadyCycle eec2 = testing::SharedReadyCycle("eec2");
   for (auto _ : state) benchmark::DoNotOptimize(RunOnce(sim, eec2));
 }
 
@@ -51,7 +43,7 @@ void BM_Eec2AdaptiveEcms(benchmark::State& state) { RunEec2(state, AdaptiveEcmsP
 void BM_Eec2AdaptiveOverCost(benchmark::State& state) {
   const Simulator cost = Make(CostFunctionParams{});
   const Simulator adaptive = Make(AdaptiveEcmsParams{});
-  const SweepCycle eec2 = Cycle("eec2");
+  const ReadyCycle eec2 = testing::SharedReadyCycle("eec2");
   double cost_s = 0.0;
   double adaptive_s = 0.0;
   for (auto _ : state) {
@@ -71,7 +63,7 @@ void BM_Eec2AdaptiveOverCost(benchmark::State& state) {
 void BM_Calibrate4Cycles3Socs(benchmark::State& state) {
   optimize::CalibrateSpec spec;
   spec.vehicle = testing::DemoVehicle();
-  for (const char* name : {"udds", "hwfet", "us06", "eec2"}) spec.cycles.push_back(Cycle(name));
+  for (const char* name : {"udds", "hwfet", "us06", "eec2"}) spec.cycles.push_back(testing::SharedReadyCycle(name));
   spec.threads = static_cast<int>(state.range(0));
   int evaluations = 0;
   int dp_solves = 0;

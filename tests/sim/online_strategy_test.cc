@@ -85,7 +85,7 @@ TEST(OnlineStrategy, CalibratedAdaptiveEcmsSustainsChargeOnEverySharedCycle) {
       const ComparisonRow& p = t->rows[18 + k];
       ASSERT_EQ(r.cycle, p.cycle);
       bool tuned = false;
-      for (const SweepCycle& c : testing::DefaultCalibrateSpec(v.vehicle).cycles) tuned = tuned || c.name == r.cycle;
+      for (const ReadyCycle& c : testing::DefaultCalibrateSpec(v.vehicle).cycles) tuned = tuned || c.name == r.cycle;
       if (!tuned) {
         EXPECT_LE(std::abs(r.summary.final_soc - r.cs_target_soc) * 100.0, kUnseenSocBandPct)
             << v.key << " " << r.cycle << " (not tuned on) from " << r.initial_soc * 100 << " %: ends at "

@@ -48,19 +48,17 @@ inline std::shared_ptr<const Vehicle> CompactVehicle() {
 
 inline std::vector<StrategyVehicle> StrategyVehicles() { return {{"demo", DemoVehicle()}, {"compact", CompactVehicle()}}; }
 
-inline SweepCycle SharedSweepCycle(const std::string& name) {
-  if (BuiltInComposite(name)) {
-    ResolvedComposite c = SharedComposite(name);
-    return {name, std::move(c.cycle), std::move(c.spans), std::move(c.segment_names), std::move(c.weights)};
-  }
-  return {name, SharedCycle(name), {}, {}, {}};
+// A shared cycle by name (a built-in composite laid out), as the comparison takes it.
+inline ReadyCycle SharedReadyCycle(const std::string& name) {
+  if (BuiltInComposite(name)) return CompositeReadyCycle(name, SharedComposite(name));
+  return PlainReadyCycle(SharedCycle(name));
 }
 
 // eec2, udds, hwfet, us06, sc03, nycc.
-inline const std::vector<SweepCycle>& SharedStrategyCycles() {
-  static const std::vector<SweepCycle> kCycles = [] {
-    std::vector<SweepCycle> c;
-    for (const char* name : {"eec2", "udds", "hwfet", "us06", "sc03", "nycc"}) c.push_back(SharedSweepCycle(name));
+inline const std::vector<ReadyCycle>& SharedStrategyCycles() {
+  static const std::vector<ReadyCycle> kCycles = [] {
+    std::vector<ReadyCycle> c;
+    for (const char* name : {"eec2", "udds", "hwfet", "us06", "sc03", "nycc"}) c.push_back(SharedReadyCycle(name));
     return c;
   }();
   return kCycles;
@@ -70,7 +68,7 @@ inline const std::vector<SweepCycle>& SharedStrategyCycles() {
 inline optimize::CalibrateSpec DefaultCalibrateSpec(const std::shared_ptr<const Vehicle>& vehicle) {
   optimize::CalibrateSpec spec;
   spec.vehicle = vehicle;
-  for (const char* name : {"udds", "hwfet", "us06", "eec2"}) spec.cycles.push_back(SharedSweepCycle(name));
+  for (const char* name : {"udds", "hwfet", "us06", "eec2"}) spec.cycles.push_back(SharedReadyCycle(name));
   return spec;
 }
 

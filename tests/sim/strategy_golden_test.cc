@@ -113,7 +113,7 @@ TEST(StrategyComparison, MatchesTheGoldenTables) {
                     {"trace_miss_time_s", r.summary.trace_miss_time_s}};
     }
     // Rows grouped by cycle in the Markdown.
-    for (const SweepCycle& c : testing::SharedStrategyCycles()) {
+    for (const ReadyCycle& c : testing::SharedStrategyCycles()) {
       for (const ComparisonRow& r : t.rows) {
         if (r.cycle != c.name) continue;
         md << "| " << r.cycle << " | " << r.strategy << " | " << Fmt(r.summary.fuel_g, 0) << " | "
