@@ -246,19 +246,23 @@ std::vector<double> DefaultSpeedGrid() {
 }
 
 Status ValidateGenerationParams(const GenerationParams& p) {
-  HEVCAL_RETURN_IF_ERROR(CheckGrid("/app_pct", p.app, 0.0, 1.0, true));
-  HEVCAL_RETURN_IF_ERROR(CheckGrid("/speed_kph", p.speed_mps, 0.0, 200.0, true));
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/weight_efficiency", p.weight_efficiency, 0, 1e6));
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/weight_power_loss", p.weight_power_loss, 0, 1e6));
-  if (!(p.weight_efficiency + p.weight_power_loss > 0)) {
-    return Status::FieldError("/weight_efficiency", "weight_efficiency + weight_power_loss must be > 0");
+  // Every field is checked: a form with several wrong parameters hears of all of them.
+  Status status;
+  status.Update(CheckGrid("/app_pct", p.app, 0.0, 1.0, true));
+  status.Update(CheckGrid("/speed_kph", p.speed_mps, 0.0, 200.0, true));
+  const Status efficiency = CheckScalar("/weight_efficiency", p.weight_efficiency, 0, 1e6);
+  const Status power_loss = CheckScalar("/weight_power_loss", p.weight_power_loss, 0, 1e6);
+  status.Update(efficiency);
+  status.Update(power_loss);
+  if (efficiency.ok() && power_loss.ok() && !(p.weight_efficiency + p.weight_power_loss > 0)) {
+    status.Update(Status::FieldError("/weight_efficiency", "weight_efficiency + weight_power_loss must be > 0"));
   }
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/hysteresis_kph", p.hysteresis_mps, 0, 100));
-  HEVCAL_RETURN_IF_ERROR(CheckGrid("/soc_pct", p.soc_layers, 0.0, 1.0, true));
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/soc_target_pct", p.soc_target, 0, 1, false, false));
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/current_saturation_a", p.current_saturation_a, 0, 1e4));
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/soc_sigma_pct", p.soc_sigma, 0, 1, false, true));
-  return Status::Ok();
+  status.Update(CheckScalar("/hysteresis_kph", p.hysteresis_mps, 0, 100));
+  status.Update(CheckGrid("/soc_pct", p.soc_layers, 0.0, 1.0, true));
+  status.Update(CheckScalar("/soc_target_pct", p.soc_target, 0, 1, false, false));
+  status.Update(CheckScalar("/current_saturation_a", p.current_saturation_a, 0, 1e4));
+  status.Update(CheckScalar("/soc_sigma_pct", p.soc_sigma, 0, 1, false, true));
+  return status;
 }
 
 RowShiftLines LinesFromGearRow(const Vehicle& vehicle, const std::vector<double>& speed_mps,

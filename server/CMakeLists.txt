@@ -75,7 +75,7 @@ target_sources(hevcal_storage PRIVATE ${HEVCAL_EMBEDDED_MIGRATIONS})
 hevcal_layer(export SOURCES
   export/c_header_writer.cc export/calibration_export.cc export/cdfx_writer.cc export/csv_writer.cc
   export/dcm_writer.cc export/export_input.cc export/export_tables.cc export/matlab_writer.cc
-  export/svg_canvas.cc export/svg_schedule_plots.cc export/svg_traces.cc
+  export/svg_canvas.cc export/svg_operating_points.cc export/svg_schedule_plots.cc export/svg_traces.cc
   LINKS hevcal_codec)
 
 hevcal_layer(optimize SOURCES

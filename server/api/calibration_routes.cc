@@ -58,7 +58,8 @@ Status VehicleMayRead(const RequestContext& context, bool released, std::string_
 }
 
 Result<exports::ExportFormat> FormatParam(const RequestContext& context) {
-  const std::string_view text = context.HasQuery("format") ? context.Query("format") : "json";
+  // Without ?format=, Accept may ask for text/csv.
+  const std::string_view text = context.HasQuery("format") ? context.Query("format") : NegotiatedFormat(context, {"json", "csv"});
   const auto format = exports::ParseExportFormat(text);
   if (!format) return Status::FieldError("format", "must be one of json, csv, m, h, dcm, cdfx");
   return *format;
@@ -71,14 +72,18 @@ Result<std::optional<double>> SocParam(const RequestContext& context) { return N
 // accepts: the gzip one, or the identity one (the client has those bytes already), each
 // answered with the ETag that matched.
 Response BytesResponse(const RequestContext& context, const CachedBytes& entry, std::int64_t version,
-                       std::string_view cache_control) {
+                       std::string_view cache_control, bool accept_chose_format = false) {
   const std::string_view accept_encoding = http::HeaderValue(context.request(), field::accept_encoding);
   const bool negotiated = entry.gzip_bytes != nullptr;
   const bool gzip = negotiated && http::AcceptEncodingQuality(accept_encoding, "gzip") > 0;
   const auto set_common = [&](Response& response, const std::string& etag) {
     response.set(field::etag, etag);
     response.set(field::cache_control, cache_control);
-    if (negotiated) response.set(field::vary, "Accept-Encoding");
+    if (negotiated || accept_chose_format) {
+      response.set(field::vary, !accept_chose_format ? "Accept-Encoding"
+                                : negotiated         ? "Accept-Encoding, Accept"
+                                                     : "Accept");
+    }
   };
   const std::string_view if_none_match = http::HeaderValue(context.request(), field::if_none_match);
   if (!if_none_match.empty()) {
@@ -205,7 +210,8 @@ Result<Response> PlotResponse(const RequestContext& context, Shared& shared, con
 
 Json ExportOperationParameters() {
   return Json::array(
-      {openapi::QueryParameter("format", "json (default), csv, m, h, dcm or cdfx",
+      {openapi::QueryParameter("format", "json (default), csv, m, h, dcm or cdfx; without it, Accept: text/csv "
+                               "(ranked above application/json) gets csv",
                                Json{{"enum", {"json", "csv", "m", "h", "dcm", "cdfx"}}}),
        Json{{"name", "Accept-Encoding"},
             {"in", "header"},
@@ -253,7 +259,8 @@ Json ExportResponses(std::string_view not_found) {
   return Json{{"200",
                {{"description",
                  "The bytes, gzip-compressed (Content-Encoding: gzip) when Accept-Encoding allows it; "
-                 "Content-Disposition names the file <name>_v<version>.<ext>"},
+                 "Content-Disposition names the file <name>_v<version>.<ext> (m: a MATLAB script name, "
+                 "'-' and '.' as '_', cal_ before a name not starting with a letter)"},
                 {"headers",
                  {{"ETag", etag},
                   {"Vary", vary},
@@ -274,21 +281,34 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
   storage::DatabasePool* pool = services.db;
   const std::string base = "/api/v1/calibrations";
 
-  router.Add({http::Verb::get, base, auth::Access::kRead,
-              [pool](const RequestContext&) -> Result<Response> {
+  router.Add({http::Verb::get, base, auth::Access::kReleasedRead,
+              [pool](const RequestContext& context) -> Result<Response> {
                 auto db = pool->Acquire();
                 HEVCAL_ASSIGN_OR_RETURN(const auto names, storage::ListCalibrations(*db));
+                // A vehicle token sees the names with a released version, and no drafts:
+                // its latest version is the newest released one.
+                const bool vehicle = IsVehicle(context);
                 Json items = Json::array();
                 for (const storage::CalibrationName& n : names) {
+                  if (vehicle && n.released_version <= 0) continue;
+                  // The overview of the latest version (a vehicle token's: none, it may not read drafts).
+                  Json source = vehicle ? Json() : Json::parse(n.latest_source, nullptr, false);
+                  const bool has_vehicle = source.is_object() && source.contains("vehicle") && source["vehicle"].is_object();
                   items.push_back({{"name", n.name},
-                                   {"latest_version", n.latest_version},
+                                   {"latest_version", vehicle ? n.released_version : n.latest_version},
                                    {"released_version", n.released_version > 0 ? Json(n.released_version) : Json(nullptr)},
-                                   {"updated_at", n.updated_at}});
+                                   {"updated_at", n.updated_at},
+                                   {"state", vehicle ? "released" : n.latest_state},
+                                   {"soc_dependent", vehicle ? Json(nullptr) : Json(n.soc_dependent)},
+                                   {"vehicle", has_vehicle ? source["vehicle"] : Json(nullptr)}});
                 }
                 return http::JsonResponse(http::HttpStatus::ok, Json{{"calibrations", std::move(items)}});
               },
               openapi::Operation("listCalibrations", "List calibrations",
-                                 "Every calibration name with its latest and newest released version.",
+                                 "Every calibration name with its latest and newest released version, and the latest version's "
+                                 "state, vehicle (source) and whether it is SOC-dependent (3-D). Vehicle tokens: the "
+                                 "names with a released version only, latest_version = the newest released one "
+                                 "(vehicle and soc_dependent null).",
                                  {{"200", openapi::JsonResponse("The names", openapi::Ref("CalibrationList"))}})});
 
   Json upload = openapi::Operation(
@@ -426,7 +446,7 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t version, VersionParam(context));
                 HEVCAL_ASSIGN_OR_RETURN(const exports::ExportFormat format, FormatParam(context));
                 HEVCAL_ASSIGN_OR_RETURN(const auto entry, shared->ExportFor(context, name, version, format));
-                return BytesResponse(context, *entry, version, kImmutable);
+                return BytesResponse(context, *entry, version, kImmutable, !context.HasQuery("format"));
               },
               std::move(version_export)});
 
@@ -443,7 +463,7 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 HEVCAL_ASSIGN_OR_RETURN(const exports::ExportFormat format, FormatParam(context));
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t version, shared->ReleasedVersion(name));
                 HEVCAL_ASSIGN_OR_RETURN(const auto entry, shared->Export(name, version, format));
-                return BytesResponse(context, *entry, version, kRevalidate);
+                return BytesResponse(context, *entry, version, kRevalidate, !context.HasQuery("format"));
               },
               std::move(released_export)});
 

@@ -25,6 +25,7 @@ Json TextOrNull(const std::string& text) { return text.empty() ? Json(nullptr) :
 
 Json JobJson(const storage::JobRecord& job, bool full) {
   Json j{{"id", job.id},
+         {"location", "/api/v1/jobs/" + std::to_string(job.id)},
          {"type", job.type},
          {"status", storage::JobStatusName(job.status)},
          {"progress", job.progress},
@@ -79,6 +80,7 @@ Json JobSchema(const jobs::JobQueue* queue, bool full) {
               {"required", {"id", "type", "status", "progress", "request", "inputs"}},
               {"properties",
                {{"id", {{"type", "integer"}}},
+                {"location", {{"type", "string"}, {"description", "/api/v1/jobs/{id}: the job with its result"}}},
                 {"type", {{"enum", std::move(types)}}},
                 {"status", StatusSchema()},
                 {"progress", {{"type", "number"}, {"minimum", 0}, {"maximum", 1}}},
@@ -170,12 +172,15 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
               },
               std::move(submit)});
 
-  Json list = openapi::Operation("listJobs", "List jobs", "Newest first, without result and history.",
-                                 {{"200", openapi::JsonResponse("The jobs", Json{{"type", "object"},
-                                                                                {"required", {"jobs"}},
-                                                                                {"properties",
-                                                                                 {{"jobs", {{"type", "array"},
-                                                                                            {"items", JobSchema(queue, false)}}}}}})},
+  Json list = openapi::Operation(
+      "listJobs", "List jobs",
+      "Newest first, without result and history: each job's `location` (GET it) has them. `next` is the "
+      "URL of the next page (the same filters, before = the last id here), null on the last page.",
+      {{"200", openapi::JsonResponse("The jobs", Json{{"type", "object"},
+                                                     {"required", {"jobs", "next"}},
+                                                     {"properties",
+                                                      {{"jobs", {{"type", "array"}, {"items", JobSchema(queue, false)}}},
+                                                       {"next", {{"type", {"string", "null"}}}}}}})},
                                   {"400", openapi::ProblemResponse("Bad filter")}});
   list["parameters"] = Json::array(
       {openapi::QueryParameter("status", "only jobs in this status", Json{{"type", "string"}}),
@@ -199,7 +204,9 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
                 HEVCAL_ASSIGN_OR_RETURN(const auto records, storage::ListJobs(*db, filter));
                 Json items = Json::array();
                 for (const storage::JobRecord& job : records) items.push_back(JobJson(job, false));
-                return http::JsonResponse(http::HttpStatus::ok, Json{{"jobs", std::move(items)}});
+                Json next = NextPage(context, "/api/v1/jobs", {"status", "type"}, records.size(), limit,
+                                     records.empty() ? 0 : records.back().id);
+                return http::JsonResponse(http::HttpStatus::ok, Json{{"jobs", std::move(items)}, {"next", std::move(next)}});
               },
               std::move(list)});
 

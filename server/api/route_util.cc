@@ -1,5 +1,7 @@
 #include "server/api/route_util.h"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <limits>
 
@@ -71,6 +73,114 @@ Result<std::optional<double>> NumberQuery(const http::RequestContext& context, s
     return Status::FieldError(name, "expected a number " + FormatNumber(lo) + ".." + FormatNumber(hi));
   }
   return std::optional<double>(value);
+}
+
+namespace {
+
+std::string_view MediaTypeOf(std::string_view format) {
+  if (format == "json") return "application/json";
+  if (format == "csv") return "text/csv";
+  return "application/octet-stream";
+}
+
+std::string_view Trim(std::string_view text) {
+  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\t')) text.remove_suffix(1);
+  return text;
+}
+
+bool EqualsNoCase(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+// The quality Accept gives `media` ("text/csv"): the most specific matching range's q.
+double MediaQuality(std::string_view accept, std::string_view media) {
+  const std::string_view major = media.substr(0, media.find('/'));
+  int best_specificity = -1;
+  double best = 0;
+  while (!accept.empty()) {
+    const std::size_t comma = accept.find(',');
+    const std::string_view element = accept.substr(0, comma);
+    accept = comma == std::string_view::npos ? std::string_view() : accept.substr(comma + 1);
+    const std::size_t semicolon = element.find(';');
+    const std::string_view range = Trim(element.substr(0, semicolon));
+    double quality = 1;
+    for (std::string_view params = semicolon == std::string_view::npos ? "" : element.substr(semicolon + 1);
+         !params.empty();) {
+      const std::size_t next = params.find(';');
+      const std::string_view param = Trim(params.substr(0, next));
+      params = next == std::string_view::npos ? std::string_view() : params.substr(next + 1);
+      if (param.size() > 2 && (param[0] == 'q' || param[0] == 'Q') && param[1] == '=') {
+        double q = 0;
+        const auto [end, ec] = std::from_chars(param.data() + 2, param.data() + param.size(), q);
+        quality = ec == std::errc() && end == param.data() + param.size() ? std::clamp(q, 0.0, 1.0) : 0.0;
+      }
+    }
+    int specificity = -1;
+    if (EqualsNoCase(range, media)) {
+      specificity = 2;
+    } else if (range.size() == major.size() + 2 && EqualsNoCase(range.substr(0, major.size()), major) &&
+               range.substr(major.size()) == "/*") {
+      specificity = 1;
+    } else if (range == "*/*") {
+      specificity = 0;
+    }
+    if (specificity > best_specificity) {
+      best_specificity = specificity;
+      best = quality;
+    }
+  }
+  return best_specificity < 0 ? 0 : best;
+}
+
+}  // namespace
+
+std::string_view NegotiatedFormat(const http::RequestContext& context,
+                                  std::initializer_list<std::string_view> formats) {
+  const std::string_view accept = http::HeaderValue(context.request(), http::beast_http::field::accept);
+  const std::string_view first = *formats.begin();
+  if (accept.empty()) return first;
+  std::string_view chosen = first;
+  double chosen_quality = MediaQuality(accept, MediaTypeOf(first));
+  for (const std::string_view format : formats) {
+    const double quality = MediaQuality(accept, MediaTypeOf(format));
+    if (quality > chosen_quality) {
+      chosen = format;
+      chosen_quality = quality;
+    }
+  }
+  return chosen;
+}
+
+Json NextPage(const http::RequestContext& context, std::string_view path,
+              std::initializer_list<std::string_view> filters, std::size_t count, std::int64_t limit,
+              std::int64_t last_id) {
+  if (count == 0 || count < static_cast<std::size_t>(limit)) return nullptr;
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string url(path);
+  char separator = '?';
+  for (const std::string_view name : filters) {
+    if (!context.HasQuery(name)) continue;
+    url.push_back(separator);
+    separator = '&';
+    url += name;
+    url.push_back('=');
+    for (const unsigned char c : context.Query(name)) {
+      const bool plain = std::isalnum(c) != 0 || c == '-' || c == '.' || c == '_' || c == '~';
+      if (plain) {
+        url.push_back(static_cast<char>(c));
+      } else {
+        url.push_back('%');
+        url.push_back(kHex[c >> 4]);
+        url.push_back(kHex[c & 15]);
+      }
+    }
+  }
+  url.push_back(separator);
+  url += "limit=" + std::to_string(limit) + "&before=" + std::to_string(last_id);
+  return url;
 }
 
 http::Response PutResponse(const storage::PutOutcome& outcome, const std::string& location) {

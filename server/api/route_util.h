@@ -38,6 +38,21 @@ Result<std::int64_t> IntegerQuery(const http::RequestContext& context, std::stri
 Result<std::optional<double>> NumberQuery(const http::RequestContext& context, std::string_view name, double lo,
                                           double hi);
 
+// The format a representation-choosing route serves: ?format= when given (checked by the
+// route), else the one of `formats` ("json", "csv", ...) the Accept header ranks highest
+// (application/json, text/csv; q-values, type/* and */* honoured; ties and no Accept: the
+// first, the default).
+std::string_view NegotiatedFormat(const http::RequestContext& context,
+                                  std::initializer_list<std::string_view> formats);
+
+// The next page of a list paged by `before` (newest first, ids descending): when the page
+// is full (`count` == `limit`), "<path>?<kept filters>&limit=<limit>&before=<last_id>",
+// else null (no more). `filters` are the query parameters the list honours besides limit
+// and before, kept as the request gave them (percent-encoded).
+Json NextPage(const http::RequestContext& context, std::string_view path,
+              std::initializer_list<std::string_view> filters, std::size_t count, std::int64_t limit,
+              std::int64_t last_id);
+
 // 201 (created) or 200 (same content already stored) with the version's info, and a
 // Location header pointing at `location`.
 http::Response PutResponse(const storage::PutOutcome& outcome, const std::string& location);

@@ -1,12 +1,17 @@
 // /api/v1/runs: the runs stored by simulate jobs: summary (the paper's Table 1 rows and
 // more), time series as CSV or column JSON, and an SVG of the speed, gear and SOC traces.
-#include <optional>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <optional>
 
+#include "core/units.h"
+#include "core/vehicle.h"
 #include "server/api/route_util.h"
 #include "server/api/routes.h"
 #include "server/export/svg_plots.h"
+#include "server/service/catalog.h"
 #include "server/storage/run_repository.h"
 
 namespace hevcal::api {
@@ -16,8 +21,16 @@ using http::RequestContext;
 using http::Response;
 using field = http::beast_http::field;
 
-Json RunJson(const storage::RunRecord& run) {
+// `full`: the summary as stored; else without its per-segment and weighted parts (the
+// list's default: the run's own metrics, a third of the bytes for a composite cycle).
+Json RunJson(const storage::RunRecord& run, bool full = true) {
+  Json summary = Json::parse(run.summary, nullptr, false);
+  if (!full && summary.is_object()) {
+    summary.erase("segments");
+    summary.erase("weighted");
+  }
   return Json{{"id", run.id},
+              {"location", "/api/v1/runs/" + std::to_string(run.id)},
               {"job_id", run.job_id},
               {"vehicle", {{"name", run.vehicle_name}, {"version", run.vehicle_version}}},
               {"calibration", {{"name", run.calibration_name}, {"version", run.calibration_version}}},
@@ -26,7 +39,7 @@ Json RunJson(const storage::RunRecord& run) {
               {"initial_soc_pct", run.initial_soc_pct},
               {"created_by", run.created_by},
               {"created_at", run.created_at},
-              {"summary", Json::parse(run.summary, nullptr, false)}};
+              {"summary", std::move(summary)}};
 }
 
 Result<std::int64_t> IdParam(const RequestContext& context) {
@@ -42,10 +55,60 @@ std::vector<double> Column(const Json& series, std::string_view name) {
   for (std::size_t i = 0; i < signals.size(); ++i) {
     if (signals[i]["name"] != name) continue;
     for (const Json& v : series["data"][i]) {
-      values.push_back(v.is_number() ? v.get<double>() : std::numeric_limits<double>::quiet_NaN());
+      values.push_back(v.is_number()    ? v.get<double>()
+                       : v.is_boolean() ? (v.get<bool>() ? 1.0 : 0.0)
+                                        : std::numeric_limits<double>::quiet_NaN());
     }
   }
   return values;
+}
+
+// The engine's (efficiency or BSFC) or the motor's efficiency field on a 60 × 48 grid over
+// its speed range and torque limits, NaN beyond the limits, and the limit curves.
+void MachineField(const Vehicle& vehicle, bool engine, bool bsfc, exports::MapField& out,
+                  std::vector<exports::LimitCurve>& limits) {
+  constexpr std::size_t kSpeeds = 60;
+  constexpr std::size_t kTorques = 48;
+  const double w0 = engine ? vehicle.engine().min_radps() : 0.0;
+  const double w1 = engine ? vehicle.engine().max_radps() : vehicle.motor().max_radps();
+  const double t_max = engine ? vehicle.engine().peak_torque_nm() : vehicle.motor().peak_torque_nm();
+  std::vector<double> w(kSpeeds);
+  for (std::size_t i = 0; i < kSpeeds; ++i) w[i] = w0 + (w1 - w0) * static_cast<double>(i) / (kSpeeds - 1);
+  exports::LimitCurve upper{engine ? "WOT torque" : "maximum torque", {}, {}};
+  exports::LimitCurve lower{"minimum (regen) torque", {}, {}};
+  double t_min = 0;
+  for (const double wi : w) {
+    const double rpm = units::RadpsToRpm(wi);
+    out.speed_rpm.push_back(rpm);
+    upper.speed_rpm.push_back(rpm);
+    upper.torque_nm.push_back(engine ? vehicle.engine().MaxTorque(wi) : vehicle.motor().MaxTorque(wi));
+    if (!engine) {
+      lower.speed_rpm.push_back(rpm);
+      lower.torque_nm.push_back(vehicle.motor().MinTorque(wi));
+      t_min = std::min(t_min, lower.torque_nm.back());
+    }
+  }
+  for (std::size_t j = 0; j < kTorques; ++j) {
+    const double t = t_min + (t_max - t_min) * static_cast<double>(j) / (kTorques - 1);
+    out.torque_nm.push_back(t);
+    std::vector<double> row;
+    for (std::size_t i = 0; i < kSpeeds; ++i) {
+      double v = std::numeric_limits<double>::quiet_NaN();
+      const bool inside = t <= upper.torque_nm[i] + 1e-9 && (engine ? t > 0 : t >= lower.torque_nm[i] - 1e-9);
+      if (inside && engine) {
+        const double efficiency = vehicle.engine().Efficiency(w[i], t);
+        if (efficiency > 0) v = bsfc ? 3.6e6 / (efficiency * vehicle.engine().lhv_j_per_g()) : efficiency * 100;
+      } else if (inside) {
+        v = vehicle.motor().Efficiency(w[i], t) * 100;
+      }
+      row.push_back(v);
+    }
+    out.value.push_back(std::move(row));
+  }
+  out.label = bsfc ? "BSFC g/kWh" : "efficiency %";
+  out.lower_is_better = bsfc;
+  limits.push_back(std::move(upper));
+  if (!engine) limits.push_back(std::move(lower));
 }
 
 }  // namespace
@@ -54,14 +117,20 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
   storage::DatabasePool* pool = services.db;
   const std::string base = "/api/v1/runs";
 
-  Json list = openapi::Operation("listRuns", "List runs", "Newest first, each with its summary.",
+  Json list = openapi::Operation(
+      "listRuns", "List runs",
+      "Newest first, each with its summary's run metrics (without segments and weighted, which "
+      "GET location or summary=full give). `next` is the URL of the next page (the same filters, "
+      "before = the last id here), null on the last page.",
                                  {{"200", openapi::JsonResponse("The runs", openapi::Ref("RunList"))},
                                   {"400", openapi::ProblemResponse("Bad filter")}});
   list["parameters"] = Json::array(
       {openapi::QueryParameter("limit", "at most this many (default 50, 1..1000)", Json{{"type", "integer"}}),
        openapi::QueryParameter("job_id", "only the runs of this job", Json{{"type", "integer"}}),
        openapi::QueryParameter("calibration", "only runs of this calibration name", Json{{"type", "string"}}),
-       openapi::QueryParameter("before", "only ids below this (paging)", Json{{"type", "integer"}})});
+       openapi::QueryParameter("before", "only ids below this (paging)", Json{{"type", "integer"}}),
+       openapi::QueryParameter("summary", "full: each run's whole summary (segments, weighted) as GET /runs/{id}",
+                               Json{{"enum", {"full"}}})});
   router.Add({http::Verb::get, base, auth::Access::kRead,
               [pool](const RequestContext& context) -> Result<Response> {
                 storage::RunFilter filter;
@@ -72,11 +141,15 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
                 HEVCAL_ASSIGN_OR_RETURN(filter.before_id,
                                         IntegerQuery(context, "before", 0, 1, std::numeric_limits<std::int64_t>::max()));
                 filter.calibration = std::string(context.Query("calibration"));
+                const std::string_view summary = context.Query("summary");
+                if (context.HasQuery("summary") && summary != "full") return Status::FieldError("summary", "must be full");
                 auto db = pool->Acquire();
                 HEVCAL_ASSIGN_OR_RETURN(const auto runs, storage::ListRuns(*db, filter));
                 Json items = Json::array();
-                for (const storage::RunRecord& run : runs) items.push_back(RunJson(run));
-                return http::JsonResponse(http::HttpStatus::ok, Json{{"runs", std::move(items)}});
+                for (const storage::RunRecord& run : runs) items.push_back(RunJson(run, summary == "full"));
+                Json next = NextPage(context, "/api/v1/runs", {"job_id", "calibration", "summary"}, runs.size(), limit,
+                                     runs.empty() ? 0 : runs.back().id);
+                return http::JsonResponse(http::HttpStatus::ok, Json{{"runs", std::move(items)}, {"next", std::move(next)}});
               },
               std::move(list)});
 
@@ -96,8 +169,9 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
 
   Json timeseries = openapi::Operation(
       "getRunTimeSeries", "Get a run's time series",
-      "format=json (default): {signals: [{name, unit}], data: [[...], ...]}, one column array per signal "
-      "(uPlot's layout). format=csv: a header of the signal names and one row per step.",
+      "format=json (default): {signals: [{name, unit}], data: [[...], ...]}, one array per signal "
+      "(data[i] is the column of signals[i], uPlot's layout). format=csv: a header of the signal names and "
+      "one row per step. Without format, Accept chooses (text/csv ranked above application/json: CSV).",
       {{"200", {{"description", "The time series"},
                 {"content",
                  {{"application/json", {{"schema", openapi::Ref("TimeSeries")}}},
@@ -109,7 +183,8 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
   router.Add({http::Verb::get, base + "/{id}/timeseries", auth::Access::kRead,
               [pool](const RequestContext& context) -> Result<Response> {
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t id, IdParam(context));
-                const std::string_view format = context.HasQuery("format") ? context.Query("format") : "json";
+                const std::string_view format =
+                    context.HasQuery("format") ? context.Query("format") : NegotiatedFormat(context, {"json", "csv"});
                 if (format != "json" && format != "csv") return Status::FieldError("format", "must be json or csv");
                 const bool csv = format == "csv";
                 auto db = pool->Acquire();
@@ -119,6 +194,7 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
                     storage::GetRunTimeSeries(*db, id, csv ? storage::TimeSeriesFormat::kCsv : storage::TimeSeriesFormat::kJson));
                 Response response = http::MakeResponse(http::HttpStatus::ok, std::move(bytes),
                                                        csv ? "text/csv; charset=utf-8" : "application/json");
+                if (!context.HasQuery("format")) response.set(field::vary, "Accept");
                 if (csv) {
                   response.set(field::content_disposition,
                                "attachment; filename=\"run-" + std::to_string(id) + "-timeseries.csv\"");
@@ -162,6 +238,65 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
                                  {{"200", {{"description", "SVG"},
                                            {"content", {{"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}},
                                   {"404", openapi::ProblemResponse("No such run, or no time series")}})});
+
+  Json points_operation = openapi::Operation(
+      "plotRunOperatingPoints", "Run operating points on a map",
+      "Where the run drove the engine (steps with the engine on) or the motor (steps with motor torque): "
+      "the run's vehicle's map as a heat map (engine: efficiency or BSFC; motor: efficiency) with its "
+      "torque limits, and the time-weighted operating points as circles (area = share of that time) (SVG).",
+      {{"200", {{"description", "SVG"}, {"content", {{"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}},
+       {"400", openapi::ProblemResponse("Bad machine or view")},
+       {"404", openapi::ProblemResponse("No such run, or no time series")}});
+  points_operation["parameters"] = Json::array(
+      {openapi::QueryParameter("machine", "engine (default) or motor", Json{{"enum", {"engine", "motor"}}}),
+       openapi::QueryParameter("view", "efficiency (default) or bsfc (engine only)", Json{{"enum", {"efficiency", "bsfc"}}})});
+  service::Catalog* catalog = services.catalog;
+  router.Add({http::Verb::get, base + "/{id}/plots/operating-points.svg", auth::Access::kRead,
+              [pool, catalog](const RequestContext& context) -> Result<Response> {
+                HEVCAL_ASSIGN_OR_RETURN(const std::int64_t id, IdParam(context));
+                const std::string_view machine = context.HasQuery("machine") ? context.Query("machine") : "engine";
+                const std::string_view view = context.HasQuery("view") ? context.Query("view") : "efficiency";
+                if (machine != "engine" && machine != "motor") return Status::FieldError("machine", "must be engine or motor");
+                if (view != "efficiency" && !(view == "bsfc" && machine == "engine")) {
+                  return Status::FieldError("view", machine == "engine" ? "must be efficiency or bsfc" : "must be efficiency");
+                }
+                const bool engine = machine == "engine";
+                auto db = pool->Acquire();
+                HEVCAL_ASSIGN_OR_RETURN(const storage::RunRecord run, storage::GetRun(*db, id));
+                HEVCAL_ASSIGN_OR_RETURN(const std::string text,
+                                        storage::GetRunTimeSeries(*db, id, storage::TimeSeriesFormat::kJson));
+                HEVCAL_ASSIGN_OR_RETURN(const auto vehicle, catalog->Vehicle(*db, run.vehicle_name, run.vehicle_version));
+                const Json series = Json::parse(text, nullptr, false);
+                if (!series.is_object() || !series.contains("signals")) {
+                  return Status::DataLoss("run " + std::to_string(id) + ": stored time series is unreadable");
+                }
+                const std::vector<double> time_s = Column(series, "time_s");
+                const std::vector<double> speed = Column(series, engine ? "engine_speed_rpm" : "motor_speed_rpm");
+                const std::vector<double> torque = Column(series, engine ? "engine_torque_nm" : "motor_torque_nm");
+                const std::vector<double> on = Column(series, "engine_on");
+                if (time_s.empty() || speed.size() != time_s.size() || torque.size() != time_s.size()) {
+                  return Status::NotFound("run " + std::to_string(id) + " was stored without a time series");
+                }
+                std::vector<exports::OperatingPoint> points;
+                for (size_t k = 0; k < time_s.size(); ++k) {
+                  const double dt = k + 1 < time_s.size() ? time_s[k + 1] - time_s[k] : (k > 0 ? time_s[k] - time_s[k - 1] : 1.0);
+                  const bool turning = engine ? (k < on.size() && on[k] == 1.0) : std::abs(torque[k]) > 1e-6;
+                  if (!turning || !std::isfinite(speed[k]) || !std::isfinite(torque[k])) continue;
+                  points.push_back({speed[k], torque[k], dt});
+                }
+                exports::MapField map_field;
+                std::vector<exports::LimitCurve> limits;
+                MachineField(*vehicle->model, engine, view == "bsfc", map_field, limits);
+                exports::OperatingPointsOptions options;
+                options.title = std::string(engine ? "Engine" : "Motor") + " operating points: run " + std::to_string(id) +
+                                ", " + run.calibration_name + " v" + std::to_string(run.calibration_version) + " on " +
+                                run.cycle;
+                HEVCAL_ASSIGN_OR_RETURN(std::string svg, exports::OperatingPointsSvg(map_field, limits, points, options));
+                Response response = http::MakeResponse(http::HttpStatus::ok, std::move(svg), "image/svg+xml");
+                response.set(field::cache_control, "private, max-age=31536000, immutable");
+                return response;
+              },
+              std::move(points_operation)});
 }
 
 }  // namespace hevcal::api

@@ -1,5 +1,6 @@
 #include "server/codec/schedule_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -185,7 +186,7 @@ Result<GenerationParams> GenerationParamsFromJson(const Json& j) {
            "give speed_kph or speed_step_kph/speed_max_kph, not both");
   }
   if (r.Has("speed_kph")) p.speed_mps = r.Numbers("speed_kph", units::KphToMps);
-  if (stepped && r.ok()) {
+  if (stepped) {  // read even after an earlier error, so that their own errors are reported too
     const double step = r.NumberOr("speed_step_kph", 3.125);
     const double max = r.NumberOr("speed_max_kph", 131.25);
     if (!(step > 0 && step <= 200)) r.Fail("speed_step_kph", "must be in (0, 200]");
@@ -202,8 +203,16 @@ Result<GenerationParams> GenerationParamsFromJson(const Json& j) {
   if (auto t = r.OptNumber("soc_target_pct")) p.soc_target = units::PctToFraction(*t);
   p.current_saturation_a = r.NumberOr("current_saturation_a", p.current_saturation_a);
   if (auto s = r.OptNumber("soc_sigma_pct")) p.soc_sigma = units::PctToFraction(*s);
-  HEVCAL_RETURN_IF_ERROR(r.Finish());
-  HEVCAL_RETURN_IF_ERROR(ValidateGenerationParams(p));
+  // Fields the reader refused keep their (valid) defaults, so the range checks add only
+  // errors of their own: both kinds are reported at once.
+  Status status = r.Finish();
+  const Status ranges = ValidateGenerationParams(p);
+  for (const FieldIssue& issue : ranges.issues()) {
+    const bool known = std::any_of(status.issues().begin(), status.issues().end(),
+                                   [&](const FieldIssue& seen) { return seen.pointer == issue.pointer; });
+    if (!known) status.Update(Status::FieldError(issue.pointer, issue.reason));
+  }
+  HEVCAL_RETURN_IF_ERROR(status);
   return p;
 }
 

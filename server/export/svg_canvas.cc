@@ -102,6 +102,14 @@ void Canvas::Rect(double x, double y, double w, double h, std::string_view fill,
   out_ += "/>\n";
 }
 
+void Canvas::Circle(double cx, double cy, double r, std::string_view fill, double opacity,
+                    std::string_view attributes) {
+  out_ += "<circle cx=\"" + Num(cx) + "\" cy=\"" + Num(cy) + "\" r=\"" + Num(r) + "\" fill=\"" + std::string(fill) +
+          "\" fill-opacity=\"" + Num(opacity) + "\" stroke=\"#ffffff\" stroke-width=\"1\"";
+  if (!attributes.empty()) out_ += " " + std::string(attributes);
+  out_ += "/>\n";
+}
+
 void Canvas::Line(double x1, double y1, double x2, double y2, std::string_view stroke, double width,
                   std::string_view dash) {
   out_ += "<line x1=\"" + Num(x1) + "\" y1=\"" + Num(y1) + "\" x2=\"" + Num(x2) + "\" y2=\"" + Num(y2) +

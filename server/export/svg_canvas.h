@@ -44,6 +44,8 @@ class Canvas {
             double stroke_width = 0, std::string_view extra_attributes = "");
   void Line(double x1, double y1, double x2, double y2, std::string_view stroke, double width,
             std::string_view dash = "");
+  // `attributes` is appended verbatim (class, data-*), already escaped by the caller.
+  void Circle(double cx, double cy, double r, std::string_view fill, double opacity, std::string_view attributes = "");
   // A polyline as a <path>; each inner vector is one sub-path (a break between them).
   // `attributes` is appended verbatim (class, data-*), already escaped by the caller.
   void Path(const std::vector<std::vector<std::pair<double, double>>>& parts, std::string_view stroke, double width,

@@ -5,6 +5,8 @@
 //                  the calibration's name, version and SOC, and a legend.
 //   GearMapSvg     the gear map as a heat map over the same axes, with a gear legend.
 //   TracesSvg      a run's signals over time in stacked panels sharing the time axis.
+//   OperatingPointsSvg  where a run drove the engine or motor: the map as a heat map
+//                  with its torque limits and the run's time-weighted operating points.
 // Colours are colour-blind-safe (Okabe–Ito for pairs and traces, viridis for gears);
 // fonts 13–18 px on a 960 px wide canvas, readable printed at A4 width.
 //
@@ -68,6 +70,37 @@ struct TracePlotOptions {
 // finite, when a signal's length differs from time_s, or when there is no signal.
 Result<std::string> TracesSvg(const std::vector<double>& time_s, const std::vector<TraceSignal>& signals,
                               const TracePlotOptions& options);
+
+// A scalar field over speed × torque (an engine's efficiency or BSFC, a motor's
+// efficiency), NaN where the machine cannot run (beyond its torque limits).
+struct MapField {
+  std::vector<double> speed_rpm;              // x, increasing
+  std::vector<double> torque_nm;              // y, increasing
+  std::vector<std::vector<double>> value;     // [torque][speed]
+  std::string label;                          // colour-bar title: "efficiency %", "BSFC g/kWh"
+  bool lower_is_better = false;               // BSFC: the dark end of the scale is the low value
+};
+struct LimitCurve {
+  std::string name;  // "WOT torque"
+  std::vector<double> speed_rpm, torque_nm;
+};
+struct OperatingPoint {
+  double speed_rpm = 0, torque_nm = 0, weight_s = 0;  // weight: the time step spent there
+};
+struct OperatingPointsOptions {
+  std::string title;
+  int width_px = 960;   // at least 480
+  int height_px = 640;  // at least 320
+};
+
+// The field as a heat map (cells between the grid points, viridis in ten steps with a
+// colour bar), the limit curves as lines, and the operating points binned on a 28 × 24
+// grid as circles at each bin's time-weighted mean, area ∝ the bin's share of the total
+// weight; every <circle class="point"> carries data-share-pct. InvalidArgument for a field
+// whose shape differs from its axes, axes shorter than 2 or not increasing, negative
+// weights, or a canvas too small.
+Result<std::string> OperatingPointsSvg(const MapField& field, const std::vector<LimitCurve>& limits,
+                                       const std::vector<OperatingPoint>& points, const OperatingPointsOptions& options);
 
 }  // namespace hevcal::exports
 

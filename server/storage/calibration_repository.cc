@@ -143,14 +143,16 @@ Result<std::vector<CalibrationName>> ListCalibrations(Database& db) {
       Statement select,
       db.Prepare("SELECT c.name, c.version, "
                  "coalesce((SELECT max(r.version) FROM calibrations r WHERE r.name = c.name AND r.state = 'released'), 0), "
-                 "c.created_at FROM calibrations c "
+                 "c.created_at, c.state, c.source, "
+                 "coalesce(json_extract(c.content, '$.schedule.soc_dependent'), 0) FROM calibrations c "
                  "JOIN (SELECT name, max(version) AS v FROM calibrations GROUP BY name) l "
                  "ON c.name = l.name AND c.version = l.v ORDER BY c.name"));
   std::vector<CalibrationName> names;
   while (true) {
     HEVCAL_ASSIGN_OR_RETURN(const bool row, select.Step());
     if (!row) break;
-    names.push_back({select.ColumnString(0), select.ColumnInt(1), select.ColumnInt(2), select.ColumnString(3)});
+    names.push_back({select.ColumnString(0), select.ColumnInt(1), select.ColumnInt(2), select.ColumnString(3),
+                     select.ColumnString(4), select.ColumnString(5), select.ColumnInt(6) != 0});
   }
   return names;
 }

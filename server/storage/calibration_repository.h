@@ -73,6 +73,11 @@ struct CalibrationName {
   std::int64_t latest_version = 0;
   std::int64_t released_version = 0;  // 0: none released
   std::string updated_at;             // the latest version's created_at
+  // The latest version's overview: its state, its source (JSON text: the vehicle and maps
+  // it came from), and whether its schedule is SOC-dependent (3-D).
+  std::string latest_state;
+  std::string latest_source;
+  bool soc_dependent = false;
 };
 Result<std::vector<CalibrationName>> ListCalibrations(Database& db);
 

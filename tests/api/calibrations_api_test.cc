@@ -258,12 +258,22 @@ TEST_F(CalibrationApiTest, VehicleTokensCannotUploadOrReadDrafts) {
   }
   EXPECT_EQ(server().Post(Base(1) + "/release", R"({"note":"n"})", "application/json", "vehicle").status, 403);
   for (const std::string& target :
-       {Base(1), Base(1) + "/export?format=json", Base(1) + "/export?format=dcm", std::string("/api/v1/calibrations"),
+       {Base(1), Base(1) + "/export?format=json", Base(1) + "/export?format=dcm",
         std::string("/api/v1/calibrations/") + kCal, Base(1) + "/plots/shift-lines.svg", std::string("/api/v1/jobs")}) {
     EXPECT_EQ(server().Get(target, "vehicle").status, 403) << target;
   }
-  // After the release the same version is the vehicle's to read.
+  // The vehicle's list of calibrations names released ones only: none yet.
+  const HttpResult none = server().Get("/api/v1/calibrations", "vehicle");
+  ASSERT_EQ(none.status, 200) << none.body;
+  EXPECT_EQ(none.Json()["calibrations"].size(), 0u);
+  EXPECT_EQ(server().Get("/api/v1/calibrations", "viewer").Json()["calibrations"].size(), 1u);
+  // After the release the same version is the vehicle's to read, and listed.
   ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"ok"})", "application/json", "releaser").status, 200);
+  const Json listed = server().Get("/api/v1/calibrations", "vehicle").Json()["calibrations"];
+  ASSERT_EQ(listed.size(), 1u) << listed.dump();
+  EXPECT_EQ(listed[0]["name"], kCal);
+  EXPECT_EQ(listed[0]["latest_version"], 1);
+  EXPECT_EQ(listed[0]["released_version"], 1);
   EXPECT_EQ(server().Get(Base(1), "vehicle").status, 200);
   EXPECT_EQ(server().Get(Base(1) + "/export?format=dcm", "vehicle").status, 200);
   EXPECT_EQ(server().Get(std::string("/api/v1/calibrations/") + kCal + "/released/export?format=dcm", "vehicle").status,
