@@ -104,6 +104,17 @@ async function waitJob(page, timeoutMs) {
   }
 }
 
+// Any console error (a failed request included) of `page` not expected by the step fails the test.
+function watchConsole(page) {
+  page.on('console', (msg) => {
+    if (msg.type() !== 'error') return;
+    const text = msg.text();
+    if (allowedConsole.some((re) => re.test(text))) return;
+    consoleErrors.push(`[${currentStep}] ${text} ${msg.location() ? msg.location().url : ''}`);
+  });
+  page.on('pageerror', (err) => consoleErrors.push(`[${currentStep}] page error: ${err.message}`));
+}
+
 async function main() {
   for (const path of [opt.binary, join(opt.web, 'index.html'), join(opt.web, 'vendor/plotly.min.js'), engineDir, opt.chromium]) {
     if (!existsSync(path)) throw new Error(`missing ${path} (run deploy/web-setup.sh for web/vendor; install chromium)`);
@@ -115,13 +126,7 @@ async function main() {
     viewport: {width: 1280, height: 800}, acceptDownloads: true});
   const page = context.pages()[0] || await context.newPage();
   page.setDefaultTimeout(20000);
-  page.on('console', (msg) => {
-    if (msg.type() !== 'error') return;
-    const text = msg.text();
-    if (allowedConsole.some((re) => re.test(text))) return;
-    consoleErrors.push(`[${currentStep}] ${text} ${msg.location() ? msg.location().url : ''}`);
-  });
-  page.on('pageerror', (err) => consoleErrors.push(`[${currentStep}] page error: ${err.message}`));
+  watchConsole(page);
 
   const base = server.base;
   let ok = true;
@@ -157,6 +162,8 @@ async function main() {
     check(await page.locator('input[name="fuel.lhv_j_per_g"]').inputValue() === '42600.0', 'LHV from properties.csv');
     await page.getByLabel('Name', {exact: true}).fill('saturn-1p9l');
     check(await page.locator('input[name=min_rpm]').inputValue() === '500', 'min_rpm defaults to the first grid speed');
+    const idleHint = await page.locator('input[name=idle_rpm]').evaluate((el) => el.closest('.field').querySelector('.hint').textContent);
+    check(/at most the minimum speed/.test(idleHint), `the idle hint says it must not exceed the minimum speed (${idleHint})`);
     await page.locator('input[name=idle_rpm]').fill('800');
     await page.locator('input[name=min_rpm]').fill('1000');
     await screenshot(page, 'engine-upload-form');
@@ -243,6 +250,25 @@ async function main() {
 
   {
     let gears = 0;
+    await run('Generate shows every invalid field at once', async () => {
+      allowedConsole = [/status of 400/];
+      await page.goto(`${base}/#/generate?vehicle=p3-camaro-demo`);
+      await page.locator('[data-testid=generate-form]').waitFor();
+      // The paper's symbols come with words and their equation.
+      const hint = await page.locator('input[name="params.weight_efficiency"]').evaluate((el) => el.closest('.field').querySelector('.hint').textContent);
+      check(/efficiency/.test(hint) && /Eq 11/.test(hint), `W_η explained in its hint (${hint})`);
+      await page.getByLabel('Calibration name').fill('p3-refused');
+      await page.locator('input[name="params.weight_efficiency"]').fill('lots');
+      await page.locator('input[name="params.hysteresis_kph"]').fill('500');
+      await page.getByRole('button', {name: 'Generate'}).click();
+      await page.locator('.field.has-error').nth(1).waitFor();
+      const marked = await page.locator('.field.has-error input').evaluateAll((els) => els.map((e) => e.name).sort());
+      check(marked.join() === 'params.hysteresis_kph,params.weight_efficiency', `both fields marked (${marked})`);
+      check(await page.locator('[data-testid=job-panel]').count() === 0, 'no job was started');
+      await screenshot(page, 'generate-two-errors');
+      await page.goto(`${base}/#/maps`);  // the next step opens a fresh form
+    });
+
     await run('generate a calibration and watch the progress reach 100 %', async () => {
       await page.goto(`${base}/#/generate?vehicle=p3-camaro-demo`);
       await page.locator('[data-testid=generate-form]').waitFor();
@@ -291,6 +317,16 @@ async function main() {
       const after = await page.locator('#shift-lines').getAttribute('data-soc-pct');
       check(before !== after, `the slider changed the layer (${before} -> ${after})`);
       await screenshot(page, 'calibration-soc-low');
+      // The parameters panel says what each parameter does, its unit and its equation.
+      await page.locator('summary', {hasText: 'Every parameter'}).click();
+      const weight = await page.locator('[data-testid=params] tr[data-param="generation.weight_efficiency"] td').allTextContents();
+      check(weight[2].includes('efficiency') && weight[3].includes('Eq 11'), `W_η explained (${weight})`);
+      const sigma = await page.locator('[data-testid=params] tr[data-param="generation.soc_sigma_pct"] td').allTextContents();
+      check(sigma[1] === '% SOC' && /tanh/.test(sigma[3]), `σ explained with unit and equation (${sigma})`);
+      const undocumented = await page.locator('[data-testid=params] tr[data-param^="generation."], [data-testid=params] tr[data-param^="torque_split."], [data-testid=params] tr[data-param^="shift_logic."]')
+        .evaluateAll((rows) => rows.filter((r) => !r.cells[3].textContent).map((r) => r.dataset.param));
+      check(undocumented.length === 0, `every parameter explained (missing: ${undocumented})`);
+      await screenshot(page, 'calibration-parameters');
       Object.assign(perf, await page.evaluate(() => window.hevcalPerf));
     });
 
@@ -348,6 +384,46 @@ async function main() {
       check(points >= 3740, `the eec2 run has its 3 740 points (${points})`);
       check(await page.locator('.uplot').count() >= 4, 'speed, gear, SOC and torque charts');
       console.log(`      run ${runIds[0]}: ${points} points × ${signals} signals`);
+      // Gear as steps with one tick per gear, engine on/off and mode as bands, full width.
+      const gearTicks = (await page.locator('[data-chart=Gear]').getAttribute('data-gear-ticks')).split(',').map(Number);
+      check(gearTicks.length >= 5 && gearTicks.every((g, i) => i === 0 || g === gearTicks[i - 1] + 1),
+        `one tick per gear (${gearTicks})`);
+      const bands = page.locator('[data-chart="Engine and mode"]');
+      check(Number(await bands.getAttribute('data-engine-runs')) > 0, 'engine-on bands');
+      const modes = (await bands.getAttribute('data-modes')).split(' ');
+      check(modes.length >= 3 && modes.includes('engine'), `mode bands (${modes})`);
+      const widths = await page.evaluate(() => ({charts: document.querySelector('[data-testid=run-charts]').getBoundingClientRect().width,
+        main: document.querySelector('main').clientWidth}));
+      check(widths.charts > 0.9 * widths.main, `the charts use the full width (${Math.round(widths.charts)} of ${widths.main} px)`);
+      // Every logged signal is selectable: fuel rate (not drawn by default) gets a chart.
+      await page.locator('[data-testid=signal-chooser] summary').click();
+      const choices = await page.locator('[data-testid=signal-chooser] input[type=checkbox]').count();
+      check(choices >= 14, `every logged signal offered (${choices})`);
+      check(await page.locator('[data-signals~=fuel_gps]').count() === 0, 'fuel rate not drawn at first');
+      await page.locator('#signal-fuel_gps').check();
+      await page.locator('[data-signals~=fuel_gps]').waitFor();
+      await page.locator('#signal-app_pct').uncheck();
+      await page.waitForFunction(() => !document.querySelector('[data-signals~=app_pct]'));
+      // The shift-event table, hunting highlighted.
+      const shifts = page.locator('[data-testid=shift-events]');
+      const shiftCount = Number(await shifts.getAttribute('data-shifts'));
+      const hunting = Number(await shifts.getAttribute('data-hunting'));
+      check(shiftCount > 10 && (await shifts.locator('tbody tr').count()) === shiftCount, `one row per shift (${shiftCount})`);
+      const highlighted = await shifts.locator('tbody tr.hunting').count();
+      check(hunting === 0 ? highlighted === 0 : highlighted >= hunting + 1, `hunting rows highlighted (${highlighted} rows, ${hunting} events)`);
+      const run = await page.evaluate(async (id) => (await fetch(`/api/v1/runs/${id}`, {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json(), runIds[0]);
+      // The summary counts gears changed (a two-gear jump counts two).
+      const gearsChanged = await shifts.locator('tbody tr').evaluateAll((rows) => rows.reduce((n, r) => n + Math.abs(Number(r.cells[2].textContent) - Number(r.cells[1].textContent)), 0));
+      check(run.summary.shifts === undefined || run.summary.shifts === gearsChanged, `the summary's shifts (${run.summary.shifts}) = the table's gear changes (${gearsChanged})`);
+      if (typeof run.summary.hunting_events === 'number') check(run.summary.hunting_events === hunting, `hunting events as the summary (${run.summary.hunting_events})`);
+      console.log(`      ${shiftCount} shifts, ${hunting} hunting events, gears ${gearTicks.join('')}, modes ${modes.join(' ')}`);
+      await screenshot(page, 'run-signals');
+      if (hunting > 0) {
+        await page.locator('#hunting-only').check();
+        check(await shifts.locator('tbody tr').count() === highlighted, 'the filter shows the hunting rows only');
+        await shifts.locator('tbody tr.hunting button').first().click();
+        await screenshot(page, 'run-hunting');
+      }
       perf.run_points = points;
       perf.run_signals = signals;
       await screenshot(page, 'run');
@@ -369,6 +445,53 @@ async function main() {
       await screenshot(page, 'run-zoomed');
     });
 
+    await run('see where the run operated on the engine (efficiency and BSFC) and motor maps', async () => {
+      await page.goto(`${base}/#/runs/${runIds[0]}`);
+      await page.locator('[data-testid=points-engine]').click();
+      await page.waitForURL(new RegExp(`#/maps/engine/[^?]+\\?run=${runIds[0]}$`));
+      await page.waitForFunction((id) => {
+        const gd = document.getElementById('map-plot');
+        return gd && gd.data && gd.data.some((t) => t.name === `run #${id}`);
+      }, runIds[0]);
+      const engine = await page.evaluate((id) => {
+        const gd = document.getElementById('map-plot');
+        const points = gd.data.find((t) => t.name === `run #${id}`);
+        const contour = gd.data.find((t) => t.type === 'contour');
+        const wot = gd.data.find((t) => t.name === 'WOT torque');
+        // For every speed, the fill reaches the WOT torque (a drawn cell at or above it).
+        const short = contour.x.filter((x, i) => !contour.y.some((y, j) => y >= wot.y[i] * 0.999 && contour.z[j][i] !== null));
+        return {meta: points.meta, share: points.customdata.reduce((a, b) => a + b, 0), short, contour: contour.name,
+          segments: Number(gd.dataset.segments)};
+      }, runIds[0]);
+      check(engine.meta.points > 100 && engine.meta.cells > 5, `operating points drawn (${JSON.stringify(engine.meta)})`);
+      check(Math.abs(engine.share - 100) < 1e-6, `time shares add up to 100 % (${engine.share})`);
+      check(engine.short.length === 0, `the efficiency fill reaches the WOT line at every speed (short at ${engine.short})`);
+      await screenshot(page, 'engine-map-points');
+      await page.getByLabel('Show', {exact: true}).selectOption('bsfc');
+      await page.waitForFunction(() => document.getElementById('map-plot').data.some((t) => t.type === 'contour' && t.name === 'BSFC'));
+      const bsfc = await page.evaluate(() => {
+        const z = document.getElementById('map-plot').data.find((t) => t.name === 'BSFC').z.flat().filter((v) => v !== null);
+        return {min: Math.min(...z), points: document.getElementById('map-plot').data.some((t) => t.name.startsWith('run #'))};
+      });
+      check(bsfc.min > 200 && bsfc.min < 300 && bsfc.points, `BSFC in g/kWh (best ${bsfc.min.toFixed(0)}) with the points kept`);
+      await screenshot(page, 'engine-map-bsfc');
+      if (engine.segments > 1) {
+        await page.getByLabel('segment', {exact: true}).selectOption({index: 2});
+        await page.waitForFunction(() => document.getElementById('map-plot').data.some((t) => / segment 2$/.test(t.name)));
+        const part = await page.evaluate(() => document.getElementById('map-plot').data.find((t) => / segment 2$/.test(t.name)).meta);
+        check(part.time_s < engine.meta.time_s, `one segment is a part of the run (${part.time_s} of ${engine.meta.time_s} s)`);
+      }
+      await page.goto(`${base}/#/runs/${runIds[0]}`);
+      await page.locator('[data-testid=points-motor]').click();
+      await page.waitForFunction((id) => {
+        const gd = document.getElementById('map-plot');
+        return gd && gd.data && gd.data.some((t) => t.name === `run #${id}`);
+      }, runIds[0]);
+      const motor = await page.evaluate(() => document.getElementById('map-plot').data.find((t) => t.name.startsWith('run #')).meta);
+      check(motor.points > 100, `motor operating points (${JSON.stringify(motor)})`);
+      await screenshot(page, 'motor-map-points');
+    });
+
     await run('compare two runs side by side with % differences', async () => {
       await page.goto(`${base}/#/simulate?calibration=p3-web&version=1`);
       await page.locator('[data-testid=simulate-form]').waitFor();
@@ -386,6 +509,20 @@ async function main() {
       await table.waitFor();
       const headers = await table.locator('thead th').allTextContents();
       check(headers.some((t) => / vs .* %$/.test(t)), `a % difference column (${headers})`);
+      // Coloured by better/worse per metric, not by sign: less fuel is better, more mpgge is
+      // better, a different final SOC is neither.
+      const tones = await table.evaluate((el) => Object.fromEntries([...el.querySelectorAll('tbody tr[data-metric]')].map((tr) => {
+        const cell = tr.querySelector('td:last-child');
+        return [tr.dataset.metric, {d: Number(cell.textContent.replace(/[^0-9.+-]/g, '')), cls: cell.className}];
+      })));
+      const verdict = (t) => (/better/.test(t.cls) ? 1 : /worse/.test(t.cls) ? -1 : 0);
+      for (const [key, direction] of [['fuel_g', -1], ['vehicle_fuel_economy_mpgge', 1], ['engine_efficiency_pct', 1]]) {
+        const t = tones[key];
+        check(t && (Math.abs(t.d) < 0.005 ? verdict(t) === 0 : verdict(t) === Math.sign(t.d) * direction),
+          `${key} ${t && t.d} % coloured ${t && t.cls}`);
+      }
+      check(verdict(tones.final_soc_pct) === 0 && verdict(tones.initial_soc_pct) === 0, 'SOC differences are not coloured');
+      console.log(`      fuel ${tones.fuel_g.d} % (${tones.fuel_g.cls}), mpgge ${tones.vehicle_fuel_economy_mpgge.d} % (${tones.vehicle_fuel_economy_mpgge.cls})`);
       await page.locator('[data-testid=compare] ~ .plots-2 .plotly, .plots-2 .plotly').first().waitFor({state: 'attached'});
       await screenshot(page, 'compare');
     });
@@ -426,6 +563,12 @@ async function main() {
     await page.locator('[data-testid=role]').filter({hasText: 'viewer'}).waitFor();
     await page.locator('[data-testid=maps-engine] tr[data-name="saturn-1p9l"]').waitFor();
     check(await page.getByRole('button', {name: 'Upload map'}).count() === 0, 'no upload form for a viewer');
+    await page.goto(`${base}/#/calibrations`);
+    const listed = page.locator('[data-testid=calibrations] tr[data-name="p3-web"]');
+    await listed.waitFor();
+    const cells = await listed.locator('td').allTextContents();
+    check(cells.includes('p3-camaro-demo v1') && cells.includes('3-D (SOC)') && cells.includes('released'),
+      `the list shows vehicle, 3-D and state (${cells})`);
     {
       await page.goto(`${base}/#/calibrations/p3-web/1`);
       await page.locator('#shift-lines .scatterlayer .trace').first().waitFor({state: 'attached'});
@@ -435,8 +578,8 @@ async function main() {
     await screenshot(page, 'viewer');
   });
 
-  await run('fits 1280×800 and a 1366×768 laptop screen without sideways scrolling', async () => {
-    for (const viewport of [{width: 1280, height: 800}, {width: 1366, height: 768}]) {
+  await run('fits 1024×768, 1280×800 and a 1366×768 laptop screen: one header row, nothing clipped, no sideways scrolling', async () => {
+    for (const viewport of [{width: 1024, height: 768}, {width: 1280, height: 800}, {width: 1366, height: 768}]) {
       await page.setViewportSize(viewport);
       for (const hash of ['#/maps', '#/runs/1', '#/calibrations/p3-web/2']) {
         await page.goto(`${base}/${hash}`);
@@ -444,26 +587,64 @@ async function main() {
         await page.waitForTimeout(300);
         const overflow = await page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
         check(overflow <= 0, `no horizontal overflow at ${viewport.width}×${viewport.height} on ${hash} (${overflow} px)`);
+        // Timings are for the test and the console (window.hevcalPerf), not for users.
+        const timing = (await page.locator('#view').innerText()).match(/[^\n]*\d\s*ms\b[^\n]*/);
+        check(!timing, `no timing readout on ${hash} (${timing && timing[0]})`);
       }
+      // Every menu entry, the role and the sign-out button lie inside the header and the
+      // window, on one row.
+      const header = await page.evaluate(() => {
+        const box = document.querySelector('header.top').getBoundingClientRect();
+        const items = [...document.querySelectorAll('header.top .brand, #nav li:not([hidden]) a, #user-role, #sign-out')];
+        const boxes = items.map((el) => ({text: el.textContent.trim(), ...el.getBoundingClientRect().toJSON()}));
+        return {height: box.height, bottom: box.bottom, width: window.innerWidth, boxes,
+          nav: [...document.querySelectorAll('#nav li:not([hidden]) a')].map((a) => a.getBoundingClientRect().top)};
+      });
+      check(header.boxes.length === 11, `brand, 8 menu entries, role and sign-out (${header.boxes.map((b) => b.text)})`);
+      for (const b of header.boxes) {
+        check(b.top >= 0 && b.bottom <= header.bottom && b.left >= 0 && b.right <= header.width && b.width > 0,
+          `"${b.text}" is inside the header at ${viewport.width}×${viewport.height} (${JSON.stringify(b)}, header bottom ${header.bottom})`);
+      }
+      check(new Set(header.nav.map(Math.round)).size === 1, `the menu is one row at ${viewport.width} px (${header.nav})`);
+      check(header.height <= 56, `the header stays one row high (${header.height} px)`);
       await screenshot(page, `laptop-${viewport.width}x${viewport.height}`);
     }
+    await page.setViewportSize({width: 1280, height: 800});
   });
 
   {
-    await run('a vehicle token sees the released calibration only', async () => {
-      await page.getByRole('button', {name: 'Sign out'}).click();
-      await page.waitForURL(/#\/signin$/);
-      await page.getByLabel('API token').fill(server.tokens.vehicle);
-      await page.keyboard.press('Enter');
-      await page.waitForURL(/#\/released$/);
-      check(await page.locator('#nav li:not([hidden])').count() === 1, 'one menu entry for a vehicle token');
-      await page.getByLabel('Calibration name').fill('p3-web');
-      await page.keyboard.press('Enter');
-      await page.locator('#shift-lines .scatterlayer .trace').first().waitFor({state: 'attached'});
-      check((await page.locator('h1').textContent()) === 'Calibration p3-web v2', 'the released version (v2)');
-      const [download] = await Promise.all([page.waitForEvent('download'), page.locator('button[data-format=cdfx]').click()]);
-      check(download.suggestedFilename() === 'p3-web_v2.cdfx', `CDFX download (${download.suggestedFilename()})`);
-      await screenshot(page, 'vehicle-role');
+    await run('a vehicle token signing in from a fresh tab lands on its released calibrations, no error', async () => {
+      // A new tab has its own (empty) sessionStorage: the first sign-in of a vehicle.
+      const tab = await context.newPage();
+      watchConsole(tab);
+      tab.setDefaultTimeout(20000);
+      try {
+        await tab.goto(`${base}/`);
+        await tab.waitForURL(/#\/signin$/);
+        await tab.getByLabel('API token').fill(server.tokens.vehicle);
+        await tab.keyboard.press('Enter');
+        await tab.waitForURL(/#\/released$/);
+        await tab.locator('[data-testid=released-list] tr[data-name="p3-web"]').waitFor();
+        check(await tab.locator('.msg-error').count() === 0, 'no error box');
+        check(await tab.locator('#nav li:not([hidden])').count() === 1, 'one menu entry for a vehicle token');
+        check((await tab.locator('[data-testid=released-list] tr[data-name="p3-web"] td.num').textContent()) === '2',
+          'the list shows the released version (v2)');
+        await screenshot(tab, 'vehicle-first-sign-in');
+        await tab.locator('[data-testid=released-list] a', {hasText: 'p3-web'}).click();
+        await tab.locator('#shift-lines .scatterlayer .trace').first().waitFor({state: 'attached'});
+        check((await tab.locator('h1').textContent()) === 'Calibration p3-web v2', 'the released version (v2)');
+        const [download] = await Promise.all([tab.waitForEvent('download'), tab.locator('button[data-format=cdfx]').click()]);
+        check(download.suggestedFilename() === 'p3-web_v2.cdfx', `CDFX download (${download.suggestedFilename()})`);
+        await screenshot(tab, 'vehicle-role');
+        // Typed by name, as before.
+        await tab.goto(`${base}/#/released`);
+        await tab.getByLabel('Calibration name').fill('p3-web');
+        await tab.keyboard.press('Enter');
+        await tab.waitForURL(/#\/calibrations\/p3-web$/);
+        await tab.locator('#shift-lines .scatterlayer .trace').first().waitFor({state: 'attached'});
+      } finally {
+        await tab.close();
+      }
     });
   }
 

@@ -37,8 +37,21 @@ const view = document.getElementById('view');
 let cleanup = null;
 let renderSeq = 0;
 
+const homeOf = (user) => (user && user.role === 'vehicle' ? '#/released' : '#/maps');
+
+// Where to go after signing in: the page the tab was asked for, if the role may see it
+// (a vehicle token reads released calibrations only), else the role's home page.
+function afterSignIn() {
+  const home = homeOf(session.user);
+  const next = sessionStorage.getItem('hevcal.after-signin') || '';
+  sessionStorage.removeItem('hevcal.after-signin');
+  if (!next || next === '#/signin') return home;
+  if (session.user.role === 'vehicle' && !/^#\/(released|calibrations\/[^/?]+)/.test(next)) return home;
+  return next;
+}
+
 function parseHash() {
-  const start = session.user && session.user.role === 'vehicle' ? '/released' : '/maps';
+  const start = homeOf(session.user).slice(1);
   const hash = decodeURIComponent(location.hash.replace(/^#/, '')) || start;
   const [path, queryText = ''] = hash.split('?');
   return {path, query: new URLSearchParams(queryText)};
@@ -51,7 +64,9 @@ function showUser() {
   if (signedIn) {
     document.getElementById('user-name').textContent = session.user.name;
     document.getElementById('user-role').textContent = session.user.role;
+    document.getElementById('user-role').title = `${session.user.name} (${session.user.role})`;
   }
+  document.querySelector('header .brand').setAttribute('href', homeOf(session.user));
   // Vehicle tokens read released calibrations only: one menu entry.
   const vehicle = signedIn && session.user.role === 'vehicle';
   for (const li of document.querySelectorAll('#nav li')) {
@@ -72,15 +87,14 @@ async function route() {
   }
   let {path, query} = parseHash();
   if (!session.user && path !== '/signin') {
-    sessionStorage.setItem('hevcal.after-signin', location.hash || '#/maps');
+    // A tab opened at the bare address has no page to come back to: the role's home then.
+    if (location.hash) sessionStorage.setItem('hevcal.after-signin', location.hash);
+    else sessionStorage.removeItem('hevcal.after-signin');
     location.replace('#/signin');
     return;
   }
   if (session.user && path === '/signin') {
-    const home = session.user.role === 'vehicle' ? '#/released' : '#/maps';
-    const next = sessionStorage.getItem('hevcal.after-signin') || home;
-    sessionStorage.removeItem('hevcal.after-signin');
-    location.replace(next === '#/signin' ? home : next);
+    location.replace(afterSignIn());
     return;
   }
   showUser();
@@ -90,7 +104,7 @@ async function route() {
   }).find(Boolean);
   if (!match) {
     mount(view, h('h1', {}, 'Not found'), h('p', {}, 'No page at ', h('code', {}, path), '. ',
-      h('a', {href: '#/maps'}, 'Go to the maps.')));
+      h('a', {href: homeOf(session.user)}, 'Go to the start page.')));
     return;
   }
   view.replaceChildren();
@@ -119,11 +133,8 @@ async function route() {
 
 // The sign-in view fires 'hevcal:signed-in' once the token is accepted.
 window.addEventListener('hevcal:signed-in', () => {
-  const home = session.user.role === 'vehicle' ? '#/released' : '#/maps';
-  const next = sessionStorage.getItem('hevcal.after-signin') || home;
-  sessionStorage.removeItem('hevcal.after-signin');
   showUser();
-  location.hash = next === '#/signin' ? home : next;
+  location.hash = afterSignIn();
 });
 
 setUnauthorizedHandler(() => {

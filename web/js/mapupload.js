@@ -27,8 +27,8 @@ const TABLES = {
 // Scalar form fields of each kind: [name, label, hint].
 const SCALARS = {
   engine: [
-    ['idle_rpm', 'Idle speed (rpm)', 'not in ADVISOR data: e.g. 800'],
-    ['min_rpm', 'Minimum speed (rpm)', 'defaults to the first grid speed'],
+    ['idle_rpm', 'Idle speed (rpm)', 'not in ADVISOR data; at most the minimum speed (e.g. 800 with a minimum of 1000)'],
+    ['min_rpm', 'Minimum speed (rpm)', 'defaults to the first grid speed; at least the idle speed'],
     ['max_rpm', 'Maximum speed (rpm)', 'defaults to the last grid speed'],
     ['fuel.name', 'Fuel', ''],
     ['fuel.lhv_j_per_g', 'Fuel LHV (J/g)', ''],

@@ -55,62 +55,134 @@ export function interp(xs, ys, x) {
   return ys[i - 1] + f * (ys[i] - ys[i - 1]);
 }
 
-// Engine efficiency over speed × torque: z[torque][speed] (Plotly's row = y), from the
-// fuel-rate grid (η = T·ω / (fuel · LHV)) or the efficiency grid; cells above the WOT curve
-// are left empty.
+// A grid cell (speed i, torque j) is drawn when it lies under the torque limit or is the
+// first row above it, so the fill reaches the limit line; a mask above the limit
+// (limitMask) hides what lies beyond.
+function underLimit(torques, j, limit) {
+  return torques[j] <= limit * 1.0001 || (j > 0 && torques[j - 1] < limit);
+}
+
+// Engine efficiency (%) over speed × torque: z[torque][speed] (Plotly's row = y), from the
+// efficiency grid or the fuel-rate grid (η = T·ω / (fuel · LHV)); cells beyond the first
+// row above the WOT curve are left empty.
 export function engineEfficiency(map) {
   const lhv = map.fuel && map.fuel.lhv_j_per_g;
-  const z = map.torque_nm.map((torque, j) => map.speed_rpm.map((rpm, i) => {
-    const wot = interp(map.speed_rpm, map.max_torque_nm, rpm);
-    if (torque > wot * 1.02 + 1e-9) return null;
+  return map.torque_nm.map((torque, j) => map.speed_rpm.map((rpm, i) => {
+    if (!underLimit(map.torque_nm, j, interp(map.speed_rpm, map.max_torque_nm, rpm))) return null;
     if (map.efficiency) return map.efficiency[i][j] * 100;
     const fuel = map.fuel_gps[i][j];
     const power = torque * rpm * Math.PI / 30;
     if (!(fuel > 0) || !(lhv > 0) || power <= 0) return null;
     return (power / (fuel * lhv)) * 100;
   }));
-  return z;
 }
 
-export function engineMapFigure(map) {
-  const z = engineEfficiency(map);
+// Brake-specific fuel consumption (g/kWh) over speed × torque: fuel / power, or
+// 3.6e6 / (η · LHV) from an efficiency grid.
+export function engineBsfc(map) {
+  const lhv = map.fuel && map.fuel.lhv_j_per_g;
+  const eta = engineEfficiency(map);
+  return map.torque_nm.map((torque, j) => map.speed_rpm.map((rpm, i) => {
+    if (eta[j][i] === null) return null;
+    const power = torque * rpm * Math.PI / 30;
+    if (map.fuel_gps && power > 0 && map.fuel_gps[i][j] > 0) return (map.fuel_gps[i][j] * 3.6e6) / power;
+    return eta[j][i] > 0 && lhv > 0 ? 3.6e6 / ((eta[j][i] / 100) * lhv) : null;
+  }));
+}
+
+// A white polygon from the limit curve to the edge of the grid: hides the contour beyond
+// the limit (above for `upper`, below otherwise).
+function limitMask(speeds, limit, edge) {
+  return {type: 'scatter', mode: 'none', x: [...speeds, ...speeds.slice().reverse()], y: [...limit, ...speeds.map(() => edge)],
+    fill: 'toself', fillcolor: '#ffffff', hoverinfo: 'skip', showlegend: false, name: 'beyond the limit'};
+}
+
+// Operating points: a run's time-weighted share per speed × torque cell, drawn as circles
+// (area ∝ share) with the share in the hover. points: {speed_rpm[], torque_nm[], dt_s[]}.
+export function operatingPointTrace(points, {name = 'operating points', colour = '#E4002B', bins = [28, 24]} = {}) {
+  const {speed_rpm: xs, torque_nm: ys, dt_s: dts} = points;
+  let x0 = Infinity; let x1 = -Infinity; let y0 = Infinity; let y1 = -Infinity; let total = 0;
+  for (let k = 0; k < xs.length; k += 1) {
+    x0 = Math.min(x0, xs[k]); x1 = Math.max(x1, xs[k]); y0 = Math.min(y0, ys[k]); y1 = Math.max(y1, ys[k]);
+    total += dts[k];
+  }
+  const cells = new Map();
+  const dx = (x1 - x0) / bins[0] || 1;
+  const dy = (y1 - y0) / bins[1] || 1;
+  for (let k = 0; k < xs.length; k += 1) {
+    const i = Math.min(bins[0] - 1, Math.floor((xs[k] - x0) / dx));
+    const j = Math.min(bins[1] - 1, Math.floor((ys[k] - y0) / dy));
+    const key = i * 1000 + j;
+    const c = cells.get(key) || {x: 0, y: 0, t: 0};
+    c.x += xs[k] * dts[k]; c.y += ys[k] * dts[k]; c.t += dts[k];
+    cells.set(key, c);
+  }
+  const list = [...cells.values()].filter((c) => c.t > 0);
+  const share = list.map((c) => (100 * c.t) / total);
+  const max = Math.max(...share, 1e-9);
+  return {type: 'scatter', mode: 'markers', name, x: list.map((c) => c.x / c.t), y: list.map((c) => c.y / c.t),
+    customdata: share, meta: {points: xs.length, time_s: total, cells: list.length},
+    marker: {size: share.map((p) => 4 + 22 * Math.sqrt(p / max)), color: colour, opacity: 0.75,
+      line: {color: '#ffffff', width: 1}},
+    hovertemplate: '%{x:.0f} rpm, %{y:.0f} N·m: %{customdata:.2f} % of the time<extra>' + name + '</extra>'};
+}
+
+// view: 'efficiency' (η %) or 'bsfc' (g/kWh); overlays: extra traces (operating points).
+export function engineMapFigure(map, {view = 'efficiency', overlays = []} = {}) {
+  const bsfc = view === 'bsfc';
+  const z = bsfc ? engineBsfc(map) : engineEfficiency(map);
+  const top = map.torque_nm[map.torque_nm.length - 1];
   return {
     data: [
-      {type: 'contour', x: map.speed_rpm, y: map.torque_nm, z, name: 'efficiency',
-        colorscale: 'Viridis', connectgaps: false, contours: {coloring: 'heatmap', showlabels: true,
-          labelfont: {size: 11, color: '#ffffff'}},
-        colorbar: {title: {text: 'η %'}}, hovertemplate: '%{x:.0f} rpm, %{y:.1f} N·m: η %{z:.1f} %<extra></extra>'},
+      {type: 'contour', x: map.speed_rpm, y: map.torque_nm, z, name: bsfc ? 'BSFC' : 'efficiency',
+        colorscale: 'Viridis', reversescale: bsfc, connectgaps: false,
+        contours: {coloring: 'heatmap', showlabels: true, labelfont: {size: 11, color: '#ffffff'},
+          ...(bsfc ? {start: 220, end: 600, size: 20} : {})},
+        ...(bsfc ? {zmin: 220, zmax: 600} : {}),
+        colorbar: {title: {text: bsfc ? 'g/kWh' : 'η %'}},
+        hovertemplate: bsfc ? '%{x:.0f} rpm, %{y:.1f} N·m: %{z:.0f} g/kWh<extra></extra>'
+          : '%{x:.0f} rpm, %{y:.1f} N·m: η %{z:.1f} %<extra></extra>'},
+      limitMask(map.speed_rpm, map.max_torque_nm, top),
       {type: 'scatter', mode: 'lines+markers', x: map.speed_rpm, y: map.max_torque_nm, name: 'WOT torque',
         line: {color: '#D55E00', width: 3}, marker: {size: 5}},
+      ...overlays,
     ],
     layout: baseLayout({
-      title: {text: `Engine ${map.name || ''}: efficiency and WOT curve`},
-      xaxis: axis('Engine speed (rpm)'), yaxis: axis('Torque (N·m)'),
+      title: {text: `Engine ${map.name || ''}: ${bsfc ? 'BSFC' : 'efficiency'} and WOT curve`},
+      xaxis: axis('Engine speed (rpm)', {range: [map.speed_rpm[0], map.speed_rpm.at(-1)]}),
+      yaxis: axis('Torque (N·m)', {range: [Math.min(0, map.torque_nm[0]), top]}),
     }),
   };
 }
 
-export function motorMapFigure(map) {
+export function motorMapFigure(map, {overlays = []} = {}) {
   const lo = map.min_torque_nm || map.max_torque_nm.map((t) => -t);
-  const z = map.torque_nm.map((torque, j) => map.speed_rpm.map((rpm, i) => {
-    const top = interp(map.speed_rpm, map.max_torque_nm, rpm);
-    const bottom = interp(map.speed_rpm, lo, rpm);
-    if (torque > top * 1.02 + 1e-9 || torque < bottom * 1.02 - 1e-9) return null;
-    return map.efficiency[i][j] * 100;
+  const torques = map.torque_nm;
+  const negated = torques.map((t) => -t).reverse();
+  const z = torques.map((torque, j) => map.speed_rpm.map((rpm, i) => {
+    const upper = interp(map.speed_rpm, map.max_torque_nm, rpm);
+    const lower = interp(map.speed_rpm, lo, rpm);
+    const above = torque >= 0 ? underLimit(torques, j, upper) : true;
+    const below = torque < 0 ? underLimit(negated, torques.length - 1 - j, -lower) : true;
+    return above && below ? map.efficiency[i][j] * 100 : null;
   }));
   return {
     data: [
-      {type: 'contour', x: map.speed_rpm, y: map.torque_nm, z, name: 'efficiency', colorscale: 'Viridis',
+      {type: 'contour', x: map.speed_rpm, y: torques, z, name: 'efficiency', colorscale: 'Viridis',
         connectgaps: false, contours: {coloring: 'heatmap', showlabels: true, labelfont: {size: 11, color: '#ffffff'}},
         colorbar: {title: {text: 'η %'}}, hovertemplate: '%{x:.0f} rpm, %{y:.0f} N·m: η %{z:.1f} %<extra></extra>'},
+      limitMask(map.speed_rpm, map.max_torque_nm, torques[torques.length - 1]),
+      limitMask(map.speed_rpm, lo, torques[0]),
       {type: 'scatter', mode: 'lines', x: map.speed_rpm, y: map.max_torque_nm, name: 'maximum torque',
         line: {color: '#D55E00', width: 3}},
       {type: 'scatter', mode: 'lines', x: map.speed_rpm, y: lo, name: 'minimum (regen) torque',
         line: {color: '#0072B2', width: 3}},
+      ...overlays,
     ],
     layout: baseLayout({
       title: {text: `Motor ${map.name || ''}: efficiency and torque limits`},
-      xaxis: axis('Motor speed (rpm)'), yaxis: axis('Torque (N·m)'),
+      xaxis: axis('Motor speed (rpm)', {range: [map.speed_rpm[0], map.speed_rpm.at(-1)]}),
+      yaxis: axis('Torque (N·m)', {range: [torques[0], torques[torques.length - 1]]}),
     }),
   };
 }

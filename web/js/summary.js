@@ -21,6 +21,17 @@ const MORE_ROWS = [
 // A check that should be near zero: a % difference of it says nothing.
 const NO_DIFF = new Set(['energy_balance_error_pct']);
 
+// Which way a metric is better: +1 higher is better (economy, efficiency), -1 lower is
+// better (fuel, energy per km, losses, trace misses, shifts), 0 neither (SOC, distance:
+// a difference is a fact, not a verdict). The comparison colours by this, not by sign.
+const HIGHER_BETTER = /(fuel_economy_mpg|mpgge|_efficiency(_pct)?)$/;
+const LOWER_BETTER = /^(fuel_g|fuel_l|fuel_g_per_km|ec_.*_wh_per_km|shifts|shifts_per_km|engine_starts|trace_miss_.*|max_speed_error_mps|distance_short_m|limit_violation_steps|friction_brake_energy_j|j2951_rmsse_mps|soc_corrected_fuel_g|gap_to_dp_pct|hunting.*)$/;
+export function betterDirection(key) {
+  if (HIGHER_BETTER.test(key)) return 1;
+  if (LOWER_BETTER.test(key)) return -1;
+  return 0;
+}
+
 function label(key) {
   return key.replace(/_pct$/, ' %').replace(/_/g, ' ');
 }
@@ -32,8 +43,10 @@ function metricRow(runs, [key, text, digits], cls, diffs) {
     const value = r.summary ? r.summary[key] : undefined;
     const d = !NO_DIFF.has(key) && typeof value === 'number' && typeof refValue === 'number' && refValue !== 0
       ? ((value - refValue) / Math.abs(refValue)) * 100 : NaN;
-    const tone = Number.isFinite(d) ? (d > 0.005 ? ' up' : d < -0.005 ? ' down' : '') : '';
-    return h('td', {class: `num${tone}`}, Number.isFinite(d) ? `${d > 0 ? '+' : ''}${fmt(d, 2)}` : '—');
+    const verdict = Number.isFinite(d) && Math.abs(d) >= 0.005 ? Math.sign(d) * betterDirection(key) : 0;
+    const tone = verdict > 0 ? ' better' : verdict < 0 ? ' worse' : '';
+    return h('td', {class: `num${tone}`, title: verdict > 0 ? 'better' : verdict < 0 ? 'worse' : null},
+      Number.isFinite(d) ? `${d > 0 ? '+' : ''}${fmt(d, 2)}` : '—');
   }) : [];
   return h('tr', {class: cls, 'data-metric': key}, h('th', {scope: 'row'}, text),
     runs.map((r) => h('td', {class: 'num'}, fmt(r.summary ? r.summary[key] : undefined, digits))), diffCells);

@@ -5,6 +5,7 @@ import {getJson, postJson, request, can, enc, session} from '../api.js';
 import {h, mount, table, fmtDate, fmt, field, message, errorBox, saveBlob, setFieldError} from '../dom.js';
 import {loadPlotly, CONFIG, shiftLineTraces, shiftLineLayout, shiftLegend, gearMapTrace, gearMapLayout, purge} from '../plots.js';
 import {perf} from '../perf.js';
+import {paramDoc} from '../paramdocs.js';
 
 const FORMATS = [
   ['json', 'JSON'], ['csv', 'CSV'], ['m', 'MATLAB .m'], ['h', 'C header .h'], ['dcm', 'DCM (INCA/CANape)'], ['cdfx', 'CDFX (ASAM)'],
@@ -14,15 +15,20 @@ async function renderList(container) {
   const body = await getJson('/api/v1/calibrations');
   const rows = body.calibrations.map((c) => h('tr', {'data-name': c.name},
     h('td', {}, h('a', {href: `#/calibrations/${enc(c.name)}`}, c.name)),
+    h('td', {}, c.vehicle ? h('a', {href: `#/vehicles/${enc(c.vehicle.name)}/${c.vehicle.version}`}, `${c.vehicle.name} v${c.vehicle.version}`) : '—'),
+    h('td', {}, c.soc_dependent === true ? '3-D (SOC)' : c.soc_dependent === false ? '2-D' : '—'),
     h('td', {class: 'num'}, c.latest_version),
+    h('td', {}, c.state ? h('span', {class: `state state-${c.state}`}, c.state) : '—'),
     h('td', {class: 'num'}, c.released_version ?? '—'),
     h('td', {}, fmtDate(c.updated_at))));
   mount(container, h('h1', {}, 'Calibrations'),
     h('section', {class: 'card', 'data-testid': 'calibrations'},
-      rows.length ? table(['Name', 'Latest version', 'Released version', 'Updated'], rows, {class: 'list'})
+      rows.length ? table(['Name', 'Vehicle', 'Schedule', 'Latest version', 'State', 'Released version', 'Updated'], rows, {class: 'list'})
         : h('p', {class: 'empty'}, 'No calibrations yet. ', can('write') ? h('a', {href: '#/generate'}, 'Generate one.') : '')));
 }
 
+// The parameters panel: each parameter with its value, what it means in words, its unit
+// and the equation it comes from (paramdocs.js); then the source versions.
 function paramsTable(calibration) {
   const rows = [];
   const walk = (prefix, obj) => {
@@ -31,7 +37,9 @@ function paramsTable(calibration) {
       if (value && typeof value === 'object' && !Array.isArray(value)) walk(name, value);
       else {
         const shown = Array.isArray(value) ? (value.length > 8 ? `${value.length} values ${value[0]}…${value.at(-1)}` : value.join(', ')) : String(value);
-        rows.push(h('tr', {}, h('th', {scope: 'row'}, h('code', {}, name)), h('td', {}, shown)));
+        const doc = paramDoc(name);
+        rows.push(h('tr', {'data-param': name}, h('th', {scope: 'row'}, h('code', {}, name)), h('td', {class: 'num'}, shown),
+          h('td', {}, doc ? doc[1] : ''), h('td', {}, doc ? doc[0] : ''), h('td', {class: 'eq'}, doc ? doc[2] : '')));
       }
     }
   };
@@ -39,7 +47,9 @@ function paramsTable(calibration) {
   walk('torque_split', calibration.torque_split);
   walk('shift_logic', calibration.shift_logic);
   walk('source', calibration.source || calibration.schedule.source);
-  return h('table', {class: 'kv'}, h('tbody', {}, rows));
+  return h('div', {class: 'table-scroll'}, h('table', {class: 'list compact params', 'data-testid': 'params'},
+    h('thead', {}, h('tr', {}, ['Parameter', 'Value', 'Unit', 'What it does', 'From'].map((t) => h('th', {scope: 'col'}, t)))),
+    h('tbody', {}, rows)));
 }
 
 // The diff against another version: gear-map cells changed per SOC layer, the shift-line
@@ -152,18 +162,28 @@ async function versionsOf(name) {
   return (await getJson(`/api/v1/calibrations/${enc(name)}`)).versions || [];
 }
 
-// The vehicle role's start page: look up a calibration's released version by name.
-export function renderReleasedLookup(container) {
-  const input = h('input', {type: 'text', name: 'name', required: true, autocomplete: 'off'});
-  const form = h('form', {class: 'card narrow'}, h('h1', {}, 'Released calibration'),
+// The vehicle role's start page: the calibrations with a released version (the list the
+// server gives a vehicle token), and a look-up by name.
+export async function renderReleasedLookup(container) {
+  const body = await getJson('/api/v1/calibrations');
+  const released = body.calibrations.filter((c) => c.released_version);
+  const rows = released.map((c) => h('tr', {'data-name': c.name},
+    h('td', {}, h('a', {href: `#/calibrations/${enc(c.name)}/${c.released_version}`}, c.name)),
+    h('td', {class: 'num'}, c.released_version)));
+  const input = h('input', {type: 'text', name: 'name', required: true, autocomplete: 'off', list: 'released-names'});
+  const form = h('form', {class: 'card narrow'}, h('h2', {}, 'Open by name'),
     field('Calibration name', input, 'vehicle tokens read released versions only').row,
+    h('datalist', {id: 'released-names'}, released.map((c) => h('option', {value: c.name}))),
     h('div', {class: 'actions'}, h('button', {type: 'submit', class: 'primary'}, 'Open')));
   form.addEventListener('submit', (e) => {
     e.preventDefault();
     if (input.value.trim()) location.hash = `#/calibrations/${enc(input.value.trim())}`;
   });
-  mount(container, form);
-  input.focus();
+  mount(container, h('h1', {}, 'Released calibrations'),
+    h('section', {class: 'card', 'data-testid': 'released-list'},
+      rows.length ? table(['Name', 'Released version'], rows, {class: 'list'})
+        : h('p', {class: 'empty'}, 'No calibration has been released yet.')),
+    form);
 }
 
 async function renderVersion(container, {name, version}) {
@@ -192,7 +212,6 @@ async function renderVersion(container, {name, version}) {
     disabled: layers < 2, 'aria-valuetext': `SOC ${schedule.soc_pct[layer]} %`, list: 'soc-layer-marks'});
   const marks = h('datalist', {id: 'soc-layer-marks'}, schedule.soc_pct.map((s, i) => h('option', {value: i, label: `${s}`})));
   const socValue = h('output', {for: 'soc-layer', class: 'soc-value'}, `${schedule.soc_pct[layer]} %`);
-  const redrawText = h('span', {class: 'hint', 'data-testid': 'redraw-ms'});
   const shiftPlot = h('div', {class: 'plot tall', id: 'shift-lines', 'data-testid': 'shift-lines', role: 'figure',
     'aria-label': 'Shift lines: accelerator pedal over vehicle speed'});
   const gearPlot = h('div', {class: 'plot', id: 'gear-map', 'data-testid': 'gear-map', role: 'figure',
@@ -217,7 +236,7 @@ async function renderVersion(container, {name, version}) {
     redrawSilently();
   });
   mount(container,
-    h('p', {class: 'crumbs'}, vehicleRole ? h('a', {href: '#/released'}, 'Released calibration')
+    h('p', {class: 'crumbs'}, vehicleRole ? h('a', {href: '#/released'}, 'Released calibrations')
       : h('a', {href: '#/calibrations'}, 'Calibrations')),
     h('h1', {}, `Calibration ${name} v${v}`),
     h('div', {class: 'toolbar'}, h('label', {for: 'cal-version'}, 'Version'), versionSelect,
@@ -225,7 +244,7 @@ async function renderVersion(container, {name, version}) {
       h('span', {class: 'hint'}, `${schedule.gears} gears · APP ${schedule.app_pct.length} × speed ${schedule.speed_kph.length} points`),
       can('write') ? h('a', {class: 'button', href: `#/simulate?calibration=${enc(name)}&version=${v}`}, 'Simulate with it…') : null),
     h('section', {class: 'card'},
-      h('div', {class: 'toolbar'}, h('label', {for: 'soc-layer'}, 'SOC layer'), slider, marks, socValue, redrawText),
+      h('div', {class: 'toolbar'}, h('label', {for: 'soc-layer'}, 'SOC layer'), slider, marks, socValue),
       layerList,
       h('div', {class: 'plots-2'}, h('div', {}, shiftPlot,
         h('p', {class: 'hint'}, 'Upshift solid, downshift dashed, one colour per gear pair (buttons show or hide a pair; '
@@ -233,7 +252,8 @@ async function renderVersion(container, {name, version}) {
     h('div', {class: 'two-col'},
       vehicleRole ? null : diff.el,
       h('div', {}, releaseSection(name, meta, rerender), downloadsSection(name, v))),
-    h('details', {class: 'card'}, h('summary', {}, 'Parameters and source'), paramsTable(calibration)));
+    h('section', {class: 'card', 'aria-labelledby': 'params-title'}, h('h2', {id: 'params-title'}, 'Parameters'),
+      h('details', {}, h('summary', {}, 'Every parameter, what it does and where it comes from'), paramsTable(calibration))));
 
   const Plotly = await loadPlotly();
   async function draw() {
@@ -262,9 +282,7 @@ async function renderVersion(container, {name, version}) {
       diff.update();
       await new Promise(requestAnimationFrame);
       if (silent) continue;
-      const ms = performance.now() - start;
-      perf.record('soc_slider_redraw_ms', ms);
-      redrawText.textContent = `redrawn in ${ms.toFixed(0)} ms`;
+      perf.record('soc_slider_redraw_ms', performance.now() - start);
     }
     busy = false;
   }

@@ -4,6 +4,7 @@
 import {getJson, can, enc} from '../api.js';
 import {h, mount, field, message} from '../dom.js';
 import {jobForm} from '../jobwatch.js';
+import {formHint} from '../paramdocs.js';
 
 // [json path, label, default, hint]
 const PARAMS = [
@@ -83,10 +84,10 @@ export async function render(container, _params, query) {
         ' SOC-dependent (3-D) schedule, one layer per SOC below')),
       field('Note', note, 'optional').row),
     PARAMS.map(([legend, list]) => h('fieldset', {}, h('legend', {}, legend),
-      h('div', {class: 'grid-4'}, list.map(([name, label, value, hint]) => field(label, numberInput(name, value), hint).row)))),
+      h('div', {class: 'grid-4'}, list.map(([name, label, value, hint]) => field(label, numberInput(name, value), formHint(name, hint)).row)))),
     h('details', {}, h('summary', {}, 'Torque split'),
       h('div', {class: 'grid-4'}, field('Strategy', strategy).row,
-        SPLIT.map(([name, label, value]) => field(label, numberInput(name, value)).row))),
+        SPLIT.map(([name, label, value]) => field(label, numberInput(name, value), formHint(name, '')).row))),
     status, h('div', {class: 'actions'}, submit));
 
   const stop = jobForm({form, submit, status, result, type: 'generate', label: 'Generation progress',
@@ -98,7 +99,9 @@ export async function render(container, _params, query) {
       for (const input of form.querySelectorAll('input[name^="params."]')) {
         const text = input.value.trim();
         if (!text) continue;
-        setPath(body, input.name, input.name === 'params.soc_pct' ? text.split(/[,\s]+/).filter(Boolean).map(Number) : Number(text));
+        // Text that is not a number goes as typed: the server names the field (NaN would be null, the default).
+        const number = (t) => (Number.isFinite(Number(t)) ? Number(t) : t);
+        setPath(body, input.name, input.name === 'params.soc_pct' ? text.split(/[,\s]+/).filter(Boolean).map(number) : number(text));
       }
       const split = {strategy: strategy.value};
       for (const input of form.querySelectorAll(`input[name^="torque_split.${strategy.value}."]`)) {

@@ -1,11 +1,13 @@
 // Maps: the stored engine, motor and battery maps with their versions, the upload panel,
-// and one map version as a plot (engine/motor efficiency contour with the torque curves,
-// battery OCV and resistance) with its scalars.
+// and one map version as a plot (engine efficiency or BSFC, motor efficiency, filled up to
+// the torque curves; battery OCV and resistance) with its scalars, and on engine and motor
+// maps a run's operating points (time-weighted, whole run or one segment; ?run=ID).
 import {getJson, can, enc} from '../api.js';
-import {h, mount, fmtDate, message} from '../dom.js';
+import {h, mount, fmtDate, fmt, message} from '../dom.js';
 import {versionedList} from '../versioned.js';
 import {mapUploader} from '../mapupload.js';
-import {engineMapFigure, motorMapFigure, batteryFigure, newPlot, purge} from '../plots.js';
+import {engineMapFigure, motorMapFigure, batteryFigure, operatingPointTrace, newPlot, purge} from '../plots.js';
+import {normaliseSeries} from '../timeseries.js';
 
 const KINDS = ['engine', 'motor', 'battery'];
 
@@ -43,7 +45,49 @@ function scalarsTable(map) {
   return h('table', {class: 'kv'}, h('tbody', {}, rows));
 }
 
-async function renderMap(container, {kind, name, version}) {
+// A run's operating points on a map: the steps where the machine turns (engine: engine
+// on; motor: any torque), each weighted by its time step; `segment` (an index into the
+// run's segments, whose durations follow one another) narrows them to one segment.
+export function operatingPoints(series, kind, {from = -Infinity, to = Infinity} = {}) {
+  const {time, columns} = series;
+  const speed = columns.get(kind === 'engine' ? 'engine_speed_rpm' : 'motor_speed_rpm') || [];
+  const torque = columns.get(kind === 'engine' ? 'engine_torque_nm' : 'motor_torque_nm') || [];
+  const on = columns.get('engine_on');
+  const out = {speed_rpm: [], torque_nm: [], dt_s: []};
+  for (let k = 0; k < time.length; k += 1) {
+    if (time[k] < from || time[k] >= to) continue;
+    const dt = k + 1 < time.length ? time[k + 1] - time[k] : (time[k] - time[k - 1]) || 1;
+    const turning = kind === 'engine' ? Boolean(on ? on[k] : torque[k] > 0) : Math.abs(torque[k]) > 1e-6;
+    if (!turning || speed[k] == null || torque[k] == null) continue;
+    out.speed_rpm.push(speed[k]);
+    out.torque_nm.push(torque[k]);
+    out.dt_s.push(dt);
+  }
+  return out;
+}
+
+// The operating-point controls of an engine or motor map: a run (the newest 100) and one
+// of its segments; onChange({runId, segment}) redraws.
+function pointsControls(runs, query, onChange) {
+  const runSelect = h('select', {id: 'points-run'}, h('option', {value: ''}, '— none —'),
+    runs.map((r) => h('option', {value: r.id, selected: String(r.id) === query.get('run')},
+      `#${r.id} ${r.calibration.name} v${r.calibration.version} · ${r.cycle} · ${fmtDate(r.created_at)}`)));
+  const segmentSelect = h('select', {id: 'points-segment', disabled: true}, h('option', {value: ''}, 'the whole run'));
+  const fire = () => onChange({runId: runSelect.value, segment: segmentSelect.value});
+  runSelect.addEventListener('change', () => { segmentSelect.value = ''; fire(); });
+  segmentSelect.addEventListener('change', fire);
+  return {
+    el: h('div', {class: 'toolbar'}, h('label', {for: 'points-run'}, 'Operating points of run'), runSelect,
+      h('label', {for: 'points-segment'}, 'segment'), segmentSelect),
+    setSegments(segments) {
+      segmentSelect.replaceChildren(h('option', {value: ''}, 'the whole run'),
+        ...segments.map((seg, i) => h('option', {value: i}, seg.name || `segment ${i + 1}`)));
+      segmentSelect.disabled = !segments.length;
+    },
+  };
+}
+
+async function renderMap(container, {kind, name, version}, query) {
   const info = await getJson(`/api/v1/maps/${kind}/${enc(name)}`);
   const v = version ? Number(version) : info.version;
   const map = v === info.version ? info.content : await getJson(`/api/v1/maps/${kind}/${enc(name)}/versions/${v}`);
@@ -53,23 +97,74 @@ async function renderMap(container, {kind, name, version}) {
   versionSelect.addEventListener('change', () => {
     location.hash = `#/maps/${kind}/${enc(name)}/${versionSelect.value}`;
   });
-  const plot = h('div', {class: 'plot', id: 'map-plot', role: 'figure',
+  const plot = h('div', {class: 'plot tall', id: 'map-plot', role: 'figure',
     'aria-label': kind === 'battery' ? 'Open-circuit voltage and resistance over SOC' : 'Efficiency contour with torque curves'});
+  const machine = kind === 'engine' || kind === 'motor';
+  let view = query.get('view') === 'bsfc' ? 'bsfc' : 'efficiency';
+  const viewSelect = kind === 'engine' ? h('select', {id: 'map-view'},
+    h('option', {value: 'efficiency', selected: view === 'efficiency'}, 'efficiency η (%)'),
+    h('option', {value: 'bsfc', selected: view === 'bsfc'}, 'BSFC (g/kWh)')) : null;
+  const pointsNote = h('p', {class: 'hint', 'data-testid': 'points-note', 'aria-live': 'polite'});
+  const runs = machine ? (await getJson('/api/v1/runs?limit=100').catch(() => ({runs: []}))).runs : [];
+  let overlays = [];
+  let series = null;
+  let loadedRun = '';
+  const draw = () => newPlot(plot, kind === 'engine' ? engineMapFigure(map, {view, overlays})
+    : kind === 'motor' ? motorMapFigure(map, {overlays}) : batteryFigure(map));
+  let controls = null;
+  const showPoints = async ({runId, segment}) => {
+    overlays = [];
+    pointsNote.textContent = '';
+    if (runId) {
+      const run = runs.find((r) => String(r.id) === runId);
+      if (loadedRun !== runId) {
+        series = normaliseSeries(await getJson(`/api/v1/runs/${runId}/timeseries?format=json`));
+        const full = await getJson(`/api/v1/runs/${runId}`);
+        controls.setSegments(full.summary?.segments || []);
+        loadedRun = runId;
+        plot.dataset.segments = String((full.summary?.segments || []).length);
+      }
+      let window = {};
+      if (segment !== '' && segment !== undefined) {
+        const segments = (await getJson(`/api/v1/runs/${runId}`)).summary?.segments || [];
+        const start = series.time[0] + segments.slice(0, Number(segment)).reduce((t, s) => t + (s.duration_s || 0), 0);
+        window = {from: start, to: start + (segments[Number(segment)]?.duration_s || 0)};
+      }
+      const points = operatingPoints(series, kind, window);
+      if (points.dt_s.length) {
+        const label = `run #${runId}${segment !== '' && segment !== undefined ? `, segment ${Number(segment) + 1}` : ''}`;
+        overlays = [operatingPointTrace(points, {name: label})];
+        const total = points.dt_s.reduce((a, b) => a + b, 0);
+        pointsNote.textContent = `${label} (${run ? `${run.calibration.name} v${run.calibration.version}, ${run.cycle}` : ''}): `
+          + `${fmt(total, 0)} s ${kind === 'engine' ? 'with the engine on' : 'with motor torque'}, one circle per cell, its area the share of that time.`;
+      } else {
+        pointsNote.textContent = `Run #${runId} never ${kind === 'engine' ? 'ran the engine' : 'used the motor'} here.`;
+      }
+    }
+    plot.dataset.run = runId || '';
+    await draw();
+  };
+  controls = machine ? pointsControls(runs, query, showPoints) : null;
+  if (viewSelect) viewSelect.addEventListener('change', async () => { view = viewSelect.value; await draw(); });
   mount(container,
     h('p', {class: 'crumbs'}, h('a', {href: '#/maps'}, 'Maps'), ' / ', kind),
     h('h1', {}, `${kind} map ${name}`),
     h('div', {class: 'toolbar'}, h('label', {for: 'map-version'}, 'Version'), versionSelect,
+      viewSelect ? [h('label', {for: 'map-view'}, 'Show'), viewSelect] : null,
       h('span', {class: 'hint'}, `sha256 ${String(info.versions.find((x) => x.version === v)?.sha256 || '').slice(0, 12)}…`)),
     h('div', {class: 'two-col wide-left'},
-      h('section', {class: 'card'}, plot),
+      h('section', {class: 'card'}, controls ? [controls.el, pointsNote] : null, plot),
       h('section', {class: 'card', 'aria-labelledby': 'scalars-title'}, h('h2', {id: 'scalars-title'}, 'Parameters'),
         scalarsTable(map))));
-  const figure = kind === 'engine' ? engineMapFigure(map) : kind === 'motor' ? motorMapFigure(map) : batteryFigure(map);
-  await newPlot(plot, figure);
+  if (controls && query.get('run') && runs.some((r) => String(r.id) === query.get('run'))) {
+    await showPoints({runId: query.get('run'), segment: ''});
+  } else {
+    await draw();
+  }
   return () => purge(plot);
 }
 
-export async function render(container, params) {
-  if (params.kind) return renderMap(container, params);
+export async function render(container, params, query) {
+  if (params.kind) return renderMap(container, params, query);
   return renderList(container);
 }

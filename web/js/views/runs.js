@@ -1,10 +1,12 @@
 // Runs: the list (tick two or more to compare), one run's traces (speed target vs actual,
-// gear, SOC, engine and motor torque, ... over time, zoomable) and its Table 1 summary,
-// and the side-by-side comparison of several runs with % differences.
-import {getJson, request} from '../api.js';
+// gear as steps with a tick per gear, engine on/off and mode as bands, SOC, torque, ...
+// over time, zoomable, any logged signal selectable), its shift events (hunting
+// highlighted) and Table 1 summary, and the side-by-side comparison of several runs with
+// % differences.
+import {getJson, request, enc} from '../api.js';
 import {h, mount, table, fmtDate, fmt, errorBox, saveBlob} from '../dom.js';
 import {summaryTable} from '../summary.js';
-import {chartSignals, normaliseSeries, runCharts} from '../timeseries.js';
+import {chartSignals, normaliseSeries, runCharts, defaultSignals, selectableSignals, shiftEvents} from '../timeseries.js';
 import {newPlot, purge, baseLayout, axis, PALETTE} from '../plots.js';
 import {perf} from '../perf.js';
 
@@ -36,23 +38,68 @@ async function renderList(container) {
         : h('p', {class: 'empty'}, 'No runs yet. ', h('a', {href: '#/simulate'}, 'Simulate one.'))));
 }
 
+// The shift events of a run as a table (time, from, to, APP, speed, SOC), hunting events
+// highlighted; a row's button zooms the charts to the 20 s around it.
+function shiftTable(events, zoomTo) {
+  const hunting = events.filter((e) => e.reverses).length;
+  const only = h('input', {type: 'checkbox', id: 'hunting-only'});
+  const body = h('tbody', {});
+  const fill = () => body.replaceChildren(...events.filter((e) => !only.checked || e.hunting).map((e) => h('tr',
+    {class: e.hunting ? 'hunting' : null, 'data-time': e.time_s, title: e.hunting ? 'hunting: reverses or is reversed within 3 s' : null},
+    h('td', {class: 'num'}, h('button', {type: 'button', class: 'link', onclick: () => zoomTo(e.time_s),
+      'aria-label': `Show ${fmt(e.time_s, 0)} s in the charts`}, fmt(e.time_s, 0))),
+    h('td', {class: 'num'}, e.from), h('td', {class: 'num'}, e.to),
+    h('td', {}, e.to > e.from ? 'up' : 'down'),
+    h('td', {class: 'num'}, fmt(e.app_pct, 1)), h('td', {class: 'num'}, fmt(e.speed_kph, 1)), h('td', {class: 'num'}, fmt(e.soc_pct, 2)))));
+  only.addEventListener('change', fill);
+  fill();
+  return h('section', {class: 'card', 'aria-labelledby': 'shifts-title', 'data-testid': 'shift-events',
+    'data-shifts': events.length, 'data-hunting': hunting},
+  h('h2', {id: 'shifts-title'}, 'Shift events'),
+  h('p', {class: 'hint'}, `${events.length} shifts, ${hunting} hunting events (a shift that reverses the one before within 3 s; `
+    + 'both rows highlighted). Click a time to see it in the charts.'),
+  h('label', {class: 'check', for: 'hunting-only'}, only, ' hunting events only'),
+  h('div', {class: 'table-scroll tall-scroll'}, h('table', {class: 'list compact shift-events'},
+    h('thead', {}, h('tr', {}, ['Time s', 'From', 'To', '', 'APP %', 'Speed km/h', 'SOC %'].map((t) => h('th', {scope: 'col'}, t)))),
+    body)));
+}
+
+// The signals chooser: every logged signal, ticked ones drawn.
+function signalChooser(list, shown, onChange) {
+  const boxes = list.map((s) => {
+    const box = h('input', {type: 'checkbox', value: s.name, checked: shown.has(s.name), id: `signal-${s.name}`});
+    box.addEventListener('change', () => {
+      if (box.checked) shown.add(s.name);
+      else shown.delete(s.name);
+      onChange();
+    });
+    return h('label', {class: 'check', for: box.id}, box, ` ${s.label} `, h('span', {class: 'hint'}, `${s.name}${s.unit && s.unit !== '-' ? `, ${s.unit}` : ''}`));
+  });
+  return h('details', {class: 'signals-chooser', 'data-testid': 'signal-chooser'}, h('summary', {}, `Signals (${list.length} logged)`),
+    h('div', {class: 'signal-list'}, boxes));
+}
+
 async function renderRun(container, {id}) {
   const run = await getJson(`/api/v1/runs/${id}`);
   const chartsEl = h('div', {class: 'charts', 'data-testid': 'run-charts'});
-  const timing = h('p', {class: 'hint', 'data-testid': 'render-ms'});
+  const chooserEl = h('div', {});
+  const shiftsEl = h('div', {});
+  const linksEl = h('div', {class: 'button-row'});
   const segments = Array.isArray(run.summary?.segments) ? run.summary.segments : run.segments || [];
   mount(container,
     h('p', {class: 'crumbs'}, h('a', {href: '#/runs'}, 'Runs')),
     h('h1', {}, `Run ${id}`),
     h('p', {class: 'lead'}, `${ref(run.vehicle)} · ${ref(run.calibration)} · cycle ${ref(run.cycle)} · initial SOC ${fmt(run.initial_soc_pct, 1)} %`),
-    h('div', {class: 'two-col wide-left'},
-      h('section', {class: 'card', 'aria-labelledby': 'traces-title'}, h('h2', {id: 'traces-title'}, 'Traces'), chartsEl, timing),
+    linksEl,
+    h('section', {class: 'card', 'aria-labelledby': 'traces-title'}, h('h2', {id: 'traces-title'}, 'Traces'), chooserEl, chartsEl),
+    h('div', {class: 'two-col'},
       h('section', {class: 'card', 'aria-labelledby': 'summary-title'}, h('h2', {id: 'summary-title'}, 'Summary'),
         summaryTable([{label: runLabel(run), summary: run.summary}]),
         h('p', {}, h('button', {type: 'button', onclick: async () => {
           const response = await request('GET', `/api/v1/runs/${id}/timeseries?format=csv`);
           saveBlob(await response.blob(), `run_${id}.csv`);
-        }}, 'Download the time series (CSV)')))),
+        }}, 'Download the time series (CSV)'))),
+      shiftsEl),
     segments.length ? h('section', {class: 'card', 'aria-labelledby': 'segments-title'},
       h('h2', {id: 'segments-title'}, 'Segments'),
       summaryTable(segments.map((s, i) => ({label: `${s.name || `segment ${i + 1}`}${s.weight_pct ? ` (${fmt(s.weight_pct, 0)} %)` : ''}`,
@@ -60,13 +107,43 @@ async function renderRun(container, {id}) {
   const [body, signals] = await Promise.all([getJson(`/api/v1/runs/${id}/timeseries?format=json`), chartSignals()]);
   const t0 = performance.now();
   const series = normaliseSeries(body);
-  const charts = runCharts(chartsEl, series, signals);
+  const shown = defaultSignals(signals);
+  let charts = runCharts(chartsEl, series, signals, shown);
   await new Promise(requestAnimationFrame);
-  const ms = performance.now() - t0;
-  perf.record('run_render_ms', ms);
+  perf.record('run_render_ms', performance.now() - t0);
+  const redraw = () => {
+    const {min, max} = charts.range();
+    charts.destroy();
+    charts = runCharts(chartsEl, series, signals, shown);
+    charts.setRange(min, max);
+    chartsEl.dataset.signals = String(charts.signals);
+  };
+  chooserEl.append(signalChooser(selectableSignals(signals, series.columns), shown, redraw));
+  shiftsEl.append(shiftTable(shiftEvents(series), (t) => {
+    charts.setRange(t - 10, t + 10);
+    chartsEl.scrollIntoView({block: 'nearest'});
+  }));
   chartsEl.dataset.points = String(series.time.length);
   chartsEl.dataset.signals = String(charts.signals);
-  timing.textContent = `${series.time.length} points × ${charts.signals} signals drawn in ${ms.toFixed(0)} ms.`;
+  // Where this run operated, on its vehicle's engine and motor maps.
+  try {
+    const vehicle = await getJson(`/api/v1/vehicles/${enc(run.vehicle.name)}/versions/${run.vehicle.version}`);
+    const link = (kind) => {
+      const m = vehicle[kind];
+      return m && m.name ? h('a', {class: 'button', href: `#/maps/${kind}/${enc(m.name)}/${m.version || ''}?run=${id}`.replace('/?', '?'),
+        'data-testid': `points-${kind}`}, `Operating points on the ${kind} map (${m.name})`) : null;
+    };
+    linksEl.append(link('engine'), link('motor'),
+      h('a', {class: 'button', href: `/api/v1/runs/${id}/plots/operating-points.svg`, 'data-testid': 'points-svg',
+        onclick: async (event) => {
+          // The SVG needs the token: fetched and saved rather than followed.
+          event.preventDefault();
+          const response = await request('GET', `/api/v1/runs/${id}/plots/operating-points.svg`);
+          saveBlob(await response.blob(), `run_${id}_engine_points.svg`);
+        }}, 'Engine operating points as SVG'));
+  } catch (err) {
+    linksEl.append(errorBox(err));
+  }
   return () => charts.destroy();
 }
 

@@ -1,0 +1,49 @@
+// What each calibration parameter means, in words: its unit and the equation of the paper
+// (../shared/docs/MODEL.md) it comes from. Keys are the dotted names of the calibration
+// page's parameters panel (generation.*, torque_split.*, shift_logic.*); the Generate form
+// uses the same text for its hints.
+export const PARAM_DOCS = {
+  'generation.weight_efficiency': ['Fitness weight of engine efficiency (W_η): how much a gear is chosen for the engine\'s efficiency at the operating point.', '—', 'Eq 11: F = W_η·η_E + W_PL·(1 − PL_E/PL_E,max)'],
+  'generation.weight_power_loss': ['Fitness weight of engine power loss (W_PL): how much a gear is chosen for a low absolute loss.', '—', 'Eq 11'],
+  'generation.app_pct': ['Accelerator-pedal grid of the gear map and shift lines.', '%', '§3 grid'],
+  'generation.app_step_pct': ['Step of the accelerator-pedal grid (0…100 %).', '%', '§3 grid'],
+  'generation.speed_kph': ['Vehicle-speed grid of the gear map.', 'km/h', '§3 grid'],
+  'generation.speed_step_kph': ['Step of the vehicle-speed grid.', 'km/h', '§3 grid'],
+  'generation.speed_max_kph': ['Highest speed of the grid.', 'km/h', '§3 grid'],
+  'generation.hysteresis_kph': ['How far below its upshift line a downshift line lies: a margin against hunting.', 'km/h', '§3 shift lines'],
+  'generation.soc_pct': ['The SOC layers of a 3-D schedule: one gear map and set of shift lines per layer.', '%', '§3 SOC-dependent'],
+  'generation.soc_target_pct': ['The SOC the schedule steers the battery towards (the layer equal to the 2-D schedule).', '%', '§3 SOC-dependent'],
+  'generation.current_saturation_a': ['The largest battery current the schedule commits the motor to, far from the SOC target (I_sat).', 'A', 'I_min(d) = I_sat·tanh(d/σ)'],
+  'generation.soc_sigma_pct': ['How quickly the committed current approaches I_sat as SOC leaves the target (σ, the sigmoid\'s width).', '% SOC', 'I_min(d) = I_sat·tanh(d/σ)'],
+  'torque_split.strategy': ['How the torque is split between engine and motor each step: the paper\'s cost function or ECMS.', '—', 'Eq 3–9 / Eq 1–2'],
+  'torque_split.soc_target_pct': ['The SOC the torque split sustains.', '%', 'Eq 8'],
+  'torque_split.motor_torque_candidates': ['How many motor torques between the motor\'s limits are tried each step.', 'count', '§4'],
+  'torque_split.min_engine_state_s': ['Shortest time the engine stays on or off, against chattering.', 's', '§4'],
+  'torque_split.cost_function.w1_ev_loss': ['Weight of the electric path\'s power loss (W1·PL_EV).', '—', 'Eq 3, Eq 4'],
+  'torque_split.cost_function.w2_ic_loss': ['Weight of the engine\'s loss against its best efficiency (W2·PL_IC).', '—', 'Eq 3, Eq 7'],
+  'torque_split.cost_function.w3_charge_sustaining': ['Weight of the charge-sustaining term (W3·CS): cheap charging below target, cheap discharging above.', '—', 'Eq 3, Eq 8'],
+  'torque_split.cost_function.w4_transient': ['Weight of the engine-torque transient term (W4·Trns): smooth engine torque.', '—', 'Eq 3, Eq 9'],
+  'torque_split.cost_function.cs_k_norm': ['Scale of the SOC deviation in the charge-sustaining term (K_norm).', '1/%', 'Eq 8'],
+  'torque_split.cost_function.cs_k_exp': ['Odd exponent of the SOC deviation in the charge-sustaining term (K_exp).', '—', 'Eq 8'],
+  'torque_split.cost_function.trns_k_norm_per_nm': ['Scale of the engine-torque change in the transient term (K_norm,T).', '1/N·m', 'Eq 9'],
+  'torque_split.cost_function.trns_k_sat_nm': ['Largest engine-torque change the transient term counts (K_sat).', 'N·m', 'Eq 9'],
+  'torque_split.cost_function.engine_off_cost': ['Cost added to running with the engine off.', '—', '§4'],
+  'torque_split.ecms.equivalence_factor': ['Equivalence factor s: how much a joule from the battery counts as fuel.', '—', 'Eq 1: ṁ_eqv = ṁ_f + s/Q_LHV·P_batt·p(SOC)'],
+  'torque_split.ecms.soc_min_pct': ['Lower edge of the SOC window the ECMS penalty p(SOC) is centred in.', '%', 'Eq 2'],
+  'torque_split.ecms.soc_max_pct': ['Upper edge of the SOC window the ECMS penalty p(SOC) is centred in.', '%', 'Eq 2'],
+  'torque_split.ecms.penalty_exponent': ['Exponent a of the SOC penalty p(SOC).', '—', 'Eq 2'],
+  'shift_logic.min_time_in_gear_s': ['Shortest time between two shifts at run time.', 's', '§3 shift logic'],
+};
+
+// [words, unit, equation] of a dotted parameter name, or null.
+export function paramDoc(name) {
+  return PARAM_DOCS[name] || null;
+}
+
+// A form hint for the control named `name` ("params.x" is generation.x): the short hint,
+// then what the parameter does and its equation.
+export function formHint(name, short) {
+  const doc = paramDoc(name.replace(/^params\./, 'generation.'));
+  if (!doc) return short;
+  return [short, `${doc[0]} (${doc[2]})`].filter(Boolean).join(' — ');
+}
