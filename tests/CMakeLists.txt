@@ -27,7 +27,7 @@ add_test(NAME layers.check_catches_violations
          COMMAND ${CMAKE_COMMAND} -DREPO=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layers
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/planted_violations.cmake)
 
-foreach(sub IN ITEMS core codec cli sim server service jobs export api web bench)
+foreach(sub IN ITEMS core codec cli sim server service jobs export api web readme bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
