@@ -230,6 +230,11 @@ async function main() {
       await page.getByRole('button', {name: 'Upload cycle'}).click();
       await page.locator(`[data-testid=cycles] tr[data-name="${cycle}"]`).waitFor();
     }
+    // The list says how long, how far and how fast each cycle is (UDDS: 1369 s, 11.99 km, 91.2 km/h).
+    const udds = page.locator('[data-testid=cycles] tr[data-name="udds"] td');
+    await page.waitForFunction(() => !document.querySelector('[data-testid=cycles] tr[data-name="udds"]').textContent.includes('…'));
+    const cells = await udds.allTextContents();
+    check(cells[3] === '1,369' && cells[4] === '11.99' && cells[5] === '91.2', `udds duration, distance, top speed (${cells})`);
     await screenshot(page, 'cycles');
   });
 
