@@ -56,7 +56,7 @@ Status VehicleMayRead(const RequestContext& context, bool released, std::string_
 Result<exports::ExportFormat> FormatParam(const RequestContext& context) {
   const std::string_view text = context.HasQuery("format") ? context.Query("format") : "json";
   const auto format = exports::ParseExportFormat(text);
-  if (!format) return Status::FieldError("format", "must be one of json, csv, m, h, dcm, cdfx");
+  if (!format) return Status::FieldError("format", "must be one of " + exports::ExportFormatList());
   return *format;
 }
 
@@ -209,8 +209,17 @@ Result<Response> PlotResponse(const RequestContext& context, Shared& shared, con
 
 Json ExportOperationParameters() {
   return Json::array(
-      {openapi::QueryParameter("format", "json (default), csv, m, h, dcm or cdfx",
-                               Json{{"enum", {"json", "csv", "m", "h", "dcm", "cdfx"}}}),
+      {openapi::QueryParameter("format",
+                               "json (default), csv (tidy: one value per row), csv-sections (the sectioned csv of "
+                               "before), m, h (typed C declarations), c (their definitions), dcm, cdfx or a2l (ASAP2 "
+                               "1.7 description of the dcm and cdfx parameters)",
+                               [] {
+                                 Json names = Json::array();
+                                 for (exports::ExportFormat f : exports::kAllExportFormats) {
+                                   names.push_back(exports::ExportFormatName(f));
+                                 }
+                                 return Json{{"enum", names}};
+                               }()),
        Json{{"name", "Accept-Encoding"},
             {"in", "header"},
             {"required", false},

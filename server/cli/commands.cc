@@ -35,8 +35,10 @@ constexpr Command kCommands[] = {
     {"seed", "seed --db PATH", "add the built-in demo content (idempotent)", RunSeed},
     {"generate", "generate --vehicle VEHICLE.json [--params PARAMS.json] [--soc-dependent] --out SCHEDULE.json",
      "generate a shift schedule by exhaustive search (2-D, or SOC-dependent 3-D)", RunGenerate},
-    {"export", "export --calibration CALIBRATION.json --format json|csv|m|h|dcm|cdfx [--out FILE] [--name N] [--version V]",
-     "write a calibration as JSON, CSV, MATLAB, C header, DCM or CDFX", RunExport},
+    {"export",
+     "export --calibration CALIBRATION.json --format json|csv|csv-sections|m|h|c|dcm|cdfx|a2l [--out FILE] [--name N] "
+     "[--version V] [--profile PROFILE.json] [--precision default|full]",
+     "write a calibration as JSON, tidy CSV, MATLAB, a typed C pair, DCM, CDFX or an A2L description", RunExport},
     {"simulate",
      "simulate --vehicle VEHICLE.json --calibration CALIBRATION.json --cycle CYCLE(.csv|.json|.txt)|NAME|eec|eec2 "
      "[--initial-soc-pct 35] [--cycles-dir DIR] --out SUMMARY.json [--timeseries TS.csv]",

@@ -1,15 +1,25 @@
-// The CDFX export (ASAM CDF 2.0, XML, UTF-8). Layout:
-//   MSRSW (SHORT-NAME, CATEGORY CDF20)
+// The CDFX export (ASAM CDF 2.0, XML, UTF-8), the objects of the label profile's model
+// (server/export/ecu_model.h). Layout (element order as the CDF 2.0 DTD has it):
+//   MSRSW (SHORT-NAME <name>_v<version>, CATEGORY CDF20)
 //     SW-SYSTEMS / SW-SYSTEM (SHORT-NAME hevcal)
-//       SW-INSTANCE-SPEC / SW-INSTANCE-TREE (SHORT-NAME = calibration, CATEGORY NO_VCD)
-//         SW-INSTANCE  CATEGORY VALUE  one per parameter
-//         SW-INSTANCE  CATEGORY MAP    GearMap[_SocNN]: axis 1 speed km/h, axis 2 APP %
-//         SW-INSTANCE  CATEGORY CURVE  ShftUp_k_k+1[_SocNN], ShftDn_k+1_k[_SocNN] over APP %
+//       SW-INSTANCE-SPEC / SW-INSTANCE-TREE (SHORT-NAME = the calibration's name as an
+//         identifier starting with a letter, LONG-NAME "<name> v<version>", CATEGORY NO_VCD)
+//         SW-CS-COLLECTIONS  one SW-CS-COLLECTION (CATEGORY FEATURE) per function with the
+//                            SW-CS-HISTORY of the version: a CS-ENTRY "draft" (created: who,
+//                            when, note) and, once released, a CS-ENTRY "released" (who,
+//                            when, the release note)
+//         SW-INSTANCE  CATEGORY VALUE     one per parameter
+//         SW-INSTANCE  CATEGORY COM_AXIS  one per shared axis a table uses
+//         SW-INSTANCE  CATEGORY MAP       the gear maps (axis 1 speed, axis 2 APP); with
+//                                         map_per_line the shift maps (axis 1 APP, 2 SOC)
+//         SW-INSTANCE  CATEGORY CURVE     the shift lines over APP (curve_per_layer)
 // Each SW-INSTANCE has SHORT-NAME, LONG-NAME, CATEGORY, SW-FEATURE-REF, SW-VALUE-CONT
-// (UNIT-DISPLAY-NAME, SW-ARRAYSIZE, SW-VALUES-PHYS) and, for CURVE and MAP, SW-AXIS-CONTS
-// with one SW-AXIS-CONT (CATEGORY STD_AXIS, UNIT-DISPLAY-NAME, SW-ARRAYSIZE,
-// SW-VALUES-PHYS) per axis. A MAP's SW-VALUES-PHYS holds one VG per point of the first
-// axis (speed; LABEL = that speed) with one V per point of the second axis (APP).
+// (UNIT-DISPLAY-NAME, SW-ARRAYSIZE, SW-VALUES-PHYS), for CURVE and MAP SW-AXIS-CONTS with one
+// SW-AXIS-CONT per axis (CATEGORY STD_AXIS, or COM_AXIS with SW-INSTANCE-REF naming the axis
+// instance; UNIT-DISPLAY-NAME, SW-ARRAYSIZE, SW-VALUES-PHYS), and a SW-CS-HISTORY with the
+// version's current state. A MAP's SW-VALUES-PHYS holds one VG per point of the first axis
+// (LABEL = that point) with one V per point of the second axis.
+#include "server/export/ecu_model.h"
 #include "server/export/export_tables.h"
 
 namespace hevcal::exports::internal {
@@ -37,23 +47,55 @@ void AppendArraySize(std::string& out, int depth, const std::vector<size_t>& siz
   out += "</SW-ARRAYSIZE>\n";
 }
 
-void AppendValues(std::string& out, int depth, const std::vector<std::string>& numbers) {
+void AppendValues(std::string& out, int depth, const std::vector<double>& values, const TextStyle& style) {
   out += Pad(depth) + "<SW-VALUES-PHYS>";
-  for (const std::string& n : numbers) out += "<V>" + n + "</V>";
+  for (double v : values) out += "<V>" + style.Table(v) + "</V>";
   out += "</SW-VALUES-PHYS>\n";
 }
 
-void AppendAxis(std::string& out, const std::string& unit, const std::vector<std::string>& points) {
+void AppendAxisCont(std::string& out, const EcuAxis& a, const TextStyle& style) {
   out += Pad(7) + "<SW-AXIS-CONT>\n";
-  out += Element(8, "CATEGORY", "STD_AXIS");
-  out += Element(8, "UNIT-DISPLAY-NAME", unit);
-  AppendArraySize(out, 8, {points.size()});
-  AppendValues(out, 8, points);
+  out += Element(8, "CATEGORY", a.shared ? "COM_AXIS" : "STD_AXIS");
+  out += Element(8, "UNIT-DISPLAY-NAME", a.encoding.unit);
+  if (a.shared) out += Element(8, "SW-INSTANCE-REF", a.label);
+  AppendArraySize(out, 8, {a.written.size()});
+  AppendValues(out, 8, a.written, style);
   out += Pad(7) + "</SW-AXIS-CONT>\n";
 }
 
+struct HistoryEntry {
+  std::string state, date, user, remark;
+};
+
+std::vector<HistoryEntry> History(const ReleaseInfo& r) {
+  auto or_unknown = [](const std::string& s, const char* fallback) { return s.empty() ? std::string(fallback) : s; };
+  std::vector<HistoryEntry> entries = {{"draft", or_unknown(r.created_at, "1970-01-01T00:00:00Z"),
+                                        or_unknown(r.created_by, "unknown"),
+                                        r.note.empty() ? "draft version (not released)" : r.note}};
+  if (r.released()) {
+    entries.push_back({"released", or_unknown(r.released_at, "1970-01-01T00:00:00Z"),
+                       or_unknown(r.released_by, "unknown"), r.release_note.empty() ? "released" : r.release_note});
+  }
+  return entries;
+}
+
+void AppendHistory(std::string& out, int depth, const std::vector<HistoryEntry>& entries, const std::string& data_id) {
+  out += Pad(depth) + "<SW-CS-HISTORY>\n";
+  for (const HistoryEntry& e : entries) {
+    out += Pad(depth + 1) + "<CS-ENTRY>\n";
+    out += Element(depth + 2, "STATE", e.state);
+    out += Element(depth + 2, "DATE", e.date);
+    out += Element(depth + 2, "CSUS", e.user);
+    out += Element(depth + 2, "CSTO", "hevcal");
+    out += Element(depth + 2, "CSDI", data_id);
+    out += Pad(depth + 2) + "<REMARK>\n" + Element(depth + 3, "P", e.remark) + Pad(depth + 2) + "</REMARK>\n";
+    out += Pad(depth + 1) + "</CS-ENTRY>\n";
+  }
+  out += Pad(depth) + "</SW-CS-HISTORY>\n";
+}
+
 void OpenInstance(std::string& out, const std::string& name, const std::string& longname, const char* category,
-                  const char* feature) {
+                  const std::string& feature) {
   out += Pad(5) + "<SW-INSTANCE>\n";
   out += Element(6, "SHORT-NAME", name);
   out += Element(6, "LONG-NAME", longname);
@@ -61,68 +103,94 @@ void OpenInstance(std::string& out, const std::string& name, const std::string& 
   out += Element(6, "SW-FEATURE-REF", feature);
 }
 
-void AppendCurve(std::string& out, const ExportTables& t, const std::string& name, const std::string& longname,
-                 const std::vector<double>& kph) {
-  OpenInstance(out, name, longname, "CURVE", "HevcalShift");
-  out += Pad(6) + "<SW-VALUE-CONT>\n";
-  out += Element(7, "UNIT-DISPLAY-NAME", "km/h");
-  AppendArraySize(out, 7, {kph.size()});
-  AppendValues(out, 7, FormatAll(kph, true));
-  out += Pad(6) + "</SW-VALUE-CONT>\n";
-  out += Pad(6) + "<SW-AXIS-CONTS>\n";
-  AppendAxis(out, "%", FormatAll(t.app_pct, false));
-  out += Pad(6) + "</SW-AXIS-CONTS>\n";
+void CloseInstance(std::string& out, const std::vector<HistoryEntry>& history, const std::string& data_id) {
+  AppendHistory(out, 6, {history.back()}, data_id);
   out += Pad(5) + "</SW-INSTANCE>\n";
 }
 
 }  // namespace
 
-std::string WriteCdfx(const CalibrationExport& c, const ExportTables& t) {
+std::string WriteCdfx(const CalibrationExport& c, const ExportTables& t, const EcuModel& m,
+                      const WriteContext& context) {
+  const TextStyle& style = context.style;
+  const codec::LabelProfile& p = *m.profile;
+  const std::string data_id = c.name + " v" + std::to_string(c.version);
+  const std::vector<HistoryEntry> history = History(c.release);
   std::string out =
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<!DOCTYPE MSRSW PUBLIC \"-//ASAM//DTD CALIBRATION DATA FORMAT:V2.0.0:LAI:IAI:XML:CDF200.XSD//EN\" "
       "\"cdf_v2.0.0.sl.dtd\">\n<!--\n";
-  for (const std::string& line : HeaderLines(c, t, true)) out += "  " + CommentText(line) + "\n";
+  for (const std::string& line : HeaderLines(c, t, true, context)) out += "  " + CommentText(line) + "\n";
   out += "-->\n<MSRSW>\n";
-  out += Element(1, "SHORT-NAME", Identifier(c.name) + "_v" + std::to_string(c.version));
+  out += Element(1, "SHORT-NAME", LetterIdentifier(c.name) + "_v" + std::to_string(c.version));
   out += Element(1, "CATEGORY", "CDF20");
   out += Pad(1) + "<SW-SYSTEMS>\n" + Pad(2) + "<SW-SYSTEM>\n";
   out += Element(3, "SHORT-NAME", "hevcal");
   out += Pad(3) + "<SW-INSTANCE-SPEC>\n" + Pad(4) + "<SW-INSTANCE-TREE>\n";
-  out += Element(5, "SHORT-NAME", c.name);
+  out += Element(5, "SHORT-NAME", LetterIdentifier(c.name));
+  out += Element(5, "LONG-NAME", data_id);
   out += Element(5, "CATEGORY", "NO_VCD");
-
-  for (const ExportScalar& p : c.params) {
-    OpenInstance(out, Identifier(p.name), p.description.empty() ? p.name : p.description, "VALUE", "HevcalParams");
-    out += Pad(6) + "<SW-VALUE-CONT>\n";
-    out += Element(7, "UNIT-DISPLAY-NAME", p.unit);
-    AppendValues(out, 7, {FormatScalar(p.value)});
-    out += Pad(6) + "</SW-VALUE-CONT>\n";
-    out += Pad(5) + "</SW-INSTANCE>\n";
+  bool any_param = false;
+  for (const EcuObject& o : m.objects) any_param = any_param || o.table == TableKind::kParameter;
+  out += Pad(5) + "<SW-CS-COLLECTIONS>\n";
+  for (const std::string& feature : {p.shift_function, p.param_function}) {
+    if (feature == p.param_function && !any_param) continue;
+    out += Pad(6) + "<SW-CS-COLLECTION>\n";
+    out += Element(7, "CATEGORY", "FEATURE");
+    out += Element(7, "SW-FEATURE-REF", feature);
+    out += Element(7, "REVISION", "v" + std::to_string(c.version));
+    AppendHistory(out, 7, history, data_id);
+    out += Pad(6) + "</SW-CS-COLLECTION>\n";
   }
+  out += Pad(5) + "</SW-CS-COLLECTIONS>\n";
 
-  for (size_t l = 0; l < t.soc_pct.size(); ++l) {
-    OpenInstance(out, GearMapName(t, l), GearMapLongName(t, l), "MAP",
-                 "HevcalShift");
-    out += Pad(6) + "<SW-VALUE-CONT>\n";
-    out += Element(7, "UNIT-DISPLAY-NAME", "-");
-    AppendArraySize(out, 7, {t.speed_kph.size(), t.app_pct.size()});
-    out += Pad(7) + "<SW-VALUES-PHYS>\n";
-    for (size_t i = 0; i < t.speed_kph.size(); ++i) {
-      out += Pad(8) + "<VG><LABEL>" + FormatNumber(t.speed_kph[i]) + "</LABEL>";
-      for (size_t j = 0; j < t.app_pct.size(); ++j) out += "<V>" + std::to_string(t.gear_map[l][j][i]) + "</V>";
-      out += "</VG>\n";
+  bool axes_written = false;
+  for (const EcuObject& o : m.objects) {
+    if (o.kind == ObjectKind::kValue) {
+      OpenInstance(out, o.label, o.long_name, "VALUE", o.function);
+      out += Pad(6) + "<SW-VALUE-CONT>\n";
+      out += Element(7, "UNIT-DISPLAY-NAME", o.encoding.unit);
+      out += Pad(7) + "<SW-VALUES-PHYS><V>" + FormatScalar(o.written[0]) + "</V></SW-VALUES-PHYS>\n";
+      out += Pad(6) + "</SW-VALUE-CONT>\n";
+      CloseInstance(out, history, data_id);
+      continue;
     }
-    out += Pad(7) + "</SW-VALUES-PHYS>\n";
+    if (!axes_written) {
+      for (const EcuAxis& a : m.axes) {
+        if (!a.shared || !a.used) continue;
+        OpenInstance(out, a.label, a.long_name, "COM_AXIS", p.shift_function);
+        out += Pad(6) + "<SW-VALUE-CONT>\n";
+        out += Element(7, "UNIT-DISPLAY-NAME", a.encoding.unit);
+        AppendArraySize(out, 7, {a.written.size()});
+        AppendValues(out, 7, a.written, style);
+        out += Pad(6) + "</SW-VALUE-CONT>\n";
+        CloseInstance(out, history, data_id);
+      }
+      axes_written = true;
+    }
+    const EcuAxis& x = m.axis(o.x_axis);
+    OpenInstance(out, o.label, o.long_name, o.kind == ObjectKind::kMap ? "MAP" : "CURVE", o.function);
+    out += Pad(6) + "<SW-VALUE-CONT>\n";
+    out += Element(7, "UNIT-DISPLAY-NAME", o.encoding.unit);
+    if (o.kind == ObjectKind::kCurve) {
+      AppendArraySize(out, 7, {o.nx});
+      AppendValues(out, 7, o.written, style);
+    } else {
+      AppendArraySize(out, 7, {o.nx, o.ny});
+      out += Pad(7) + "<SW-VALUES-PHYS>\n";
+      for (size_t i = 0; i < o.nx; ++i) {
+        out += Pad(8) + "<VG><LABEL>" + style.Table(x.written[i]) + "</LABEL>";
+        for (size_t j = 0; j < o.ny; ++j) out += "<V>" + style.Table(o.written[o.value(i, j)]) + "</V>";
+        out += "</VG>\n";
+      }
+      out += Pad(7) + "</SW-VALUES-PHYS>\n";
+    }
     out += Pad(6) + "</SW-VALUE-CONT>\n";
     out += Pad(6) + "<SW-AXIS-CONTS>\n";
-    AppendAxis(out, "km/h", FormatAll(t.speed_kph, false));
-    AppendAxis(out, "%", FormatAll(t.app_pct, false));
+    AppendAxisCont(out, x, style);
+    if (o.kind == ObjectKind::kMap) AppendAxisCont(out, m.axis(o.y_axis), style);
     out += Pad(6) + "</SW-AXIS-CONTS>\n";
-    out += Pad(5) + "</SW-INSTANCE>\n";
-    ForEachShiftCurve(t, l, [&](const std::string& name, const std::string& long_name, const std::vector<double>& kph) {
-      AppendCurve(out, t, name, long_name, kph);
-    });
+    CloseInstance(out, history, data_id);
   }
 
   out += Pad(4) + "</SW-INSTANCE-TREE>\n" + Pad(3) + "</SW-INSTANCE-SPEC>\n";

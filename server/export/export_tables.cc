@@ -60,6 +60,21 @@ std::string FormatScalar(double x) {
 double KphOrSentinel(double kph) { return std::isnan(kph) ? kNeverShiftKph : kph; }
 std::string FormatKph(double kph) { return FormatNumber(KphOrSentinel(kph)); }
 
+std::string TextStyle::Kph(double kph, double never_kph) const { return Table(std::isnan(kph) ? never_kph : kph); }
+
+std::string TextStyle::RoundingLine() const {
+  return full ? "rounding: none (precision=full): every number is the shortest text that reads back as the same "
+                "double (at most 17 significant digits)"
+              : "rounding: table values and axes fixed-point with at most 6 decimals, parameters in full; "
+                "precision=full writes every number in full";
+}
+
+std::string LetterIdentifier(std::string_view text) {
+  std::string id = Identifier(text);
+  if (!((id[0] >= 'a' && id[0] <= 'z') || (id[0] >= 'A' && id[0] <= 'Z'))) id = "cal" + (id[0] == '_' ? id : "_" + id);
+  return id;
+}
+
 std::string Identifier(std::string_view text) {
   std::string out;
   for (char c : text) {
@@ -139,6 +154,16 @@ std::string SourceSummary(const nlohmann::json& source) {
   return out;
 }
 
+std::string CsvField(std::string_view s) {
+  if (s.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(s);
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out.push_back('"');
+    out.push_back(c);
+  }
+  return out + "\"";
+}
+
 std::string Ascii(std::string_view text) {
   std::string out;
   for (char c : text) {
@@ -206,7 +231,8 @@ std::string XmlEscape(std::string_view text) {
   return out;
 }
 
-std::vector<std::string> HeaderLines(const CalibrationExport& c, const ExportTables& t, bool with_sentinel) {
+std::vector<std::string> HeaderLines(const CalibrationExport& c, const ExportTables& t, bool with_sentinel,
+                                     const WriteContext& context) {
   std::string layers;
   for (double soc : t.soc_pct) layers += (layers.empty() ? "" : " ") + FormatNumber(soc);
   std::vector<std::string> lines = {
@@ -221,8 +247,10 @@ std::vector<std::string> HeaderLines(const CalibrationExport& c, const ExportTab
       "units: APP in %, vehicle speed in kph, SOC in %",
   };
   for (const std::string& note : c.notes) lines.push_back(note);
+  lines.push_back(context.style.RoundingLine());
+  for (const std::string& extra : context.header_extra) lines.push_back(extra);
   if (with_sentinel) {
-    lines.push_back("never-shift sentinel: " + FormatNumber(kNeverShiftKph) +
+    lines.push_back("never-shift sentinel: " + FormatNumber(context.never_kph) +
                     " kph marks a shift that never happens on the grid (JSON null);");
     lines.push_back("  read it like +infinity: never upshift there, always downshift out of that gear.");
   }

@@ -42,6 +42,24 @@ std::string FormatScalar(double x);
 std::string FormatKph(double kph);
 double KphOrSentinel(double kph);
 
+// How a writer prints numbers: FormatNumber (six decimals) or, with `full`, FormatScalar
+// (the shortest text that reads back as the same double).
+struct TextStyle {
+  bool full = false;
+  std::string Table(double x) const { return full ? FormatScalar(x) : FormatNumber(x); }
+  // NaN → never_kph.
+  std::string Kph(double kph, double never_kph) const;
+  // The header line that says how numbers were rounded.
+  std::string RoundingLine() const;
+};
+
+// What every writer takes besides the calibration and its tables.
+struct WriteContext {
+  TextStyle style;
+  double never_kph = kNeverShiftKph;
+  std::vector<std::string> header_extra;  // profile and quantization lines
+};
+
 // An identifier: [A-Za-z0-9_], other characters → '_', a leading digit gets a '_' prefix.
 std::string Identifier(std::string_view text);
 // The suffix that names a SOC layer: "Soc35", "Soc35p5"; empty for a 2-D schedule.
@@ -64,13 +82,17 @@ void ForEachShiftCurve(const ExportTables& t, size_t layer,
 std::vector<std::string> FormatAll(const std::vector<double>& values, bool kph);
 
 // The header comment lines, without comment markers: name, version, source versions,
-// content hash, generator, shape, units, the calibration's notes, and the sentinel note
-// when `with_sentinel`. One line each: callers add their comment markers.
-std::vector<std::string> HeaderLines(const CalibrationExport& c, const ExportTables& t,
-                                     bool with_sentinel);
+// content hash, generator, shape, units, the calibration's notes, how numbers were rounded,
+// the context's extra lines, and the sentinel note when `with_sentinel`. One line each:
+// callers add their comment markers.
+std::vector<std::string> HeaderLines(const CalibrationExport& c, const ExportTables& t, bool with_sentinel,
+                                     const WriteContext& context);
 // "engine saturn-1p9l v1, vehicle p3-camaro-demo v2" from {"engine":{"name":..,"version":..},..};
 // other values as compact JSON; "none" when empty.
 std::string SourceSummary(const nlohmann::json& source);
+
+// An RFC 4180 field: quoted (with '"' doubled) when it holds ',', '"', CR or LF.
+std::string CsvField(std::string_view s);
 
 // Replaces bytes outside printable ASCII with '?' (DCM and C comments are ASCII).
 std::string Ascii(std::string_view text);
@@ -80,12 +102,29 @@ std::string Ascii(std::string_view text);
 // well-formed UTF-8 become '?'.
 std::string XmlEscape(std::string_view text);
 
-// One writer per format; the input is already validated.
-std::string WriteCsv(const CalibrationExport& c, const ExportTables& t);
-std::string WriteMatlab(const CalibrationExport& c, const ExportTables& t);
-std::string WriteCHeader(const CalibrationExport& c, const ExportTables& t);
-std::string WriteDcm(const CalibrationExport& c, const ExportTables& t);
-std::string WriteCdfx(const CalibrationExport& c, const ExportTables& t);
+// An identifier that starts with a letter ("cal_" in front otherwise): CDF SHORT-NAMEs,
+// MATLAB names.
+std::string LetterIdentifier(std::string_view text);
+
+// The formats of hevcal's own layouts; the input is already validated.
+std::string WriteCsvSections(const CalibrationExport& c, const ExportTables& t, const WriteContext& context);
+std::string WriteMatlab(const CalibrationExport& c, const ExportTables& t, const WriteContext& context);
+
+}  // namespace hevcal::exports::internal
+
+namespace hevcal::exports::internal {
+
+struct EcuModel;
+
+// The formats written through a label profile's model (server/export/ecu_model.h).
+std::string WriteCsv(const CalibrationExport& c, const ExportTables& t, const EcuModel& m, const WriteContext& context);
+std::string WriteCHeader(const CalibrationExport& c, const ExportTables& t, const EcuModel& m,
+                         const WriteContext& context);
+std::string WriteCSource(const CalibrationExport& c, const ExportTables& t, const EcuModel& m,
+                         const WriteContext& context);
+std::string WriteDcm(const CalibrationExport& c, const ExportTables& t, const EcuModel& m, const WriteContext& context);
+std::string WriteCdfx(const CalibrationExport& c, const ExportTables& t, const EcuModel& m, const WriteContext& context);
+std::string WriteA2l(const CalibrationExport& c, const ExportTables& t, const EcuModel& m, const WriteContext& context);
 
 }  // namespace hevcal::exports::internal
 

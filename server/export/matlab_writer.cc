@@ -19,18 +19,21 @@ std::string Quote(std::string_view s) {
   return out + "'";
 }
 
-std::string RowVector(const std::vector<double>& v) {
+std::string RowVector(const std::vector<double>& v, const TextStyle& style) {
   std::string out = "[";
-  for (size_t i = 0; i < v.size(); ++i) out += (i ? " " : "") + FormatNumber(v[i]);
+  for (size_t i = 0; i < v.size(); ++i) out += (i ? " " : "") + style.Table(v[i]);
   return out + "]";
 }
 
 // Rows = APP, columns = SOC layers: lines[layer][k-1][app].
-std::string AppBySoc(const std::vector<std::vector<std::vector<double>>>& lines, size_t pair, size_t n_app) {
+std::string AppBySoc(const std::vector<std::vector<std::vector<double>>>& lines, size_t pair, size_t n_app,
+                     const WriteContext& context) {
   std::string out = "[\n";
   for (size_t j = 0; j < n_app; ++j) {
     out += "  ";
-    for (size_t l = 0; l < lines.size(); ++l) out += (l ? " " : "") + FormatKph(lines[l][pair][j]);
+    for (size_t l = 0; l < lines.size(); ++l) {
+      out += (l ? " " : "") + context.style.Kph(lines[l][pair][j], context.never_kph);
+    }
     out += "\n";
   }
   return out + "];\n";
@@ -45,9 +48,10 @@ std::string FieldName(std::string_view name) {
 
 }  // namespace
 
-std::string WriteMatlab(const CalibrationExport& c, const ExportTables& t) {
+std::string WriteMatlab(const CalibrationExport& c, const ExportTables& t, const WriteContext& context) {
+  const TextStyle& style = context.style;
   std::string out;
-  for (const std::string& line : HeaderLines(c, t, true)) out += "% " + Ascii(line) + "\n";
+  for (const std::string& line : HeaderLines(c, t, true, context)) out += "% " + Ascii(line) + "\n";
   out +=
       "%\n"
       "% Simulink n-D Lookup Table: the gear is a 3-D table hevcal.gear_map with breakpoints\n"
@@ -65,14 +69,14 @@ std::string WriteMatlab(const CalibrationExport& c, const ExportTables& t) {
   out += "hevcal.source = " + Quote(SourceSummary(c.source)) + ";\n";
   out += "hevcal.gears = " + std::to_string(t.gears) + ";\n";
   out += "hevcal.soc_dependent = " + std::string(t.soc_dependent ? "true" : "false") + ";\n";
-  out += "hevcal.never_shift_kph = " + FormatNumber(kNeverShiftKph) + ";\n";
-  out += "hevcal.app_pct = " + RowVector(t.app_pct) + ";\n";
-  out += "hevcal.speed_kph = " + RowVector(t.speed_kph) + ";\n";
-  out += "hevcal.soc_pct = " + RowVector(t.soc_pct) + ";\n";
+  out += "hevcal.never_shift_kph = " + FormatNumber(context.never_kph) + ";\n";
+  out += "hevcal.app_pct = " + RowVector(t.app_pct, style) + ";\n";
+  out += "hevcal.speed_kph = " + RowVector(t.speed_kph, style) + ";\n";
+  out += "hevcal.soc_pct = " + RowVector(t.soc_pct, style) + ";\n";
   out += "hevcal.gear_map = zeros(" + std::to_string(t.app_pct.size()) + ", " + std::to_string(t.speed_kph.size()) +
          ", " + std::to_string(t.soc_pct.size()) + ");\n";
   for (size_t l = 0; l < t.soc_pct.size(); ++l) {
-    out += "% gear map at SOC " + FormatNumber(t.soc_pct[l]) + " %: rows APP, columns speed\n";
+    out += "% gear map at SOC " + style.Table(t.soc_pct[l]) + " %: rows APP, columns speed\n";
     out += "hevcal.gear_map(:, :, " + std::to_string(l + 1) + ") = [\n";
     for (const auto& row : t.gear_map[l]) {
       out += " ";
@@ -88,10 +92,10 @@ std::string WriteMatlab(const CalibrationExport& c, const ExportTables& t) {
   }();
   for (int k = 1; k <= t.pairs(); ++k) {
     out += "% upshift " + std::to_string(k) + "->" + std::to_string(k + 1) + " [kph]: rows APP, columns SOC\n";
-    out += "hevcal." + UpshiftName(plain, 0, k) + " = " + AppBySoc(t.upshift_kph, static_cast<size_t>(k - 1), t.app_pct.size());
+    out += "hevcal." + UpshiftName(plain, 0, k) + " = " + AppBySoc(t.upshift_kph, static_cast<size_t>(k - 1), t.app_pct.size(), context);
     out += "% downshift " + std::to_string(k + 1) + "->" + std::to_string(k) + " [kph]: rows APP, columns SOC\n";
     out += "hevcal." + DownshiftName(plain, 0, k) + " = " +
-           AppBySoc(t.downshift_kph, static_cast<size_t>(k - 1), t.app_pct.size());
+           AppBySoc(t.downshift_kph, static_cast<size_t>(k - 1), t.app_pct.size(), context);
   }
   out += "hevcal.params = struct();\n";
   for (const ExportScalar& p : c.params) {

@@ -90,7 +90,7 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   const ex::CalibrationExport& c = *input;
 
   std::map<std::string, std::string> bodies;
-  for (const char* format : {"json", "csv", "m", "h", "dcm", "cdfx"}) {
+  for (const char* format : {"json", "csv", "csv-sections", "m", "h", "c", "dcm", "cdfx", "a2l"}) {
     SCOPED_TRACE(format);
     const HttpResult r = server().Get(released_export + format, "vehicle");
     ASSERT_EQ(r.status, 200) << r.body;
@@ -124,7 +124,7 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   ex::testing::CheckCdfx(bodies["cdfx"], c);
   // The .h compiled by the C compiler; the values it prints equal the JSON's.
   if (ex::testing::HaveTool("cc")) {
-    ex::testing::CheckCHeaderOutput(ex::testing::CompileAndRunCHeader(bodies["h"], c, "api_h"), c);
+    ex::testing::CheckCHeaderOutput(ex::testing::CompileAndRunC(bodies["h"], bodies["c"], c, "api_h"), c);
   } else {
     ADD_FAILURE() << "no C compiler (cc); deploy/install-deps.sh installs one";
   }

@@ -19,8 +19,7 @@ using testing::DemoSchedule;
 using testing::HandSchedule;
 using testing::MakeExport;
 
-constexpr ExportFormat kAll[] = {ExportFormat::kJson, ExportFormat::kCsv, ExportFormat::kMatlab,
-                                 ExportFormat::kCHeader, ExportFormat::kDcm, ExportFormat::kCdfx};
+constexpr const auto& kAll = kAllExportFormats;
 
 TEST(ExportFormat, ParsesEveryNameAndRejectsOthers) {
   for (ExportFormat f : kAll) EXPECT_EQ(ParseExportFormat(ExportFormatName(f)), f);
@@ -56,7 +55,7 @@ TEST(Export, IsDeterministic) {
 TEST(Export, EveryCommentedFormatOpensWithTheHeader) {
   const CalibrationExport c = MakeExport(HandSchedule(true));
   for (ExportFormat f : kAll) {
-    if (f == ExportFormat::kJson) continue;
+    if (f == ExportFormat::kJson || f == ExportFormat::kCsv) continue;  // the tidy csv has meta rows instead
     auto bytes = Export(c, f);
     ASSERT_TRUE(bytes.ok());
     const std::string head = bytes->substr(0, 1500);
@@ -66,9 +65,11 @@ TEST(Export, EveryCommentedFormatOpensWithTheHeader) {
     EXPECT_NE(head.find("engine saturn-1p9l v1, vehicle p3-camaro-demo v2"), std::string::npos)
         << ExportFormatName(f);
     EXPECT_NE(head.find("generator: hevcal"), std::string::npos) << ExportFormatName(f);
-    if (f != ExportFormat::kCsv) {
+    if (f != ExportFormat::kCsvSections) {
       EXPECT_NE(head.find("never-shift sentinel: 999 kph"), std::string::npos) << ExportFormatName(f);
     }
+    EXPECT_NE(head.find("rounding: table values and axes fixed-point with at most 6 decimals"), std::string::npos)
+        << ExportFormatName(f);
   }
 }
 
@@ -96,11 +97,11 @@ TEST(Export, RejectsWhatItCannotWrite) {
   c = MakeExport(HandSchedule(false));
   c.document = nullptr;
   EXPECT_EQ(Export(c, ExportFormat::kJson).status().Pointer(), "/document");
-  EXPECT_TRUE(Export(c, ExportFormat::kCsv).ok());
+  EXPECT_TRUE(Export(c, ExportFormat::kCsvSections).ok());
 
   c = MakeExport(HandSchedule(false));
   c.name.clear();
-  EXPECT_EQ(Export(c, ExportFormat::kCsv).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(Export(c, ExportFormat::kCsvSections).status().code(), StatusCode::kInvalidArgument);
 }
 
 // Splits a csv export into its sections (name → rows of fields).
@@ -127,7 +128,7 @@ std::map<std::string, std::vector<std::vector<std::string>>> CsvSections(const s
 
 TEST(CsvExport, HasOneSectionPerLayerAndTableWithTheScheduleValues) {
   const ShiftSchedule s = HandSchedule(true);
-  auto bytes = Export(MakeExport(s), ExportFormat::kCsv);
+  auto bytes = Export(MakeExport(s), ExportFormat::kCsvSections);
   ASSERT_TRUE(bytes.ok());
   const auto sections = CsvSections(*bytes);
   ASSERT_EQ(sections.size(), 7u);  // 2 layers x 3 tables + params
@@ -148,7 +149,7 @@ TEST(CsvExport, HasOneSectionPerLayerAndTableWithTheScheduleValues) {
 
 TEST(CsvExport, GeneratedScheduleRowsMatchTheGearMap) {
   const ShiftSchedule& s = DemoSchedule(false);
-  auto bytes = Export(MakeExport(s), ExportFormat::kCsv);
+  auto bytes = Export(MakeExport(s), ExportFormat::kCsvSections);
   ASSERT_TRUE(bytes.ok());
   const auto sections = CsvSections(*bytes);
   const auto& gm = sections.at("gear_map soc_pct=35");

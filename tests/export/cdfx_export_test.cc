@@ -55,9 +55,10 @@ TEST(CdfxExport, EscapesMarkupInNamesAndComments) {
   ASSERT_TRUE(bytes.ok());
   pugi::xml_document doc;
   ASSERT_TRUE(doc.load_buffer(bytes->data(), bytes->size(), pugi::parse_default | pugi::parse_comments));
-  EXPECT_STREQ(doc.child("MSRSW").child("SW-SYSTEMS").child("SW-SYSTEM").child("SW-INSTANCE-SPEC")
-                   .child("SW-INSTANCE-TREE").child_value("SHORT-NAME"),
-               "a&b<c>--x");
+  const pugi::xml_node tree =
+      doc.child("MSRSW").child("SW-SYSTEMS").child("SW-SYSTEM").child("SW-INSTANCE-SPEC").child("SW-INSTANCE-TREE");
+  EXPECT_STREQ(tree.child_value("LONG-NAME"), "a&b<c>--x v3");
+  EXPECT_STREQ(tree.child_value("SHORT-NAME"), "a_b_c___x");  // a legal SHORT-NAME: a letter first
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "tests/export/export_checks.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <pugixml.hpp>
 #include <sstream>
@@ -221,7 +222,14 @@ void CheckCdfx(const std::string& xml, const CalibrationExport& c) {
   const pugi::xml_node tree =
       msrsw.child("SW-SYSTEMS").child("SW-SYSTEM").child("SW-INSTANCE-SPEC").child("SW-INSTANCE-TREE");
   ASSERT_TRUE(tree);
-  EXPECT_EQ(std::string(tree.child_value("SHORT-NAME")), c.name);
+  // A legal SHORT-NAME (a letter first, then letters, digits, '_'); the name itself in LONG-NAME.
+  const std::string tree_name = tree.child_value("SHORT-NAME");
+  ASSERT_FALSE(tree_name.empty());
+  EXPECT_TRUE(std::isalpha(static_cast<unsigned char>(tree_name[0]))) << tree_name;
+  EXPECT_EQ(tree_name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_"),
+            std::string::npos)
+      << tree_name;
+  EXPECT_EQ(std::string(tree.child_value("LONG-NAME")), c.name + " v" + std::to_string(c.version));
 
   std::map<std::string, pugi::xml_node> instances;
   for (const pugi::xml_node& inst : tree.children("SW-INSTANCE")) {
@@ -285,9 +293,13 @@ void CheckCdfx(const std::string& xml, const CalibrationExport& c) {
 
 namespace {
 
+// A program that prints every array of the pair in physical units (raw * FACTOR + OFFSET).
+// "hevcal"/"HEVCAL" stand for the profile's C prefix.
 constexpr const char* kMain = R"(#include <stdio.h>
-#include "calibration.h"
-#include "calibration.h" /* the include guard makes a second inclusion harmless */
+#include "HEADER"
+#include "HEADER" /* the include guard makes a second inclusion harmless */
+
+#define PHYS(array, x) ((double)(x) * array##_FACTOR + array##_OFFSET)
 
 int main(void) {
   int l, j, i;
@@ -295,34 +307,56 @@ int main(void) {
   printf("sizes %d %d %d %d %d %d\n", HEVCAL_NUM_GEARS, HEVCAL_NUM_PAIRS, HEVCAL_NUM_APP, HEVCAL_NUM_SPEED,
          HEVCAL_NUM_SOC, HEVCAL_SOC_DEPENDENT);
   printf("never %.17g\n", HEVCAL_NEVER_SHIFT_KPH);
-  for (j = 0; j < HEVCAL_NUM_APP; ++j) printf("app %d %.17g\n", j, hevcal_app_pct[j]);
-  for (i = 0; i < HEVCAL_NUM_SPEED; ++i) printf("speed %d %.17g\n", i, hevcal_speed_kph[i]);
-  for (l = 0; l < HEVCAL_NUM_SOC; ++l) printf("soc %d %.17g\n", l, hevcal_soc_pct[l]);
+  for (j = 0; j < HEVCAL_NUM_APP; ++j) printf("app %d %.17g\n", j, PHYS(HEVCAL_APP_PCT, hevcal_app_pct[j]));
+  for (i = 0; i < HEVCAL_NUM_SPEED; ++i) printf("speed %d %.17g\n", i, PHYS(HEVCAL_SPEED_KPH, hevcal_speed_kph[i]));
+  for (l = 0; l < HEVCAL_NUM_SOC; ++l) printf("soc %d %.17g\n", l, PHYS(HEVCAL_SOC_PCT, hevcal_soc_pct[l]));
   for (l = 0; l < HEVCAL_NUM_SOC; ++l)
     for (j = 0; j < HEVCAL_NUM_APP; ++j)
-      for (i = 0; i < HEVCAL_NUM_SPEED; ++i) printf("gear %d %d %d %d\n", l, j, i, hevcal_gear_map[l][j][i]);
+      for (i = 0; i < HEVCAL_NUM_SPEED; ++i)
+        printf("gear %d %d %d %d\n", l, j, i, (int)PHYS(HEVCAL_GEAR_MAP, hevcal_gear_map[l][j][i]));
   for (l = 0; l < HEVCAL_NUM_SOC; ++l)
     for (i = 0; i < HEVCAL_NUM_PAIRS; ++i)
       for (j = 0; j < HEVCAL_NUM_APP; ++j) {
-        printf("up %d %d %d %.17g\n", l, i, j, hevcal_upshift_kph[l][i][j]);
-        printf("dn %d %d %d %.17g\n", l, i, j, hevcal_downshift_kph[l][i][j]);
+        printf("up %d %d %d %.17g\n", l, i, j, PHYS(HEVCAL_UPSHIFT_KPH, hevcal_upshift_kph[l][i][j]));
+        printf("dn %d %d %d %.17g\n", l, i, j, PHYS(HEVCAL_DOWNSHIFT_KPH, hevcal_downshift_kph[l][i][j]));
       }
 )";
 
+std::string ReplaceAll(std::string s, const std::string& from, const std::string& to) {
+  for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);
+  return s;
+}
+
+std::string UpperCase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string ParamLabel(const codec::LabelProfile& profile, const std::string& name) {
+  const auto it = profile.parameters.find(name);
+  return it != profile.parameters.end() && !it->second.label.empty() ? it->second.label : name;
+}
+
 }  // namespace
 
-std::vector<std::string> CompileAndRunCHeader(const std::string& header, const CalibrationExport& c,
-                                              const std::string& scratch) {
+std::vector<std::string> CompileAndRunC(const std::string& header, const std::string& source, const CalibrationExport& c,
+                                        const std::string& scratch, bool cplusplus, const codec::LabelProfile& profile) {
   const auto dir = ScratchDir(scratch);
-  WriteText(dir / "calibration.h", header);
-  std::string main = kMain;
+  const std::string header_name = FileName(c.name, c.version, ExportFormat::kCHeader);
+  WriteText(dir / header_name, header);
+  WriteText(dir / "calibration.c", source);
+  std::string main = ReplaceAll(kMain, "HEADER", header_name);
   for (const ExportScalar& p : c.params) {
-    main += "  printf(\"param " + p.name + " %.17g\\n\", hevcal_param_" + p.name + ");\n";
+    const std::string label = ParamLabel(profile, p.name);
+    main += "  printf(\"param " + p.name + " %.17g\\n\", PHYS(HEVCAL_PARAM_" + UpperCase(label) + ", hevcal_param_" +
+            label + "));\n";
   }
   main += "  return 0;\n}\n";
+  main = ReplaceAll(ReplaceAll(main, "HEVCAL_", UpperCase(profile.c_prefix) + "_"), "hevcal_", profile.c_prefix + "_");
   WriteText(dir / "main.c", main);
-  const auto compile = RunCommand("cc -std=c99 -pedantic -Wall -Wextra -Werror -o " + (dir / "main").string() +
-                                           " " + (dir / "main.c").string());
+  const std::string compiler = cplusplus ? "c++ -std=c++17 -x c++" : "cc -std=c99";
+  const auto compile = RunCommand(compiler + " -pedantic -Wall -Wextra -Werror -o " + (dir / "main").string() + " " +
+                                  (dir / "main.c").string() + " " + (dir / "calibration.c").string());
   EXPECT_EQ(compile.status, 0) << compile.output;
   const auto run = RunCommand((dir / "main").string());
   EXPECT_EQ(run.status, 0) << run.output;
@@ -338,9 +372,10 @@ double KphOrSentinel(const nlohmann::json& v) { return v.is_null() ? kNeverShift
 
 }  // namespace
 
-void CheckCHeaderOutput(const std::vector<std::string>& lines, const CalibrationExport& c) {
+void CheckCHeaderOutput(const std::vector<std::string>& lines, const CalibrationExport& c, double tolerance) {
   const nlohmann::json j = codec::ScheduleToJson(c.schedule);
   size_t gears = 0, ups = 0, params = 0;
+  double never_kph = -1;  // the "never" line comes first
   for (const std::string& line : lines) {
     std::istringstream in(line);
     std::string tag;
@@ -362,15 +397,13 @@ void CheckCHeaderOutput(const std::vector<std::string>& lines, const Calibration
       EXPECT_EQ(n_soc, static_cast<int>(j["soc_pct"].size()));
       EXPECT_EQ(dependent != 0, j["soc_dependent"].get<bool>());
     } else if (tag == "never") {
-      double v;
-      in >> v;
-      EXPECT_EQ(v, kNeverShiftKph);
+      in >> never_kph;
     } else if (tag == "app" || tag == "speed" || tag == "soc") {
       size_t i;
       double v;
       in >> i >> v;
       const char* key = tag == "app" ? "app_pct" : tag == "speed" ? "speed_kph" : "soc_pct";
-      EXPECT_NEAR(v, j[key][i].get<double>(), 1e-6) << line;
+      EXPECT_NEAR(v, j[key][i].get<double>(), tolerance) << line;
     } else if (tag == "gear") {
       size_t l, a, s;
       int g;
@@ -381,7 +414,8 @@ void CheckCHeaderOutput(const std::vector<std::string>& lines, const Calibration
       size_t l, k, a;
       double v;
       in >> l >> k >> a >> v;
-      EXPECT_NEAR(v, KphOrSentinel(j[tag == "up" ? "upshift_kph" : "downshift_kph"][l][k][a]), 1e-6) << line;
+      const nlohmann::json& cell = j[tag == "up" ? "upshift_kph" : "downshift_kph"][l][k][a];
+      EXPECT_NEAR(v, cell.is_null() ? never_kph : cell.get<double>(), tolerance) << line;
       ups += tag == "up";
     } else if (tag == "param") {
       std::string name;
@@ -389,7 +423,7 @@ void CheckCHeaderOutput(const std::vector<std::string>& lines, const Calibration
       in >> name >> v;
       const auto it = std::find_if(c.params.begin(), c.params.end(), [&](const ExportScalar& p) { return p.name == name; });
       ASSERT_NE(it, c.params.end()) << line;
-      EXPECT_EQ(v, it->value) << line;
+      EXPECT_NEAR(v, it->value, tolerance == 1e-6 ? 0 : tolerance) << line;
       ++params;
     } else {
       ADD_FAILURE() << "unexpected line " << line;

@@ -1,7 +1,7 @@
 // The export checkers shared by the export tests and the API tests (tests/api links the
 // hevcal_export_checks library): a strict KONSERVIERUNG_FORMAT 2.0 reader with checks of
 // every block against a schedule, the CDFX (ASAM CDF 2.0) element checks through pugixml,
-// the .h export compiled by the C compiler (cc -std=c99 -pedantic -Wall -Wextra -Werror) into
+// the typed .h/.c pair compiled by the C and C++ compilers (-pedantic -Wall -Wextra -Werror) into
 // a program that prints every array, and the .m export evaluated by GNU Octave; each output
 // is compared with the schedule JSON of the calibration. Failures are gtest failures
 // (ParseDcm throws std::runtime_error naming the line).
@@ -47,12 +47,15 @@ void CheckDcmSchedule(const DcmFile& f, const ShiftSchedule& s, const std::strin
 // 2(K-1) CURVEs per SOC layer, axes and values equal to c.schedule.
 void CheckCdfx(const std::string& xml, const CalibrationExport& c);
 
-// Compiles `header` (the .h export of `c`) with a main that prints every array and runs it;
-// returns the output lines.
-std::vector<std::string> CompileAndRunCHeader(const std::string& header, const CalibrationExport& c,
-                                              const std::string& scratch);
-// Compares those lines with the schedule JSON of c.schedule, c's name, version, hash and params.
-void CheckCHeaderOutput(const std::vector<std::string>& lines, const CalibrationExport& c);
+// Compiles `header` and `source` (the h and c exports of `c` through `profile`) with a main
+// that prints every array in physical units, as C99 (cc -std=c99) or as C++17 (c++
+// -std=c++17), -pedantic -Wall -Wextra -Werror, links and runs it; returns the output lines.
+std::vector<std::string> CompileAndRunC(const std::string& header, const std::string& source, const CalibrationExport& c,
+                                        const std::string& scratch, bool cplusplus = false,
+                                        const codec::LabelProfile& profile = codec::DefaultLabelProfile());
+// Compares those lines with the schedule JSON of c.schedule, c's name, version, hash and
+// params, to `tolerance` (the profile's quantization; parameters exactly at the default 1e-6).
+void CheckCHeaderOutput(const std::vector<std::string>& lines, const CalibrationExport& c, double tolerance = 1e-6);
 
 // Octave functions that print a calibration struct as tagged lines (dump_cal(tag, hevcal)).
 extern const char* const kOctaveDriverFunctions;
