@@ -19,6 +19,8 @@ int RunSimulate(const std::vector<std::string>& args);
 int RunSweepCommand(const std::vector<std::string>& args);
 int RunDpCommand(const std::vector<std::string>& args);
 int RunOptimizeCommand(const std::vector<std::string>& args);
+int RunVerify(const std::vector<std::string>& args);
+int RunSigningKey(const std::vector<std::string>& args);
 
 namespace {
 
@@ -62,6 +64,10 @@ constexpr Command kCommands[] = {
      "--out CALIBRATION.json [--report REPORT.json]",
      "tune the torque-split weights and schedule parameters for the least SOC-corrected fuel (NLopt)",
      RunOptimizeCommand},
+    {"verify", "verify --manifest MANIFEST.json --signature MANIFEST.sig --key KEYS.json [FILE...]",
+     "check a release manifest's Ed25519 signature and that downloaded files match it (exit 0 or 1)", RunVerify},
+    {"signing-key", "signing-key list|rotate|jwks --db PATH",
+     "the release signing keys beside a database: list them, rotate to a new one, print the JWKS", RunSigningKey},
 };
 
 void PrintUsage(std::ostream& out) {

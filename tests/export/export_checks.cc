@@ -63,6 +63,15 @@ DcmFile ParseDcm(const std::string& text) {
   };
   while (std::getline(in, line)) {
     ++line_no;
+    // "*SSTX <axis>" / "*SSTY <axis>" inside a group block name its shared axes (DCM 2.0);
+    // other '*' lines are comments.
+    if (block != nullptr && (line.rfind("*SSTX", 0) == 0 || line.rfind("*SSTY", 0) == 0)) {
+      const std::vector<std::string> w = Words(line.substr(1));
+      if (w.size() != 2) fail("expected *SSTX <axis name>");
+      if (block->kind.rfind("GRUPPEN", 0) != 0) fail("*SSTX/*SSTY outside a group curve or map");
+      block->strings[w[0]] = w[1];
+      continue;
+    }
     if (line.empty() || line[0] == '*' || line[0] == '!' || line[0] == '.') continue;
     for (char c : line) {
       if (static_cast<unsigned char>(c) >= 0x80) fail("not ASCII");
@@ -93,9 +102,10 @@ DcmFile ParseDcm(const std::string& text) {
       b.kind = w[0];
       if (b.kind == "FESTWERT" && w.size() == 2) {
         b.nx = 1;
-      } else if (b.kind == "KENNLINIE" && w.size() == 3) {
+      } else if ((b.kind == "KENNLINIE" || b.kind == "GRUPPENKENNLINIE" || b.kind == "STUETZSTELLENVERTEILUNG") &&
+                 w.size() == 3) {
         b.nx = static_cast<size_t>(std::stoul(w[2]));
-      } else if (b.kind == "KENNFELD" && w.size() == 4) {
+      } else if ((b.kind == "KENNFELD" || b.kind == "GRUPPENKENNFELD") && w.size() == 4) {
         b.nx = static_cast<size_t>(std::stoul(w[2]));
         b.ny = static_cast<size_t>(std::stoul(w[3]));
       } else {
@@ -112,10 +122,17 @@ DcmFile ParseDcm(const std::string& text) {
       DcmBlock& b = *block;
       if (b.kind == "FESTWERT") {
         if (b.wert.size() != 1 || b.wert[0].size() != 1) fail("FESTWERT needs one WERT");
-      } else if (b.kind == "KENNLINIE") {
+      } else if (b.kind == "STUETZSTELLENVERTEILUNG") {
+        if (b.st_x.size() != b.nx) fail("ST/X count differs from the declared size");
+        if (!b.wert.empty()) fail("an axis distribution has no WERT");
+      } else if (b.kind == "KENNLINIE" || b.kind == "GRUPPENKENNLINIE") {
         if (b.st_x.size() != b.nx) fail("ST/X count differs from the declared size");
         if (b.wert.size() != 1 || b.wert[0].size() != b.nx) fail("WERT count differs from ST/X count");
+        if ((b.kind == "GRUPPENKENNLINIE") != (b.strings.count("SSTX") == 1)) fail("a group curve names its *SSTX");
       } else {
+        if (b.kind == "GRUPPENKENNFELD" && (!b.strings.count("SSTX") || !b.strings.count("SSTY"))) {
+          fail("a group map names its *SSTX and *SSTY");
+        }
         if (b.st_x.size() != b.nx) fail("ST/X count differs from the declared size");
         if (b.st_y.size() != b.ny || b.wert.size() != b.ny) fail("ST/Y count differs from the declared size");
         for (const auto& row : b.wert) {
@@ -130,11 +147,12 @@ DcmFile ParseDcm(const std::string& text) {
     } else if (key == "ST/X") {
       for (size_t i = 1; i < w.size(); ++i) block->st_x.push_back(Number(w[i]));
     } else if (key == "ST/Y") {
-      if (block->kind != "KENNFELD" || w.size() != 2) fail("ST/Y outside a map");
+      if ((block->kind != "KENNFELD" && block->kind != "GRUPPENKENNFELD") || w.size() != 2) fail("ST/Y outside a map");
       block->st_y.push_back(Number(w[1]));
       block->wert.emplace_back();
     } else if (key == "WERT") {
-      if (block->kind == "KENNFELD" && block->st_y.empty()) fail("WERT before ST/Y");
+      if ((block->kind == "KENNFELD" || block->kind == "GRUPPENKENNFELD") && block->st_y.empty()) fail("WERT before ST/Y");
+      if (block->kind == "STUETZSTELLENVERTEILUNG") fail("WERT in an axis distribution");
       if (block->wert.empty()) block->wert.emplace_back();
       for (size_t i = 1; i < w.size(); ++i) block->wert.back().push_back(Number(w[i]));
       if (w.size() > 7) fail("more than six numbers on a line");

@@ -22,10 +22,11 @@
 namespace hevcal::exports::testing {
 
 struct DcmBlock {
-  std::string kind;  // FESTWERT | KENNLINIE | KENNFELD
+  // FESTWERT | KENNLINIE | KENNFELD | STUETZSTELLENVERTEILUNG | GRUPPENKENNLINIE | GRUPPENKENNFELD
+  std::string kind;
   std::string name;
   size_t nx = 0, ny = 0;
-  std::map<std::string, std::string> strings;  // LANGNAME, FUNKTION, EINHEIT_X/Y/W
+  std::map<std::string, std::string> strings;  // LANGNAME, FUNKTION, EINHEIT_X/Y/W, SSTX/SSTY (group axes)
   std::vector<double> st_x, st_y;
   std::vector<std::vector<double>> wert;  // one row per ST/Y (one row for a curve or value)
 };
