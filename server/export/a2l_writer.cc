@@ -136,11 +136,13 @@ class Writer {
       for (int index : {o.x_axis, o.y_axis}) {
         if (index >= 0 && !m_.axis(index).shared) inline_axes.push_back(m_.axis(index).encoding.type);
       }
-      const std::string key = o.table == TableKind::kParameter ? o.label
-                              : o.table == TableKind::kGearMap ? "gear_map"
-                              : o.table == TableKind::kUpshift ? "upshift"
-                                                               : "downshift";
-      const std::string compu = CompuMethod(key, o.table == TableKind::kParameter ? o.long_name : key, o.encoding);
+      // Distinct prefixes, so that a parameter label never names another entry's method.
+      const std::string key = o.table == TableKind::kParameter ? "par_" + o.label
+                              : o.table == TableKind::kGearMap ? "tab_gear_map"
+                              : o.table == TableKind::kUpshift ? "tab_upshift"
+                                                               : "tab_downshift";
+      const std::string compu =
+          CompuMethod(key, o.table == TableKind::kParameter ? o.long_name : key.substr(4) + " conversion", o.encoding);
       const auto [lo, hi] = Limits(o.encoding);
       const char* type = o.kind == ObjectKind::kValue ? "VALUE" : o.kind == ObjectKind::kCurve ? "CURVE" : "MAP";
       out += "    /begin CHARACTERISTIC " + o.label + " " + Quoted(o.long_name) + " " + type + " " + Hex(o.address) + " " +

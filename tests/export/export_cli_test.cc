@@ -8,6 +8,7 @@
 #include "tests/testing/require.h"
 
 #include "server/codec/calibration_json.h"
+#include "server/codec/label_profile_json.h"
 #include "server/codec/schedule_json.h"
 #include "server/export/export_input.h"
 #include "tests/export/export_fixtures.h"
@@ -37,7 +38,7 @@ class ExportCli : public ::testing::Test {
 TEST_F(ExportCli, WritesTheSameBytesAsExportForEveryFormat) {
   auto calibration = CalibrationExportFromJson(document_, "p3-demo", 0);
   ASSERT_TRUE(calibration.ok()) << calibration.status().ToString();
-  for (const char* name : {"json", "csv", "m", "h", "dcm", "cdfx"}) {
+  for (const char* name : {"json", "csv", "csv-sections", "m", "h", "c", "dcm", "cdfx", "a2l"}) {
     const ExportFormat format = *ParseExportFormat(name);
     auto expected = Export(*calibration, format);
     ASSERT_TRUE(expected.ok());
@@ -80,6 +81,61 @@ TEST_F(ExportCli, NameAndVersionReproduceAStoredVersionsExport) {
                             " --format h --name other --out " + out.string());
   ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_EQ(hevcal::testing::ReadFile(out.string()), *Export(*renamed, ExportFormat::kCHeader));
+}
+
+TEST_F(ExportCli, ProfileAndPrecisionGiveTheLibrarysBytesAndProfileErrorsNameTheProfile) {
+  auto calibration = CalibrationExportFromJson(document_, "p3-demo", 0);
+  ASSERT_TRUE(calibration.ok());
+  const nlohmann::json profile_json = {
+      {"kind", "label_profile"},
+      {"name", "tcu"},
+      {"tables", {{"upshift", {{"label", "Up{from}{to}{layer}"}, {"type", "UWORD"}, {"conversion", {{"factor", 0.1}}}}}}}};
+  const auto profile_path = dir_ / "tcu.json";
+  testing::WriteText(profile_path, profile_json.dump());
+  auto profile = codec::LabelProfileFromJson(profile_json);
+  ASSERT_TRUE(profile.ok()) << profile.status().ToString();
+  ExportOptions options;
+  options.profile = &*profile;
+  options.precision = codec::Precision::kFull;
+  for (const char* name : {"a2l", "dcm", "c"}) {
+    const auto out = dir_ / (std::string("p.") + name);
+    const auto run = testing::RunCommand(binary_.string() + " export --calibration " + input_.string() + " --format " +
+                                         name + " --profile " + profile_path.string() + " --precision full --out " +
+                                         out.string());
+    ASSERT_EQ(run.status, 0) << run.output;
+    EXPECT_EQ(hevcal::testing::ReadFile(out.string()), *Export(*calibration, *ParseExportFormat(name), options)) << name;
+  }
+  // 999 km/h (never shifts) needs raw 9990 at factor 0.1: fine; at 0.01 it does not fit UWORD.
+  nlohmann::json tight = profile_json;
+  tight["tables"]["upshift"]["conversion"]["factor"] = 0.01;
+  testing::WriteText(profile_path, tight.dump());
+  auto run = testing::RunCommand(binary_.string() + " export --calibration " + input_.string() +
+                                 " --format dcm --profile " + profile_path.string());
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.output.rfind(profile_path.string() + ": /tables/upshift: ", 0), 0u) << run.output;
+  tight["tables"]["upshift"]["label"] = "Up";
+  testing::WriteText(profile_path, tight.dump());
+  run = testing::RunCommand(binary_.string() + " export --calibration " + input_.string() + " --format dcm --profile " +
+                            profile_path.string());
+  EXPECT_EQ(run.status, 2);
+  EXPECT_EQ(run.output.rfind(profile_path.string() + ": /tables/upshift/label: ", 0), 0u) << run.output;
+}
+
+TEST_F(ExportCli, ReadsTheVersionBodyOfTheApiWithItsReleaseHistory) {
+  const nlohmann::json body = {{"name", "p3-demo"},          {"version", 4},
+                               {"state", "released"},        {"created_by", "eng"},
+                               {"created_at", "2026-01-01T00:00:00.000Z"}, {"note", nullptr},
+                               {"released_by", "rel"},       {"released_at", "2026-01-02T00:00:00.000Z"},
+                               {"release_note", "dyno ok"},  {"calibration", document_}};
+  const auto path = dir_ / "v4.json";
+  testing::WriteText(path, body.dump());
+  const auto run = testing::RunCommand("(" + binary_.string() + " export --calibration " + path.string() +
+                                       " --format cdfx 2>&1)");
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("<STATE>released</STATE>"), std::string::npos);
+  EXPECT_NE(run.output.find("<CSUS>rel</CSUS>"), std::string::npos);
+  EXPECT_NE(run.output.find("<P>dyno ok</P>"), std::string::npos);
+  EXPECT_NE(run.output.find("<LONG-NAME>p3-demo v4</LONG-NAME>"), std::string::npos);
 }
 
 TEST_F(ExportCli, BadInputExitsTwoNamingFileAndField) {
