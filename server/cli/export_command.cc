@@ -63,6 +63,7 @@ int RunExport(const std::vector<std::string>& argv) {
   // The body of GET .../versions/{v}: metadata around the calibration.
   exports::ReleaseInfo release;
   std::optional<long long> stored_version;
+  std::string stored_name;  // the version body's "name"
   auto document = std::move(parsed);
   if (document->is_object() && document->contains("calibration") && document->contains("state") &&
       (*document)["calibration"].is_object()) {
@@ -78,16 +79,15 @@ int RunExport(const std::vector<std::string>& argv) {
     release.released_at = text_of("released_at");
     release.release_note = text_of("release_note");
     if (meta.contains("version") && meta["version"].is_number_integer()) stored_version = meta["version"].get<long long>();
-    nlohmann::json inner = meta["calibration"];
-    if (!inner.contains("name") && meta.contains("name")) inner["name"] = meta["name"];
-    document = std::move(inner);
+    stored_name = text_of("name");
+    document = meta["calibration"];
   }
   auto version = args->GetInt("version");
   if (!version.ok()) return ReportError(version.status(), kWhere);
   if (version->value_or(0) < 0 || version->value_or(0) > 1'000'000'000) {
     return ReportError(Status::InvalidArgument("--version must be within 0..1000000000"), kWhere);
   }
-  std::string name = args->GetOr("name", "");
+  std::string name = args->GetOr("name", stored_name);
   const auto own_name = document->find("name");
   const bool has_own_name = own_name != document->end() && own_name->is_string() && !own_name->empty();
   if (name.empty() && !has_own_name) name = std::filesystem::path(*path).stem().string();
