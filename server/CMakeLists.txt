@@ -49,7 +49,7 @@ hevcal_layer(util SOURCES
 
 hevcal_layer(codec SOURCES
   codec/calibration_json.cc codec/csv.cc codec/dp_json.cc codec/json_parse.cc codec/json_reader.cc
-  codec/map_form.cc codec/model_json.cc codec/problem_json.cc codec/reference_json.cc codec/run_json.cc
+  codec/label_profile.cc codec/label_profile_json.cc codec/map_form.cc codec/model_json.cc codec/problem_json.cc codec/reference_json.cc codec/run_json.cc
   codec/schedule_json.cc codec/schemas.cc
   LINKS hevcal_util nlohmann_json::nlohmann_json)
 
@@ -73,14 +73,20 @@ hevcal_layer(storage SOURCES
 target_sources(hevcal_storage PRIVATE ${HEVCAL_EMBEDDED_MIGRATIONS})
 
 hevcal_layer(export SOURCES
-  export/c_header_writer.cc export/calibration_export.cc export/cdfx_writer.cc export/csv_writer.cc
-  export/dcm_writer.cc export/export_input.cc export/export_tables.cc export/matlab_writer.cc
+  export/a2l_writer.cc export/c_header_writer.cc export/calibration_export.cc export/cdfx_writer.cc
+  export/csv_sections_writer.cc export/csv_writer.cc export/dcm_writer.cc export/ecu_model.cc
+  export/export_input.cc export/export_tables.cc export/matlab_writer.cc
   export/svg_canvas.cc export/svg_schedule_plots.cc export/svg_traces.cc
   LINKS hevcal_codec)
 
 hevcal_layer(optimize SOURCES
   optimize/calibration_optimizer.cc optimize/optimize_json.cc
   LINKS hevcal_codec PkgConfig::NLOPT)
+
+# Ed25519 release manifests (OpenSSL EVP) and the key store beside the database.
+hevcal_layer(signing SOURCES
+  signing/ed25519.cc signing/key_store.cc signing/release_manifest.cc signing/release_signer.cc
+  LINKS hevcal_export OpenSSL::Crypto)
 
 hevcal_layer(auth SOURCES
   auth/authenticator.cc auth/roles.cc
@@ -92,7 +98,7 @@ hevcal_layer(config SOURCES
 
 hevcal_layer(service SOURCES
   service/catalog.cc service/content_cache.cc service/export_cache.cc
-  LINKS hevcal_storage hevcal_export hevcal_optimize)
+  LINKS hevcal_storage hevcal_export hevcal_optimize hevcal_signing)
 
 hevcal_layer(jobs SOURCES
   jobs/dp_job.cc jobs/generate_job.cc jobs/job_fields.cc jobs/job_queue.cc jobs/optimize_job.cc
@@ -113,7 +119,7 @@ hevcal_layer(api SOURCES
 hevcal_layer(cli SOURCES
   cli/args.cc cli/commands.cc cli/dp_command.cc cli/export_command.cc cli/generate_command.cc cli/import.cc
   cli/migrate.cc cli/optimize_command.cc cli/run_inputs.cc cli/seed.cc cli/seed_modal_cycles.cc
-  cli/seed_synthetic_demo.cc cli/serve.cc cli/simulate_command.cc cli/token.cc
+  cli/seed_synthetic_demo.cc cli/serve.cc cli/simulate_command.cc cli/token.cc cli/verify_command.cc
   LINKS hevcal_api)
 
 # Everything below main, for the tests and benchmarks (target_link_libraries(X hevcal_server)).
