@@ -97,7 +97,7 @@ hevcal_layer(config SOURCES
   LINKS hevcal_util nlohmann_json::nlohmann_json)
 
 hevcal_layer(service SOURCES
-  service/catalog.cc service/content_cache.cc service/export_cache.cc
+  service/catalog.cc service/content_cache.cc service/export_cache.cc service/releases.cc
   LINKS hevcal_storage hevcal_export hevcal_optimize hevcal_signing)
 
 hevcal_layer(jobs SOURCES
@@ -112,7 +112,7 @@ hevcal_layer(http SOURCES
 
 hevcal_layer(api SOURCES
   api/calibration_diff.cc api/calibration_routes.cc api/cycle_routes.cc api/job_routes.cc api/map_routes.cc
-  api/openapi.cc api/route_util.cc api/routes.cc api/run_routes.cc api/system_routes.cc api/token_routes.cc
+  api/openapi.cc api/profile_routes.cc api/route_util.cc api/routes.cc api/run_routes.cc api/signing_routes.cc api/system_routes.cc api/token_routes.cc
   api/vehicle_routes.cc api/versioned_routes.cc
   LINKS hevcal_http hevcal_jobs hevcal_config)
 

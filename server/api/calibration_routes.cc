@@ -1,7 +1,9 @@
 // /api/v1/calibrations: immutable numbered calibration versions (made by generate jobs or
 // uploaded), the draft -> released workflow, the vehicle's download of the newest released
-// version, exports (json csv m h dcm cdfx, server/export) with ETag = SHA-256 of the bytes
-// (gzip when Accept-Encoding allows it, ETag "<sha256>-gzip"), SVG plots and the diff of two versions. Vehicle tokens read released versions only.
+// version, exports (server/export; ?profile= through a stored label profile) with ETag =
+// SHA-256 of the bytes (gzip when Accept-Encoding allows it, ETag "<sha256>-gzip"), the signed
+// manifest of a release and its signature (server/service/releases.h), SVG plots and the
+// diff of two versions. Vehicle tokens read released versions only.
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -16,7 +18,9 @@
 #include "server/export/svg_plots.h"
 #include "server/service/catalog.h"
 #include "server/service/export_cache.h"
+#include "server/service/releases.h"
 #include "server/storage/calibration_repository.h"
+#include "server/storage/repositories.h"
 
 namespace hevcal::api {
 namespace {
@@ -106,6 +110,24 @@ Response BytesResponse(const RequestContext& context, const CachedBytes& entry, 
   return response;
 }
 
+// ?profile=NAME[&profile_version=N]: a stored label profile (its latest version without
+// profile_version), or "default" for the built-in one; nullopt when absent.
+Result<std::optional<codec::VersionReference>> ProfileParam(const RequestContext& context) {
+  if (!context.HasQuery("profile")) {
+    if (context.HasQuery("profile_version")) return Status::FieldError("profile_version", "needs ?profile=NAME");
+    return std::optional<codec::VersionReference>();
+  }
+  codec::VersionReference ref;
+  ref.name = std::string(context.Query("profile"));
+  if (ref.name != service::kDefaultProfileName) {
+    const Status valid = storage::ValidateResourceName(ref.name);
+    if (!valid.ok()) return Status::FieldError("profile", valid.message());
+  }
+  HEVCAL_ASSIGN_OR_RETURN(ref.version, IntegerQuery(context, "profile_version", 0, 1,
+                                                    std::numeric_limits<std::int64_t>::max()));
+  return std::optional<codec::VersionReference>(std::move(ref));
+}
+
 struct Shared {
   storage::DatabasePool* pool = nullptr;
   service::Catalog* catalog = nullptr;
@@ -141,32 +163,68 @@ struct Shared {
     return entry;
   }
 
+  // The export of (name, version) in `format` through `profile` (nullopt: the profile the
+  // version was released with, else the built-in one). The bytes carry the version's state
+  // and history (the CDFX's SW-CS-HISTORY), so a cached draft's bytes are served only while
+  // the version is still a draft: a hit on a draft entry re-reads the state, and a version
+  // released since is exported again.
   Result<std::shared_ptr<const CachedBytes>> Export(std::string_view name, std::int64_t version,
-                                                    exports::ExportFormat format) {
-    return Bytes(name, version, std::string(exports::ExportFormatName(format)),
-                 [&](const service::CalibrationVersion& decoded) -> Result<CachedBytes> {
-                   HEVCAL_ASSIGN_OR_RETURN(const exports::CalibrationExport input,
-                                           exports::CalibrationExportFromDocument(decoded.document, decoded.name,
-                                                                                  static_cast<int>(decoded.version)));
-                   HEVCAL_ASSIGN_OR_RETURN(std::string bytes, exports::Export(input, format));
-                   return MakeCachedBytes(std::move(bytes), std::string(exports::ExportContentType(format)),
-                                          exports::FileName(decoded.name, static_cast<int>(decoded.version), format));
-                 });
+                                                    exports::ExportFormat format,
+                                                    std::optional<codec::VersionReference> profile) {
+    std::string what(exports::ExportFormatName(format));
+    if (profile) {
+      if (profile->name != service::kDefaultProfileName && profile->version == 0) {
+        // The latest profile version changes when one is stored: the key pins it.
+        auto db = pool->Acquire();
+        auto latest = storage::LabelProfileRepository().Latest(*db, "", profile->name);
+        if (!latest.ok()) {
+          if (latest.status().code() != StatusCode::kNotFound) return latest.status();
+          return Status::FieldError("profile", latest.status().message() + "; store it with POST /api/v1/profiles/" +
+                                                   profile->name);
+        }
+        profile->version = latest->info.version;
+      }
+      what += "?profile=" + profile->name + ":" + std::to_string(profile->version);
+    }
+    std::shared_ptr<const CachedBytes> hit = cache.Find(name, version, what);
+    if (hit && hit->released) return hit;
+    auto db = pool->Acquire();
+    HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationInfo info, storage::GetCalibrationInfo(*db, name, version));
+    if (hit && !info.released()) return hit;
+    HEVCAL_ASSIGN_OR_RETURN(const auto decoded, catalog->Calibration(*db, name, version));
+    HEVCAL_ASSIGN_OR_RETURN(const auto chosen, service::ExportProfile(*catalog, *db, info, profile, "profile"));
+    HEVCAL_ASSIGN_OR_RETURN(const exports::CalibrationExport input, service::ExportInput(*decoded, info));
+    exports::ExportOptions options;
+    if (chosen) options.profile = &chosen->profile;
+    auto bytes = exports::Export(input, format, options);
+    if (!bytes.ok()) {
+      if (!chosen) return bytes.status();
+      return bytes.status().WithContext("label profile '" + chosen->info.name + "' version " +
+                                        std::to_string(chosen->info.version));
+    }
+    CachedBytes built = MakeCachedBytes(std::move(bytes).value(), std::string(exports::ExportContentType(format)),
+                                        exports::FileName(decoded->name, static_cast<int>(decoded->version), format));
+    built.released = info.released();
+    auto entry = std::make_shared<const CachedBytes>(std::move(built));
+    cache.Insert(name, version, what, entry);
+    return entry;
   }
 
-  // A released draft is re-read once, so that a vehicle may download it after the release.
-  Result<std::shared_ptr<const CachedBytes>> ExportFor(const RequestContext& context, std::string_view name,
-                                                       std::int64_t version, exports::ExportFormat format) {
-    HEVCAL_ASSIGN_OR_RETURN(std::shared_ptr<const CachedBytes> entry, Export(name, version, format));
-    if (!entry->released && IsVehicle(context)) {
-      auto db = pool->Acquire();
-      HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationInfo info, storage::GetCalibrationInfo(*db, name, version));
-      HEVCAL_RETURN_IF_ERROR(VehicleMayRead(context, info.released(), name, version));
-      auto refreshed = std::make_shared<CachedBytes>(*entry);
-      refreshed->released = true;
-      cache.Insert(name, version, exports::ExportFormatName(format), refreshed);
-      entry = std::move(refreshed);
-    }
+  // The signed manifest of a release ("manifest") or its signature ("manifest.sig").
+  Result<std::shared_ptr<const CachedBytes>> Manifest(std::string_view name, std::int64_t version,
+                                                      bool signature) {
+    const std::string what = signature ? "manifest.sig" : "manifest";
+    if (auto hit = cache.Find(name, version, what)) return hit;
+    auto db = pool->Acquire();
+    HEVCAL_ASSIGN_OR_RETURN(const storage::ReleaseRecord record, storage::GetReleaseRecord(*db, name, version));
+    const std::string stem = exports::FileName(name, static_cast<int>(version), exports::ExportFormat::kJson);
+    const std::string base = stem.substr(0, stem.size() - std::string_view(".json").size());
+    CachedBytes built = signature ? MakeCachedBytes(record.signature + "\n", "text/plain; charset=utf-8",
+                                                    base + ".manifest.sig")
+                                  : MakeCachedBytes(record.manifest, "application/json", base + ".manifest.json");
+    built.released = true;
+    auto entry = std::make_shared<const CachedBytes>(std::move(built));
+    cache.Insert(name, version, what, entry);
     return entry;
   }
 };
@@ -216,6 +274,13 @@ Json ExportOperationParameters() {
                                  }
                                  return Json{{"enum", names}};
                                }()),
+       openapi::QueryParameter("profile",
+                               "a stored label profile (GET /api/v1/profiles) for the csv, h, c, dcm, cdfx and a2l "
+                               "formats, its latest version unless profile_version is given; \"default\" is the "
+                               "built-in profile. Without it: the profile the version was released with (what its "
+                               "signed manifest covers), else the built-in one",
+                               Json{{"type", "string"}}),
+       openapi::QueryParameter("profile_version", "the profile's version (with profile)", Json{{"type", "integer"}}),
        Json{{"name", "Accept-Encoding"},
             {"in", "header"},
             {"required", false},
@@ -271,7 +336,7 @@ Json ExportResponses(std::string_view not_found) {
               {"304",
                {{"description", "If-None-Match matched the ETag of an acceptable representation"},
                 {"headers", {{"ETag", etag}, {"Vary", vary}}}}},
-              {"400", openapi::ProblemResponse("Unknown format")},
+              {"400", openapi::ProblemResponse("Unknown format, unknown profile, or a profile that cannot hold the values")},
               {"404", openapi::ProblemResponse(not_found)}};
 }
 
@@ -390,18 +455,27 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
 
   Json release = openapi::Operation(
       "releaseCalibrationVersion", "Release a version",
-      "draft -> released, once, with a note saying why. The version's content never changes.",
-      {{"200", openapi::JsonResponse("The released version's metadata", openapi::Ref("CalibrationVersion"))},
-       {"400", openapi::ProblemResponse("The note is missing")},
+      "draft -> released, once, with a note saying why, and `profile` (a stored label profile's name, or "
+      "{\"name\", \"version\"}; absent or \"default\": the built-in one) that the release's exports go "
+      "through. The server signs a manifest of every export format (SHA-256 and size of each file) with its "
+      "Ed25519 key, in the same transaction: GET .../versions/{version}/manifest and manifest.sig serve it. "
+      "The version's content never changes.",
+      {{"200", openapi::JsonResponse("The released version's metadata, its profile and signing key",
+                                     openapi::Ref("CalibrationRelease"))},
+       {"400", openapi::ProblemResponse("The note is missing, the profile is not stored or cannot hold the values")},
        {"404", openapi::ProblemResponse("No such calibration or version")},
        {"409", openapi::ProblemResponse("Released already")}});
   release["requestBody"] = {
       {"required", true},
       {"content",
        {{"application/json",
-         {{"schema", {{"type", "object"}, {"required", {"note"}}, {"properties", {{"note", {{"type", "string"}}}}}}}}}}}};
+         {{"schema",
+           {{"type", "object"},
+            {"required", {"note"}},
+            {"properties", {{"note", {{"type", "string"}}}, {"profile", codec::VersionReferenceSchema(false)}}}}}}}}}};
+  const service::Releases* releases = services.releases;
   router.Add({http::Verb::post, base + "/{name}/versions/{version}/release", auth::Access::kRelease,
-              [pool, shared](const RequestContext& context) -> Result<Response> {
+              [pool, shared, releases](const RequestContext& context) -> Result<Response> {
                 const std::string name(context.Param("name"));
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t version, VersionParam(context));
                 HEVCAL_ASSIGN_OR_RETURN(const Json body, ParseJsonBody(context));
@@ -410,16 +484,69 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                     note->get<std::string>().find_first_not_of(" \t\r\n") == std::string::npos) {
                   return Status::FieldError("/note", "a release needs a note saying why (a non-empty string)");
                 }
+                std::optional<codec::VersionReference> profile;
+                if (const auto it = body.find("profile"); it != body.end() && !it->is_null()) {
+                  HEVCAL_ASSIGN_OR_RETURN(profile, codec::VersionReferenceFromJson(*it, "/profile", false));
+                }
+                if (releases == nullptr) return Status::Unavailable("this server has no signing key; releases are off");
                 auto db = pool->Acquire();
-                HEVCAL_ASSIGN_OR_RETURN(
-                    const storage::CalibrationInfo info,
-                    storage::ReleaseCalibration(*db, name, version, context.CallerName(), note->get<std::string>()));
+                HEVCAL_ASSIGN_OR_RETURN(const service::ReleaseOutcome outcome,
+                                        releases->Release(*db, name, version, context.CallerName(),
+                                                          note->get<std::string>(), profile));
                 HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationInfo newest,
                                         storage::LatestReleasedCalibrationInfo(*db, name));
                 shared->cache.SetReleased(name, newest.version);
-                return http::JsonResponse(http::HttpStatus::ok, VersionJson(info));
+                Json answer = VersionJson(outcome.info);
+                answer["profile"] = outcome.record.profile_name.empty()
+                                        ? Json(nullptr)
+                                        : Json{{"name", outcome.record.profile_name},
+                                               {"version", outcome.record.profile_version}};
+                answer["key_id"] = outcome.record.key_id;
+                return http::JsonResponse(http::HttpStatus::ok, answer);
               },
               std::move(release)});
+
+  const auto manifest_operation = [](std::string id, std::string summary, std::string description, bool signature,
+                                     std::string_view not_found) {
+    Json content = signature ? Json{{"text/plain", {{"schema", {{"type", "string"},
+                                                                 {"description", "base64 of the 64 signature bytes"}}}}}}
+                             : Json{{"application/json", {{"schema", openapi::Ref("ReleaseManifest")}}}};
+    return openapi::Operation(
+        id, summary, description,
+        {{"200", {{"description", signature ? "The signature, one base64 line" : "The manifest bytes, as signed"},
+                  {"content", std::move(content)}}},
+         {"304", {{"description", "If-None-Match matched"}}},
+         {"404", openapi::ProblemResponse(not_found)}});
+  };
+  for (const bool signature : {false, true}) {
+    const std::string file = signature ? "manifest.sig" : "manifest";
+    const std::string what = signature ? "ManifestSignature" : "Manifest";
+    const std::string signed_text =
+        signature ? "The base64 Ed25519 signature (by the key `key_id` of GET /api/v1/signing-keys) over exactly "
+                    "the bytes of the manifest route."
+                  : "The signed release manifest: calibration, version, state, released_by, released_at, note, "
+                    "profile, key_id and the file_name, SHA-256 and size of every export format. Verify the "
+                    "signature over these exact bytes (README \"Verifying a release\").";
+    router.Add({http::Verb::get, base + "/{name}/versions/{version}/" + file, auth::Access::kReleasedRead,
+                [shared, signature](const RequestContext& context) -> Result<Response> {
+                  const std::string name(context.Param("name"));
+                  HEVCAL_ASSIGN_OR_RETURN(const std::int64_t version, VersionParam(context));
+                  HEVCAL_ASSIGN_OR_RETURN(const auto entry, shared->Manifest(name, version, signature));
+                  return BytesResponse(context, *entry, version, kImmutable);
+                },
+                manifest_operation("getCalibrationVersion" + what, "A released version's " + file, signed_text,
+                                   signature, "No such version, a draft, or released before releases were signed")});
+    router.Add({http::Verb::get, base + "/{name}/released/" + file, auth::Access::kReleasedRead,
+                [shared, signature](const RequestContext& context) -> Result<Response> {
+                  const std::string name(context.Param("name"));
+                  HEVCAL_ASSIGN_OR_RETURN(const std::int64_t version, shared->ReleasedVersion(name));
+                  HEVCAL_ASSIGN_OR_RETURN(const auto entry, shared->Manifest(name, version, signature));
+                  return BytesResponse(context, *entry, version, kRevalidate);
+                },
+                manifest_operation("getReleased" + what, "The newest released version's " + file,
+                                   signed_text + " X-Hevcal-Version names the version.", signature,
+                                   "No such calibration, none released, or released before releases were signed")});
+  }
 
   Json version_export = openapi::Operation(
       "exportCalibrationVersion", "Export a version",
@@ -434,7 +561,9 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 const std::string name(context.Param("name"));
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t version, VersionParam(context));
                 HEVCAL_ASSIGN_OR_RETURN(const exports::ExportFormat format, FormatParam(context));
-                HEVCAL_ASSIGN_OR_RETURN(const auto entry, shared->ExportFor(context, name, version, format));
+                HEVCAL_ASSIGN_OR_RETURN(const auto profile, ProfileParam(context));
+                HEVCAL_ASSIGN_OR_RETURN(const auto entry, shared->Export(name, version, format, profile));
+                HEVCAL_RETURN_IF_ERROR(VehicleMayRead(context, entry->released, name, version));
                 return BytesResponse(context, *entry, version, kImmutable);
               },
               std::move(version_export)});
@@ -450,8 +579,9 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
               [shared](const RequestContext& context) -> Result<Response> {
                 const std::string name(context.Param("name"));
                 HEVCAL_ASSIGN_OR_RETURN(const exports::ExportFormat format, FormatParam(context));
+                HEVCAL_ASSIGN_OR_RETURN(const auto profile, ProfileParam(context));
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t version, shared->ReleasedVersion(name));
-                HEVCAL_ASSIGN_OR_RETURN(const auto entry, shared->Export(name, version, format));
+                HEVCAL_ASSIGN_OR_RETURN(const auto entry, shared->Export(name, version, format, profile));
                 return BytesResponse(context, *entry, version, kRevalidate);
               },
               std::move(released_export)});

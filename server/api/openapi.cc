@@ -5,6 +5,7 @@
 #include <string>
 
 #include "server/api/route_util.h"
+#include "server/codec/label_profile_json.h"
 #include "server/codec/reference_json.h"
 #include "server/codec/run_json.h"
 #include "server/codec/schemas.h"
@@ -70,6 +71,35 @@ Json Components() {
   created_token["properties"]["token"] = Json{{"type", "string"}, {"description", "the secret, shown once"}};
   created_token["required"].push_back("token");
   Json calibration_versions_item = CalibrationVersionSchema();
+  Json calibration_release = CalibrationVersionSchema();
+  calibration_release["properties"]["profile"] = {
+      {"oneOf", {Object({{"name", Text()}, {"version", Integer()}}, {"name", "version"}), {{"type", "null"}}}},
+      {"description", "the label profile of the signed exports; null: the built-in one"}};
+  calibration_release["properties"]["key_id"] = {{"type", "string"}, {"description", "the signing key (JWK kid)"}};
+  calibration_release["required"].push_back("profile");
+  calibration_release["required"].push_back("key_id");
+  const Json manifest_file = Object({{"file_name", Text()}, {"sha256", Text()}, {"size", Integer()}},
+                                    {"file_name", "sha256", "size"});
+  Json manifest = Object({{"kind", {{"const", "hevcal_release_manifest"}}},
+                          {"manifest_version", Integer()},
+                          {"calibration", Text()},
+                          {"version", Integer()},
+                          {"state", {{"const", "released"}}},
+                          {"released_by", Text()},
+                          {"released_at", Text()},
+                          {"note", Text()},
+                          {"profile", {{"type", {"object", "null"}}}},
+                          {"key_id", Text()},
+                          {"files", {{"type", "object"}, {"additionalProperties", manifest_file}}}},
+                         {"kind", "manifest_version", "calibration", "version", "state", "released_by",
+                          "released_at", "note", "profile", "key_id", "files"});
+  const Json jwk = Object({{"kty", {{"const", "OKP"}}},
+                           {"crv", {{"const", "Ed25519"}}},
+                           {"x", Text()},
+                           {"kid", Text()},
+                           {"use", Text()},
+                           {"alg", Text()}},
+                          {"kty", "crv", "x", "kid"});
   Json signal = Object({{"name", Text()},
                         {"unit", Text()},
                         {"label", Text()},
@@ -104,8 +134,12 @@ Json Components() {
         {"StoredVehicle", codec::VehicleSchema(true)},
         {"Cycle", codec::CycleSchema()},
         {"Calibration", codec::CalibrationSchema()},
+        {"LabelProfile", codec::LabelProfileSchema()},
         {"CalibrationVersion", CalibrationVersionSchema()},
         {"CalibrationVersionWithContent", std::move(calibration_with_content)},
+        {"CalibrationRelease", std::move(calibration_release)},
+        {"ReleaseManifest", std::move(manifest)},
+        {"Jwks", Object({{"keys", ArrayOf(jwk)}}, {"keys"})},
         {"CalibrationVersions",
          Object({{"name", Text()},
                  {"latest_version", Integer()},

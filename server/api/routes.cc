@@ -12,9 +12,11 @@ constexpr RegisterFn kRouteTable[] = {
     RegisterMapRoutes,
     RegisterVehicleRoutes,
     RegisterCycleRoutes,
+    RegisterProfileRoutes,
     RegisterTokenRoutes,
     RegisterJobRoutes,
     RegisterCalibrationRoutes,
+    RegisterSigningKeyRoutes,
     RegisterRunRoutes,
     RegisterStaticFiles,
 };

@@ -18,9 +18,11 @@ void RegisterSystemRoutes(http::Router& router, const ApiServices& services);   
 void RegisterMapRoutes(http::Router& router, const ApiServices& services);      // /api/v1/maps
 void RegisterVehicleRoutes(http::Router& router, const ApiServices& services);  // /api/v1/vehicles
 void RegisterCycleRoutes(http::Router& router, const ApiServices& services);    // /api/v1/cycles
+void RegisterProfileRoutes(http::Router& router, const ApiServices& services);  // /api/v1/profiles
 void RegisterTokenRoutes(http::Router& router, const ApiServices& services);    // /api/v1/tokens
 void RegisterJobRoutes(http::Router& router, const ApiServices& services);      // /api/v1/jobs
 void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services);  // /api/v1/calibrations
+void RegisterSigningKeyRoutes(http::Router& router, const ApiServices& services);  // /api/v1/signing-keys
 void RegisterRunRoutes(http::Router& router, const ApiServices& services);      // /api/v1/runs
 void RegisterStaticFiles(http::Router& router, const ApiServices& services);    // web/ (fallback)
 

@@ -13,6 +13,7 @@
 #include "server/http/static_files.h"
 #include "server/jobs/job_queue.h"
 #include "server/service/catalog.h"
+#include "server/service/releases.h"
 #include "server/storage/database.h"
 
 namespace hevcal::api {
@@ -25,6 +26,8 @@ struct ApiServices {
   const Config* config = nullptr;
   jobs::JobQueue* jobs = nullptr;  // null when the server runs no queue (tests of other routes)
   service::Catalog* catalog = nullptr;  // the documents (required)
+  // Signed releases with the server's signing key (null: releases are refused, 503).
+  const service::Releases* releases = nullptr;
 };
 
 }  // namespace hevcal::api

@@ -15,6 +15,8 @@
 #include "server/http/static_files.h"
 #include "server/jobs/job_queue.h"
 #include "server/service/catalog.h"
+#include "server/service/releases.h"
+#include "server/signing/key_store.h"
 #include "server/util/log.h"
 
 namespace hevcal::cli {
@@ -84,6 +86,14 @@ int RunServe(const std::vector<std::string>& argv) {
   auto job_queue = jobs::JobQueue::Start(job_options, jobs::DefaultRunners());
   if (!job_queue.ok()) return ReportError(job_queue.status(), config.db_path);
 
+  // The release signing key, beside the database (<db>.signing-keys/, 0700/0600): made at
+  // the first start, loaded after; `hevcal signing-key rotate` adds keys (read at start).
+  auto signing_keys = signing::KeyStore::Open(signing::KeyStore::DirFor(config.db_path), /*create=*/true);
+  if (!signing_keys.ok()) return ReportError(signing_keys.status(), signing::KeyStore::DirFor(config.db_path));
+  util::LogInfo("release signing key " + signing_keys->active().kid + " (" + std::to_string(signing_keys->keys().size()) +
+                " key(s) in " + signing_keys->dir() + ")");
+  const service::Releases releases(&catalog, &*signing_keys);
+
   http::Metrics metrics;
   auth::Authenticator authenticator(pool->get(), std::chrono::milliseconds(config.token_cache_ms));
   api::ApiServices services;
@@ -94,6 +104,7 @@ int RunServe(const std::vector<std::string>& argv) {
   services.config = &config;
   services.jobs = job_queue->get();
   services.catalog = &catalog;
+  services.releases = &releases;
 
   http::Router router(
       [&authenticator](std::string_view header) { return authenticator.Authenticate(header); }, &metrics);

@@ -222,4 +222,64 @@ Json LabelProfileToJson(const LabelProfile& p) {
           {"other_parameters", p.omit_other_parameters ? "omit" : "include"}};
 }
 
+Json LabelProfileSchema() {
+  Json types = Json::array();
+  for (EcuType t : {EcuType::kUbyte, EcuType::kSbyte, EcuType::kUword, EcuType::kSword, EcuType::kUlong,
+                    EcuType::kSlong, EcuType::kFloat32, EcuType::kFloat64}) {
+    types.push_back(EcuTypeName(t));
+  }
+  const Json text = {{"type", "string"}};
+  const Json address = {{"oneOf", {{{"type", "string"}, {"pattern", "^0[xX][0-9a-fA-F]+$"}},
+                                   {{"type", "integer"}, {"minimum", 0}},
+                                   {{"type", "null"}}}}};
+  const Json conversion = {
+      {"oneOf",
+       {{{"const", "identity"}},
+        {{"type", "object"},
+         {"additionalProperties", false},
+         {"properties", {{"factor", {{"type", "number"}}}, {"offset", {{"type", "number"}}}, {"unit", text}}}}}}};
+  const auto with_encoding = [&](Json properties) {
+    properties["type"] = {{"enum", types}};
+    properties["conversion"] = conversion;
+    return Json{{"type", "object"}, {"additionalProperties", false}, {"properties", std::move(properties)}};
+  };
+  const Json axis = with_encoding({{"shared", {{"type", "boolean"}}}, {"label", text}, {"long_name", text},
+                                   {"address", address}});
+  const Json table = with_encoding({{"label", text}, {"long_name", text}, {"address", address}});
+  const Json parameter = with_encoding({{"label", text}, {"long_name", text}, {"address", address}});
+  return {{"type", "object"},
+          {"description",
+           "A label profile (issue 15): ECU labels, data types, conversions, shared axes and the layout of 3-D "
+           "shift lines of the dcm, cdfx, a2l, h/c and csv exports. Every field but kind is optional and "
+           "defaults to the built-in profile's."},
+          {"required", {"kind"}},
+          {"additionalProperties", false},
+          {"properties",
+           {{"kind", {{"const", "label_profile"}}},
+            {"name", text},
+            {"description", text},
+            {"shift_line_layout", {{"enum", {"curve_per_layer", "map_per_line"}}}},
+            {"never_shift_kph", {{"type", "number"}}},
+            {"precision", {{"enum", {"default", "full"}}}},
+            {"functions",
+             {{"type", "object"}, {"additionalProperties", false}, {"properties", {{"shift", text}, {"params", text}}}}},
+            {"memory",
+             {{"type", "object"},
+              {"additionalProperties", false},
+              {"properties",
+               {{"base_address", address}, {"byte_order", {{"enum", {"little_endian", "big_endian"}}}}}}}},
+            {"c_prefix", text},
+            {"axes",
+             {{"type", "object"},
+              {"additionalProperties", false},
+              {"properties", {{"app", axis}, {"speed", axis}, {"soc", axis}}}}},
+            {"tables",
+             {{"type", "object"},
+              {"additionalProperties", false},
+              {"properties", {{"gear_map", table}, {"upshift", table}, {"downshift", table}}}}},
+            {"parameters", {{"type", "object"}, {"additionalProperties", parameter}}},
+            {"default_parameter", with_encoding(Json::object())},
+            {"other_parameters", {{"enum", {"include", "omit"}}}}}}};
+}
+
 }  // namespace hevcal::codec

@@ -35,6 +35,8 @@ namespace hevcal::codec {
 
 Result<LabelProfile> LabelProfileFromJson(const nlohmann::json& j);
 nlohmann::json LabelProfileToJson(const LabelProfile& p);
+// The JSON Schema of a profile document (the OpenAPI component LabelProfile).
+nlohmann::json LabelProfileSchema();
 
 }  // namespace hevcal::codec
 

@@ -6,6 +6,7 @@
 
 #include "core/units.h"
 #include "server/codec/json_parse.h"
+#include "server/codec/label_profile_json.h"
 #include "server/codec/model_json.h"
 #include "server/storage/repositories.h"
 
@@ -134,6 +135,7 @@ std::string_view DocumentKindName(DocumentKind kind) {
     case DocumentKind::kVehicle: return "vehicle";
     case DocumentKind::kCycle: return "cycle";
     case DocumentKind::kCalibration: return "calibration";
+    case DocumentKind::kLabelProfile: return "label_profile";
   }
   return "?";
 }
@@ -172,6 +174,7 @@ Catalog::Catalog(CatalogOptions options)
       vehicles_(options.decoded_entries),
       cycles_(options.decoded_entries),
       calibrations_(options.decoded_entries),
+      profiles_(options.decoded_entries),
       ready_(options.decoded_entries) {}
 
 Result<Json> Catalog::ParseStored(DocumentKind kind, const storage::VersionRecord& record) const {
@@ -311,6 +314,24 @@ Result<storage::PutOutcome> Catalog::StoreCycleText(storage::Database& db, std::
   });
 }
 
+Result<storage::PutOutcome> Catalog::StoreLabelProfile(storage::Database& db, std::string_view name,
+                                                       const Json& input, std::string_view created_by) {
+  Json body = input;
+  HEVCAL_RETURN_IF_ERROR(CheckName(name, body));
+  if (!body.contains("name")) return Status::FieldError("/name", "missing");
+  if (!body["name"].is_string()) return Status::FieldError("/name", "expected a string");
+  const std::string profile_name = body["name"].get<std::string>();
+  HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(profile_name));
+  if (profile_name == codec::DefaultLabelProfile().name) {
+    return Status::FieldError("/name", "'" + profile_name + "' is the built-in profile's name; choose another");
+  }
+  HEVCAL_ASSIGN_OR_RETURN(const codec::LabelProfile profile, codec::LabelProfileFromJson(body));
+  const Json canonical = codec::LabelProfileToJson(profile);
+  return InWriteTransaction(db, [&]() -> Result<storage::PutOutcome> {
+    return storage::LabelProfileRepository().Put(db, "", profile_name, CanonicalBytes(canonical), created_by);
+  });
+}
+
 Result<storage::CalibrationPut> Catalog::StoreCalibration(storage::Database& db,
                                                           const storage::NewCalibration& calibration) {
   return storage::PutCalibration(db, calibration);
@@ -396,6 +417,25 @@ Result<std::shared_ptr<const CalibrationVersion>> Catalog::Calibration(storage::
                   decoded->document = std::move(document);
                   return std::shared_ptr<const CalibrationVersion>(std::move(decoded));
                 });
+}
+
+Result<std::shared_ptr<const ProfileVersion>> Catalog::LabelProfile(storage::Database& db, std::string_view name,
+                                                                    std::int64_t version) {
+  const auto load = [&]() -> Result<std::shared_ptr<const ProfileVersion>> {
+    HEVCAL_ASSIGN_OR_RETURN(storage::VersionRecord record,
+                            version > 0 ? storage::LabelProfileRepository().Get(db, "", name, version)
+                                        : storage::LabelProfileRepository().Latest(db, "", name));
+    HEVCAL_ASSIGN_OR_RETURN(Json content, ParseStored(DocumentKind::kLabelProfile, record));
+    auto profile = codec::LabelProfileFromJson(content);
+    if (!profile.ok()) {
+      return Status::DataLoss("label profile '" + record.info.name + "' version " +
+                              std::to_string(record.info.version) + " no longer decodes: " + profile.status().ToString());
+    }
+    return std::make_shared<const ProfileVersion>(ProfileVersion{
+        std::move(record.info), std::make_shared<const Json>(std::move(content)), std::move(profile).value()});
+  };
+  if (version < 1) return load();
+  return Cached(profiles_, db, Key("label_profile", name, version), load);
 }
 
 Result<std::shared_ptr<const ReadyCycle>> Catalog::Ready(storage::Database& db, const ResolvedCycle& resolved) {

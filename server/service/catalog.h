@@ -71,6 +71,10 @@ class Catalog {
   // A cycle from its text: JSON, CSV (time_s,speed_mps|kph|mph) or EPA text.
   Result<storage::PutOutcome> StoreCycleText(storage::Database& db, std::string_view name, std::string_view text,
                                              std::string_view created_by);
+  // A label profile (codec/label_profile_json.h); the name "default" is the built-in
+  // profile's and cannot be stored.
+  Result<storage::PutOutcome> StoreLabelProfile(storage::Database& db, std::string_view name, const Json& body,
+                                                std::string_view created_by);
   // A calibration version (content: its canonical JSON document).
   Result<storage::CalibrationPut> StoreCalibration(storage::Database& db, const storage::NewCalibration& calibration);
 
@@ -84,6 +88,9 @@ class Catalog {
                                                     std::int64_t version);
   Result<std::shared_ptr<const CalibrationVersion>> Calibration(storage::Database& db, std::string_view name,
                                                                 std::int64_t version);
+  // `version` 0: the latest (looked up, not cached under 0).
+  Result<std::shared_ptr<const ProfileVersion>> LabelProfile(storage::Database& db, std::string_view name,
+                                                             std::int64_t version);
   // A resolved cycle ready to run (plain or composite, laid out once and cached).
   Result<std::shared_ptr<const ReadyCycle>> Ready(storage::Database& db, const codec::ResolvedCycle& cycle);
 
@@ -136,6 +143,7 @@ class Catalog {
   DecodedCache<VehicleVersion> vehicles_;
   DecodedCache<CycleVersion> cycles_;
   DecodedCache<CalibrationVersion> calibrations_;
+  DecodedCache<ProfileVersion> profiles_;
   DecodedCache<ReadyCycle> ready_;
   mutable std::atomic<std::uint64_t> decodes_[std::size(kDocumentKinds)] = {};
 };

@@ -21,6 +21,7 @@
 #include "core/motor.h"
 #include "core/vehicle.h"
 #include "server/codec/calibration_json.h"
+#include "server/codec/label_profile.h"
 #include "server/codec/model_json.h"
 #include "server/storage/versioned_repository.h"
 
@@ -29,11 +30,12 @@ namespace hevcal::service {
 using Json = nlohmann::json;
 
 // The kinds of stored documents, for decode counting.
-enum class DocumentKind { kEngine, kMotor, kBattery, kVehicle, kCycle, kCalibration };
-inline constexpr DocumentKind kDocumentKinds[] = {DocumentKind::kEngine,  DocumentKind::kMotor,
-                                                  DocumentKind::kBattery, DocumentKind::kVehicle,
-                                                  DocumentKind::kCycle,   DocumentKind::kCalibration};
-// "engine", "motor", "battery", "vehicle", "cycle", "calibration".
+enum class DocumentKind { kEngine, kMotor, kBattery, kVehicle, kCycle, kCalibration, kLabelProfile };
+inline constexpr DocumentKind kDocumentKinds[] = {DocumentKind::kEngine,      DocumentKind::kMotor,
+                                                  DocumentKind::kBattery,     DocumentKind::kVehicle,
+                                                  DocumentKind::kCycle,       DocumentKind::kCalibration,
+                                                  DocumentKind::kLabelProfile};
+// "engine", "motor", "battery", "vehicle", "cycle", "calibration", "label_profile".
 std::string_view DocumentKindName(DocumentKind kind);
 DocumentKind MapDocumentKind(codec::MapKind kind);
 
@@ -81,6 +83,13 @@ struct CalibrationVersion {
   std::string note;
   std::shared_ptr<const Json> content;
   codec::CalibrationDocument document;  // document.calibration.name is "name vN"
+};
+
+// A label profile version (issue 15): how exports name, type and lay out the calibration.
+struct ProfileVersion {
+  storage::VersionInfo info;
+  std::shared_ptr<const Json> content;
+  codec::LabelProfile profile;  // validated; profile.name is the stored name
 };
 
 }  // namespace hevcal::service

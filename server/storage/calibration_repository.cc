@@ -157,7 +157,12 @@ Result<std::vector<CalibrationName>> ListCalibrations(Database& db) {
 
 Result<CalibrationInfo> ReleaseCalibration(Database& db, std::string_view name, std::int64_t version,
                                            std::string_view released_by, std::string_view note) {
-  HEVCAL_ASSIGN_OR_RETURN(Transaction transaction, Transaction::Begin(db));
+  if (!db.InTransaction()) {
+    HEVCAL_ASSIGN_OR_RETURN(Transaction transaction, Transaction::Begin(db));
+    HEVCAL_ASSIGN_OR_RETURN(CalibrationInfo info, ReleaseCalibration(db, name, version, released_by, note));
+    HEVCAL_RETURN_IF_ERROR(transaction.Commit());
+    return info;
+  }
   HEVCAL_ASSIGN_OR_RETURN(CalibrationInfo info, GetCalibrationInfo(db, name, version));
   if (info.released()) {
     return Status::FailedPrecondition("calibration '" + std::string(name) + "' version " + std::to_string(version) +
@@ -172,8 +177,56 @@ Result<CalibrationInfo> ReleaseCalibration(Database& db, std::string_view name, 
                                      "release_note = ?5 WHERE name = ?1 AND version = ?2 AND state = 'draft'"));
   update.BindAll(name, version, info.released_by, info.released_at, info.release_note);
   HEVCAL_RETURN_IF_ERROR(update.Run());
-  HEVCAL_RETURN_IF_ERROR(transaction.Commit());
   return info;
+}
+
+Status PutReleaseRecord(Database& db, const ReleaseRecord& r) {
+  HEVCAL_ASSIGN_OR_RETURN(const CalibrationInfo info, GetCalibrationInfo(db, r.name, r.version));
+  if (!info.released()) {
+    return Status::FailedPrecondition("calibration '" + r.name + "' version " + std::to_string(r.version) +
+                                      " is not released; only a release is signed");
+  }
+  if (GetReleaseRecord(db, r.name, r.version).ok()) {
+    return Status::AlreadyExists("calibration '" + r.name + "' version " + std::to_string(r.version) +
+                                 " has a signed manifest already");
+  }
+  HEVCAL_ASSIGN_OR_RETURN(Statement insert,
+                          db.Prepare("INSERT INTO calibration_releases (name, version, profile_name, profile_version, "
+                                     "key_id, manifest, signature) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
+  insert.Bind(1, r.name).Bind(2, r.version);
+  if (r.profile_name.empty()) {
+    insert.BindNull(3).BindNull(4);
+  } else {
+    insert.Bind(3, r.profile_name).Bind(4, r.profile_version);
+  }
+  insert.Bind(5, r.key_id).Bind(6, r.manifest).Bind(7, r.signature);
+  Status status = insert.Run();
+  if (status.code() == StatusCode::kFailedPrecondition && !r.profile_name.empty()) {
+    return Status::FailedPrecondition("label profile '" + r.profile_name + "' version " +
+                                      std::to_string(r.profile_version) + " not found");
+  }
+  return status;
+}
+
+Result<ReleaseRecord> GetReleaseRecord(Database& db, std::string_view name, std::int64_t version) {
+  HEVCAL_ASSIGN_OR_RETURN(Statement select,
+                          db.Prepare("SELECT coalesce(profile_name, ''), coalesce(profile_version, 0), key_id, "
+                                     "manifest, signature FROM calibration_releases WHERE name = ?1 AND version = ?2"));
+  select.BindAll(name, version);
+  HEVCAL_ASSIGN_OR_RETURN(const bool row, select.Step());
+  if (!row) {
+    return Status::NotFound("calibration '" + std::string(name) + "' version " + std::to_string(version) +
+                            " has no signed manifest (not released, or released before releases were signed)");
+  }
+  ReleaseRecord r;
+  r.name = std::string(name);
+  r.version = version;
+  r.profile_name = select.ColumnString(0);
+  r.profile_version = select.ColumnInt(1);
+  r.key_id = select.ColumnString(2);
+  r.manifest = select.ColumnString(3);
+  r.signature = select.ColumnString(4);
+  return r;
 }
 
 }  // namespace hevcal::storage

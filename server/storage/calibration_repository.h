@@ -76,9 +76,27 @@ struct CalibrationName {
 };
 Result<std::vector<CalibrationName>> ListCalibrations(Database& db);
 
-// draft -> released. kNotFound, or kFailedPrecondition when it is released already.
+// draft -> released. kNotFound, or kFailedPrecondition when it is released already. Runs
+// its own write transaction unless `db` is inside one.
 Result<CalibrationInfo> ReleaseCalibration(Database& db, std::string_view name, std::int64_t version,
                                            std::string_view released_by, std::string_view note);
+
+// What a release was signed with (table `calibration_releases`, migrations/0003): the label
+// profile of its exports and the signed manifest. Written with the release, never changed.
+struct ReleaseRecord {
+  std::string name;
+  std::int64_t version = 0;
+  std::string profile_name;         // empty: the built-in default profile
+  std::int64_t profile_version = 0;  // 0 with an empty profile_name
+  std::string key_id;
+  std::string manifest;   // the exact bytes the signature signs
+  std::string signature;  // base64 of the 64 Ed25519 bytes
+};
+// Inside the release's write transaction. kFailedPrecondition when the version is not
+// released or the profile version does not exist; kAlreadyExists when it has a record.
+Status PutReleaseRecord(Database& db, const ReleaseRecord& record);
+// kNotFound when the version has none (a draft, or released before signing existed).
+Result<ReleaseRecord> GetReleaseRecord(Database& db, std::string_view name, std::int64_t version);
 
 }  // namespace hevcal::storage
 

@@ -17,6 +17,11 @@ const VersionedRepository& CycleRepository() {
   return repository;
 }
 
+const VersionedRepository& LabelProfileRepository() {
+  static const VersionedRepository repository("label_profiles", /*has_kind=*/false);
+  return repository;
+}
+
 bool IsMapKind(std::string_view kind) {
   for (const auto k : kMapKinds) {
     if (k == kind) return true;

@@ -23,6 +23,8 @@ const VersionedRepository& MapRepository();
 // Vehicles and cycles, keyed by name (pass an empty kind).
 const VersionedRepository& VehicleRepository();
 const VersionedRepository& CycleRepository();
+// Label profiles (issue 15, migrations/0003), keyed by name.
+const VersionedRepository& LabelProfileRepository();
 
 // True for "engine", "motor", "battery".
 bool IsMapKind(std::string_view kind);

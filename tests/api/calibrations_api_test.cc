@@ -87,6 +87,12 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   EXPECT_EQ(json.Header("etag"), "\"" + meta["sha256"].get<std::string>() + "\"");
   auto input = ex::CalibrationExportFromJson(Json::parse(json.body), kCal, 1);
   ASSERT_TRUE(input.ok()) << input.status().ToString();
+  // The exports carry the version's state and history (the CDFX's SW-CS-HISTORY, the csv's
+  // state row), as `hevcal export` reads them from the version body.
+  const Json body = newest.Json();
+  const auto text = [&](const char* key) { return body[key].is_string() ? body[key].get<std::string>() : ""; };
+  input->release = {text("state"),       text("created_by"),  text("created_at"), text("note"),
+                    text("released_by"), text("released_at"), text("release_note")};
   const ex::CalibrationExport& c = *input;
 
   std::map<std::string, std::string> bodies;

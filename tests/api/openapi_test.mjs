@@ -2,7 +2,8 @@
 // (@seriousme/openapi-schema-validator, the OpenAPI 3.1 schema), every operation with an
 // operationId, every 2xx JSON response with a non-empty schema; then live answers of the
 // real server (a map, a vehicle, a cycle, a generate and a simulate job, a calibration
-// version, a run, a token, whoami, the version info of an upload) checked against the
+// version, a run, a token, whoami, the version info of an upload, a label profile, a release,
+// its signed manifest, the signing keys) checked against the
 // schemas of their operations with ajv (JSON Schema draft 2020-12).
 //
 //   node tests/api/openapi_test.mjs --binary build/hevcal --web web --shared ../shared
@@ -114,6 +115,18 @@ try {
   await expect('GET', '/api/v1/runs/{id}', `/api/v1/runs/${simulated.result.run_id}`, 200);
   await expect('GET', '/api/v1/runs', '/api/v1/runs', 200);
   await expect('GET', '/api/v1/runs/{id}/timeseries', `/api/v1/runs/${simulated.result.run_id}/timeseries`, 200);
+  // Label profiles, a release through one, its signed manifest and the signing keys (issue 15).
+  await expect('POST', '/api/v1/profiles/{name}', '/api/v1/profiles/tcu', 201,
+    {body: {kind: 'label_profile', axes: {app: {shared: true, label: 'TCU_AppAx'}}}});
+  await expect('GET', '/api/v1/profiles/{name}/versions/{version}', '/api/v1/profiles/tcu/versions/1', 200);
+  await expect('GET', '/api/v1/profiles/{name}', '/api/v1/profiles/tcu', 200);
+  await expect('GET', '/api/v1/profiles', '/api/v1/profiles', 200);
+  await expect('POST', '/api/v1/calibrations/{name}/versions/{version}/release', '/api/v1/calibrations/cal/versions/1/release', 200,
+    {body: {note: 'schema check', profile: 'tcu'}});
+  await expect('GET', '/api/v1/calibrations/{name}/released/manifest', '/api/v1/calibrations/cal/released/manifest', 200,
+    {token: server.tokens.vehicle});
+  await expect('GET', '/api/v1/calibrations/{name}/versions/{version}/manifest', '/api/v1/calibrations/cal/versions/1/manifest', 200);
+  await expect('GET', '/api/v1/signing-keys', '/api/v1/signing-keys', 200, {token: server.tokens.vehicle});
   await expect('POST', '/api/v1/tokens', '/api/v1/tokens', 201, {body: {role: 'viewer', name: 'schema-check'}});
   await expect('GET', '/api/v1/tokens', '/api/v1/tokens', 200);
   await expect('GET', '/api/v1/whoami', '/api/v1/whoami', 200, {token: server.tokens.vehicle});

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "server/storage/calibration_repository.h"
 #include "server/storage/migrator.h"
 #include "server/storage/repositories.h"
 #include "server/storage/token_repository.h"
@@ -105,6 +106,40 @@ TEST_F(RepositoryTest, VehicleMapReferencesMustExist) {
   ASSERT_TRUE(refs.ok());
   ASSERT_EQ(refs->size(), 1u);
   EXPECT_EQ((*refs)[0].name, "e");
+}
+
+TEST_F(RepositoryTest, ReleaseRecordsBelongToReleasedVersionsAndNeverChange) {
+  NewCalibration c;
+  c.name = "cal";
+  c.content = R"({"kind":"calibration"})";
+  c.source = "{}";
+  c.created_by = "tester";
+  ASSERT_TRUE(PutCalibration(*db_, c).ok());
+  ASSERT_TRUE(Put(LabelProfileRepository(), "", "tcu", R"({"kind":"label_profile"})").ok());
+  ReleaseRecord record{"cal", 1, "tcu", 1, "kid", R"({"m":1})", "c2ln"};
+  EXPECT_EQ(PutReleaseRecord(*db_, record).code(), StatusCode::kFailedPrecondition);  // a draft
+  EXPECT_EQ(GetReleaseRecord(*db_, "cal", 1).status().code(), StatusCode::kNotFound);
+  ASSERT_TRUE(ReleaseCalibration(*db_, "cal", 1, "releaser", "why").ok());
+  ReleaseRecord missing_profile = record;
+  missing_profile.profile_version = 2;
+  EXPECT_EQ(PutReleaseRecord(*db_, missing_profile).code(), StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(PutReleaseRecord(*db_, record).ok());
+  EXPECT_EQ(PutReleaseRecord(*db_, record).code(), StatusCode::kAlreadyExists);
+  const auto read = GetReleaseRecord(*db_, "cal", 1);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  EXPECT_EQ(read->profile_name, "tcu");
+  EXPECT_EQ(read->profile_version, 1);
+  EXPECT_EQ(read->manifest, record.manifest);
+  EXPECT_EQ(read->signature, record.signature);
+  // The database refuses any change.
+  EXPECT_FALSE(db_->Exec("UPDATE calibration_releases SET signature = 'x'").ok());
+  EXPECT_FALSE(db_->Exec("DELETE FROM calibration_releases").ok());
+  // The built-in profile is stored as NULLs and read back as an empty name.
+  c.content = R"({"kind":"calibration","v":2})";
+  ASSERT_TRUE(PutCalibration(*db_, c).ok());
+  ASSERT_TRUE(ReleaseCalibration(*db_, "cal", 2, "releaser", "why").ok());
+  ASSERT_TRUE(PutReleaseRecord(*db_, ReleaseRecord{"cal", 2, "", 0, "kid", "{}", "c2ln"}).ok());
+  EXPECT_EQ(GetReleaseRecord(*db_, "cal", 2)->profile_name, "");
 }
 
 TEST_F(RepositoryTest, TokensAreStoredAsHashesOnly) {
