@@ -117,7 +117,7 @@ try {
   await expect('GET', '/api/v1/runs/{id}/timeseries', `/api/v1/runs/${simulated.result.run_id}/timeseries`, 200);
   // Label profiles, a release through one, its signed manifest and the signing keys (issue 15).
   await expect('POST', '/api/v1/profiles/{name}', '/api/v1/profiles/tcu', 201,
-    {body: {kind: 'label_profile', axes: {app: {shared: true, label: 'TCU_AppAx'}}}});
+    {body: {kind: 'label_profile', axes: {app: {shared: true, label: 'TCU_AppAx'}, speed: {shared: true, label: 'TCU_SpdAx'}}}});
   await expect('GET', '/api/v1/profiles/{name}/versions/{version}', '/api/v1/profiles/tcu/versions/1', 200);
   await expect('GET', '/api/v1/profiles/{name}', '/api/v1/profiles/tcu', 200);
   await expect('GET', '/api/v1/profiles', '/api/v1/profiles', 200);
