@@ -19,6 +19,8 @@ int RunSimulate(const std::vector<std::string>& args);
 int RunSweepCommand(const std::vector<std::string>& args);
 int RunDpCommand(const std::vector<std::string>& args);
 int RunOptimizeCommand(const std::vector<std::string>& args);
+int RunVerify(const std::vector<std::string>& args);
+int RunSigningKey(const std::vector<std::string>& args);
 
 namespace {
 
@@ -35,8 +37,10 @@ constexpr Command kCommands[] = {
     {"seed", "seed --db PATH", "add the built-in demo content (idempotent)", RunSeed},
     {"generate", "generate --vehicle VEHICLE.json [--params PARAMS.json] [--soc-dependent] --out SCHEDULE.json",
      "generate a shift schedule by exhaustive search (2-D, or SOC-dependent 3-D)", RunGenerate},
-    {"export", "export --calibration CALIBRATION.json --format json|csv|m|h|dcm|cdfx [--out FILE] [--name N] [--version V]",
-     "write a calibration as JSON, CSV, MATLAB, C header, DCM or CDFX", RunExport},
+    {"export",
+     "export --calibration CALIBRATION.json --format json|csv|csv-sections|m|h|c|dcm|cdfx|a2l [--out FILE] [--name N] "
+     "[--version V] [--profile PROFILE.json] [--precision default|full]",
+     "write a calibration as JSON, tidy CSV, MATLAB, a typed C pair, DCM, CDFX or an A2L description", RunExport},
     {"simulate",
      "simulate --vehicle VEHICLE.json --calibration CALIBRATION.json --cycle CYCLE(.csv|.json|.txt)|NAME|eec|eec2 "
      "[--initial-soc-pct 35] [--cycles-dir DIR] --out SUMMARY.json [--timeseries TS.csv]",
@@ -60,6 +64,10 @@ constexpr Command kCommands[] = {
      "--out CALIBRATION.json [--report REPORT.json]",
      "tune the torque-split weights and schedule parameters for the least SOC-corrected fuel (NLopt)",
      RunOptimizeCommand},
+    {"verify", "verify --manifest MANIFEST.json --signature MANIFEST.sig --key KEYS.json [FILE...]",
+     "check a release manifest's Ed25519 signature and that downloaded files match it (exit 0 or 1)", RunVerify},
+    {"signing-key", "signing-key list|rotate|jwks --db PATH",
+     "the release signing keys beside a database: list them, rotate to a new one, print the JWKS", RunSigningKey},
 };
 
 void PrintUsage(std::ostream& out) {

@@ -64,6 +64,7 @@ grep -qi 'content-disposition: attachment; filename="p3-demo_v1.dcm"' <<<"$out" 
 grep -q '^304$' <<<"$out" || fail "the 304 of the repeated download"
 folder=$(sed -n 's/^tour-folder: //p' <<<"$out")
 [[ $folder == "$work/tmp/"* ]] || fail "the tour's folder is a temporary one ($folder)"
-[[ $(ls "$folder" | tr '\n' ' ') == "gears.svg headers.txt lines.svg p3-demo.dcm " ]] || fail "the tour's downloads ($(ls "$folder"))"
+[[ $(ls "$folder" | tr '\n' ' ') == "gears.svg headers.txt keys.json lines.svg manifest.json manifest.sig p3-demo.dcm " ]] || fail "the tour's downloads ($(ls "$folder"))"
 grep -q '<svg' "$folder/lines.svg" && grep -q 'KONSERVIERUNG_FORMAT' "$folder/p3-demo.dcm" || fail "an SVG and a DCM"
+grep -q '^OK: p3-demo version 1 .*1 file(s) match the manifest' <<<"$out" || fail "hevcal verify accepts the vehicle's download"
 echo "readme tour: ok (port $port, fuel $fuel g, files in $folder)"
