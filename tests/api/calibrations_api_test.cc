@@ -87,10 +87,16 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   EXPECT_EQ(json.Header("etag"), "\"" + meta["sha256"].get<std::string>() + "\"");
   auto input = ex::CalibrationExportFromJson(Json::parse(json.body), kCal, 1);
   ASSERT_TRUE(input.ok()) << input.status().ToString();
+  // The exports carry the version's state and history (the CDFX's SW-CS-HISTORY, the csv's
+  // state row), as `hevcal export` reads them from the version body.
+  const Json body = newest.Json();
+  const auto text = [&](const char* key) { return body[key].is_string() ? body[key].get<std::string>() : ""; };
+  input->release = {text("state"),       text("created_by"),  text("created_at"), text("note"),
+                    text("released_by"), text("released_at"), text("release_note")};
   const ex::CalibrationExport& c = *input;
 
   std::map<std::string, std::string> bodies;
-  for (const char* format : {"json", "csv", "m", "h", "dcm", "cdfx"}) {
+  for (const char* format : {"json", "csv", "csv-sections", "m", "h", "c", "dcm", "cdfx", "a2l"}) {
     SCOPED_TRACE(format);
     const HttpResult r = server().Get(released_export + format, "vehicle");
     ASSERT_EQ(r.status, 200) << r.body;
@@ -124,7 +130,7 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   ex::testing::CheckCdfx(bodies["cdfx"], c);
   // The .h compiled by the C compiler; the values it prints equal the JSON's.
   if (ex::testing::HaveTool("cc")) {
-    ex::testing::CheckCHeaderOutput(ex::testing::CompileAndRunCHeader(bodies["h"], c, "api_h"), c);
+    ex::testing::CheckCHeaderOutput(ex::testing::CompileAndRunC(bodies["h"], bodies["c"], c, "api_h"), c);
   } else {
     ADD_FAILURE() << "no C compiler (cc); deploy/install-deps.sh installs one";
   }
@@ -258,12 +264,22 @@ TEST_F(CalibrationApiTest, VehicleTokensCannotUploadOrReadDrafts) {
   }
   EXPECT_EQ(server().Post(Base(1) + "/release", R"({"note":"n"})", "application/json", "vehicle").status, 403);
   for (const std::string& target :
-       {Base(1), Base(1) + "/export?format=json", Base(1) + "/export?format=dcm", std::string("/api/v1/calibrations"),
+       {Base(1), Base(1) + "/export?format=json", Base(1) + "/export?format=dcm",
         std::string("/api/v1/calibrations/") + kCal, Base(1) + "/plots/shift-lines.svg", std::string("/api/v1/jobs")}) {
     EXPECT_EQ(server().Get(target, "vehicle").status, 403) << target;
   }
-  // After the release the same version is the vehicle's to read.
+  // The vehicle's list of calibrations names released ones only: none yet.
+  const HttpResult none = server().Get("/api/v1/calibrations", "vehicle");
+  ASSERT_EQ(none.status, 200) << none.body;
+  EXPECT_EQ(none.Json()["calibrations"].size(), 0u);
+  EXPECT_EQ(server().Get("/api/v1/calibrations", "viewer").Json()["calibrations"].size(), 1u);
+  // After the release the same version is the vehicle's to read, and listed.
   ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"ok"})", "application/json", "releaser").status, 200);
+  const Json listed = server().Get("/api/v1/calibrations", "vehicle").Json()["calibrations"];
+  ASSERT_EQ(listed.size(), 1u) << listed.dump();
+  EXPECT_EQ(listed[0]["name"], kCal);
+  EXPECT_EQ(listed[0]["latest_version"], 1);
+  EXPECT_EQ(listed[0]["released_version"], 1);
   EXPECT_EQ(server().Get(Base(1), "vehicle").status, 200);
   EXPECT_EQ(server().Get(Base(1) + "/export?format=dcm", "vehicle").status, 200);
   EXPECT_EQ(server().Get(std::string("/api/v1/calibrations/") + kCal + "/released/export?format=dcm", "vehicle").status,
