@@ -220,7 +220,174 @@ Status CheckGrid(std::string_view pointer, const std::vector<double>& points, do
 
 // Speed (m/s) at which gear k turns the engine at `engine_radps`.
 double SpeedAtEngine(const Vehicle& vehicle, int k, double engine_radps) {
-  return engine_radps * vehicle.wheel_radius_m() / (vehicle.final_drive() * vehicle.gear_ratio(k));
+  return vehicle.SpeedAtEngineSpeed(engine_radps, k);
+}
+
+using LayerMap = std::vector<std::vector<int>>;        // [app][speed]
+using LayerLines = std::vector<std::vector<double>>;   // [pair][app], NaN = never
+
+// Least-squares non-decreasing fit by pooling adjacent violators. A NaN (never) reads as
+// `never_mps` (just beyond the speed grid) for the fit; a fitted value above `top_mps`
+// (the grid's top speed) is never again.
+void IsotonicNonDecreasing(std::vector<double>* y, double top_mps, double never_mps) {
+  struct Block {
+    double sum = 0.0;
+    int count = 0;
+    double Mean() const { return sum / count; }
+  };
+  std::vector<Block> blocks;
+  blocks.reserve(y->size());
+  for (double x : *y) {
+    blocks.push_back({std::isnan(x) ? never_mps : x, 1});
+    while (blocks.size() >= 2 && blocks[blocks.size() - 2].Mean() > blocks.back().Mean()) {
+      const Block b = blocks.back();
+      blocks.pop_back();
+      blocks.back().sum += b.sum;
+      blocks.back().count += b.count;
+    }
+  }
+  size_t i = 0;
+  for (const Block& b : blocks) {
+    const double m = b.Mean() > top_mps ? kNaN : b.Mean();
+    for (int c = 0; c < b.count; ++c) (*y)[i++] = m;
+  }
+}
+
+// The islands of a layer map (see the header): regions of at most max_cells cells whose
+// neighbours all carry one other gear take that gear. Marks the rows it changes.
+void RemoveIslands(LayerMap* map, int max_cells, std::vector<char>* changed_rows) {
+  const int rows = static_cast<int>(map->size());
+  if (rows == 0 || max_cells <= 0) return;
+  const int cols = static_cast<int>((*map)[0].size());
+  std::vector<int> label(static_cast<size_t>(rows * cols));
+  std::vector<int> cells;
+  std::vector<int> stack;
+  for (int pass = 0; pass < 16; ++pass) {
+    bool any = false;
+    std::fill(label.begin(), label.end(), -1);
+    int next = 0;
+    for (int start = 0; start < rows * cols; ++start) {
+      if (label[static_cast<size_t>(start)] >= 0) continue;
+      const int gear = (*map)[static_cast<size_t>(start / cols)][static_cast<size_t>(start % cols)];
+      cells.clear();
+      stack.assign(1, start);
+      label[static_cast<size_t>(start)] = next;
+      int neighbour = 0;  // 0 none yet, -1 several
+      while (!stack.empty()) {
+        const int c = stack.back();
+        stack.pop_back();
+        cells.push_back(c);
+        const int r = c / cols;
+        const int q = c % cols;
+        const int nb[4][2] = {{r - 1, q}, {r + 1, q}, {r, q - 1}, {r, q + 1}};
+        for (const auto& n : nb) {
+          if (n[0] < 0 || n[0] >= rows || n[1] < 0 || n[1] >= cols) continue;
+          const int id = n[0] * cols + n[1];
+          const int g = (*map)[static_cast<size_t>(n[0])][static_cast<size_t>(n[1])];
+          if (g == gear) {
+            if (label[static_cast<size_t>(id)] < 0) {
+              label[static_cast<size_t>(id)] = next;
+              stack.push_back(id);
+            }
+          } else if (neighbour == 0) {
+            neighbour = g;
+          } else if (neighbour != g) {
+            neighbour = -1;
+          }
+        }
+      }
+      ++next;
+      if (neighbour > 0 && static_cast<int>(cells.size()) <= max_cells) {
+        for (int c : cells) {
+          (*map)[static_cast<size_t>(c / cols)][static_cast<size_t>(c % cols)] = neighbour;
+          (*changed_rows)[static_cast<size_t>(c / cols)] = 1;
+        }
+        any = true;
+      }
+    }
+    if (!any) return;
+  }
+}
+
+bool HasIsland(const LayerMap& map, int max_cells) {
+  LayerMap copy = map;
+  std::vector<char> changed(map.size(), 0);
+  RemoveIslands(&copy, max_cells, &changed);
+  return std::find(changed.begin(), changed.end(), 1) != changed.end();
+}
+
+// Steps 2–5 of the header's shaping on the upshift lines of one layer; writes the
+// downshift lines.
+void ShapeLines(const Vehicle& vehicle, const GenerationParams& params, LayerLines* up, LayerLines* dn) {
+  const ShapingParams& sp = params.shaping;
+  const int gears = vehicle.gear_count();
+  const double gap = std::max(params.hysteresis_mps, sp.min_gap_mps);
+  if (sp.monotone_in_app) {
+    const std::vector<double>& v = params.speed_mps;
+    const double top = v.back();
+    const double never = top + (v.size() > 1 ? top - v[v.size() - 2] : 1.0);
+    for (auto& line : *up) IsotonicNonDecreasing(&line, top, never);
+  }
+  const size_t n_app = up->empty() ? 0 : (*up)[0].size();
+  if (sp.ordered_pairs) {
+    for (size_t k = 1; k < up->size(); ++k) {
+      for (size_t j = 0; j < n_app; ++j) {
+        const double below = (*up)[k - 1][j];
+        double& x = (*up)[k][j];
+        if (std::isnan(below)) {
+          x = kNaN;
+        } else if (!std::isnan(x)) {
+          x = std::max(x, below);
+        }
+      }
+    }
+  }
+  dn->assign(up->size(), std::vector<double>(n_app, kNaN));
+  for (int k = 1; k < gears; ++k) {
+    const double v_min_next = SpeedAtEngine(vehicle, k + 1, vehicle.engine().min_radps());
+    const double v_max_k = SpeedAtEngine(vehicle, k, vehicle.engine().max_radps());
+    for (size_t j = 0; j < n_app; ++j) {
+      double& u = (*up)[static_cast<size_t>(k - 1)][j];
+      if (std::isnan(u)) continue;
+      u = std::min(std::max(u, v_min_next + gap), v_max_k);
+      (*dn)[static_cast<size_t>(k - 1)][j] = std::max(u - gap, std::min(v_min_next, u - sp.min_gap_mps));
+    }
+  }
+}
+
+// Step 6: the gear map the lines imply on the speed grid.
+LayerMap MapFromLines(const LayerLines& up, const std::vector<double>& speed_mps, size_t n_app) {
+  LayerMap map(n_app, std::vector<int>(speed_mps.size(), 1));
+  for (size_t j = 0; j < n_app; ++j) {
+    for (size_t i = 0; i < speed_mps.size(); ++i) {
+      int g = 1;
+      for (const auto& line : up) {
+        if (!std::isnan(line[j]) && line[j] <= speed_mps[i]) ++g;
+      }
+      map[j][i] = g;
+    }
+  }
+  return map;
+}
+
+// Shapes one layer in place: `map` (the monotone rows) and `up` (their upshift lines) in,
+// the shaped map and lines out.
+void ShapeLayer(const Vehicle& vehicle, const GenerationParams& params, LayerMap* map, LayerLines* up,
+                LayerLines* dn) {
+  const ShapingParams& sp = params.shaping;
+  const size_t n_app = map->size();
+  for (int iteration = 0; iteration < 4; ++iteration) {
+    std::vector<char> changed(n_app, 0);
+    RemoveIslands(map, sp.max_island_cells, &changed);
+    for (size_t j = 0; j < n_app; ++j) {
+      if (!changed[j]) continue;
+      const RowShiftLines lines = LinesFromGearRow(vehicle, params.speed_mps, (*map)[j], params.hysteresis_mps);
+      for (size_t k = 0; k < up->size(); ++k) (*up)[k][j] = lines.up_mps[k];
+    }
+    ShapeLines(vehicle, params, up, dn);
+    *map = MapFromLines(*up, params.speed_mps, n_app);
+    if (!HasIsland(*map, sp.max_island_cells)) return;
+  }
 }
 
 }  // namespace
@@ -258,6 +425,10 @@ Status ValidateGenerationParams(const GenerationParams& p) {
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/soc_target_pct", p.soc_target, 0, 1, false, false));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/current_saturation_a", p.current_saturation_a, 0, 1e4));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/soc_sigma_pct", p.soc_sigma, 0, 1, false, true));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/shaping/min_gap_kph", p.shaping.min_gap_mps, 0, 100));
+  if (p.shaping.max_island_cells < 0 || p.shaping.max_island_cells > 10000) {
+    return Status::FieldError("/shaping/max_island_cells", "must be from 0 to 10000");
+  }
   return Status::Ok();
 }
 
@@ -312,18 +483,22 @@ Result<ShiftSchedule> GenerateSchedule(const Vehicle& vehicle, const GenerationP
   const size_t layers = s.soc.size();
   const size_t pairs = static_cast<size_t>(s.gears - 1);
   s.gear_map.assign(layers, {});
-  s.upshift_mps.assign(layers, std::vector<std::vector<double>>(pairs, std::vector<double>(search.n_app())));
+  s.upshift_mps.assign(layers, LayerLines(pairs, std::vector<double>(search.n_app())));
   s.downshift_mps = s.upshift_mps;
+  RawSchedule raw_schedule;
+  raw_schedule.gear_map.assign(layers, {});
   std::vector<int> raw(search.n_speed());
   const double total_rows = static_cast<double>(layers * search.n_app());
   for (size_t l = 0; l < layers; ++l) {
     search.SetLayer(soc_dependent ? s.soc[l] : params.soc_target);
     s.gear_map[l].reserve(search.n_app());
+    raw_schedule.gear_map[l].reserve(search.n_app());
     for (size_t j = 0; j < search.n_app(); ++j) {
       if (control.cancel != nullptr && control.cancel->load(std::memory_order_relaxed)) {
         return Status::Cancelled("schedule generation cancelled");
       }
       search.EvaluateRow(j, raw.data());
+      raw_schedule.gear_map[l].push_back(raw);
       search.MonotoneRow(raw.data());
       RowShiftLines lines = LinesFromGearRow(vehicle, params.speed_mps, raw, params.hysteresis_mps);
       for (size_t k = 0; k < pairs; ++k) {
@@ -334,7 +509,118 @@ Result<ShiftSchedule> GenerateSchedule(const Vehicle& vehicle, const GenerationP
       if (control.progress) control.progress(static_cast<double>(l * search.n_app() + j + 1) / total_rows);
     }
   }
+  raw_schedule.upshift_mps = s.upshift_mps;
+  raw_schedule.downshift_mps = s.downshift_mps;
+  if (params.shaping.enabled) {
+    for (size_t l = 0; l < layers; ++l) ShapeLayer(vehicle, params, &s.gear_map[l], &s.upshift_mps[l], &s.downshift_mps[l]);
+  }
+  s.raw = std::move(raw_schedule);
   return s;
+}
+
+Status CheckShapedSchedule(const ShiftSchedule& s, const Vehicle& vehicle, const ShapingParams& shaping) {
+  constexpr double kTol = 1e-9;
+  auto kph = [](double v) { return std::isnan(v) ? std::string("never") : FormatNumber(units::MpsToKph(v)) + " kph"; };
+  auto app = [&](size_t j) { return FormatNumber(units::FractionToPct(s.app[j])) + " % APP"; };
+  auto pair = [](size_t k) { return std::to_string(k + 1) + "→" + std::to_string(k + 2); };
+  auto later = [](double a, double b) {  // b < a, NaN = +∞
+    if (std::isnan(b)) return false;
+    return std::isnan(a) || b < a - kTol;
+  };
+  if (s.gears != vehicle.gear_count()) {
+    return Status::FieldError("/gears", "the schedule has " + std::to_string(s.gears) + " gears, the vehicle " +
+                                            std::to_string(vehicle.gear_count()));
+  }
+  const double lo = vehicle.engine().min_radps() * (1 - 1e-9);  // survives the JSON round trip
+  const double hi = vehicle.engine().max_radps() * (1 + 1e-9);
+  for (size_t l = 0; l < s.soc.size(); ++l) {
+    for (size_t j = 0; j < s.app.size(); ++j) {
+      for (size_t i = 0; i < s.speed_mps.size(); ++i) {
+        const int g = s.gear_map[l][j][i];
+        const double w = vehicle.EngineSpeed(s.speed_mps[i], g);
+        if (w > hi || (g > 1 && w < lo)) {
+          return Status::FieldError("/gear_map/" + std::to_string(l) + "/" + std::to_string(j) + "/" + std::to_string(i),
+                                    "gear " + std::to_string(g) + " at " + app(j) + ", " + kph(s.speed_mps[i]) +
+                                        " turns the engine at " + FormatNumber(units::RadpsToRpm(w)) +
+                                        " rpm, outside its speed range");
+        }
+      }
+      for (size_t k = 0; k < s.upshift_mps[l].size(); ++k) {
+        const double up = s.upshift_mps[l][k][j];
+        const double dn = s.downshift_mps[l][k][j];
+        const int gear = static_cast<int>(k) + 1;
+        if (!std::isnan(up) && (vehicle.EngineSpeed(up, gear) > hi || vehicle.EngineSpeed(up, gear + 1) < lo)) {
+          return Status::FieldError("/upshift_kph/" + std::to_string(l) + "/" + std::to_string(k) + "/" + std::to_string(j),
+                                    "upshift " + pair(k) + " at " + kph(up) + " (" + app(j) +
+                                        ") leaves the engine's speed range in gear " + std::to_string(gear) + " or " +
+                                        std::to_string(gear + 1));
+        }
+        if (!std::isnan(dn) && (vehicle.EngineSpeed(dn, gear) > hi || vehicle.EngineSpeed(dn, gear + 1) < lo)) {
+          return Status::FieldError("/downshift_kph/" + std::to_string(l) + "/" + std::to_string(k) + "/" +
+                                        std::to_string(j),
+                                    "downshift " + pair(k) + " at " + kph(dn) + " (" + app(j) +
+                                        ") leaves the engine's speed range in gear " + std::to_string(gear) + " or " +
+                                        std::to_string(gear + 1));
+        }
+      }
+    }
+    for (const auto* lines : {&s.upshift_mps, &s.downshift_mps}) {
+      const bool is_up = lines == &s.upshift_mps;
+      const std::string field = is_up ? "/upshift_kph/" : "/downshift_kph/";
+      const std::string what = is_up ? "upshift " : "downshift ";
+      const LayerLines& layer = (*lines)[l];
+      for (size_t k = 0; k < layer.size(); ++k) {
+        for (size_t j = 0; j < s.app.size(); ++j) {
+          const std::string at = field + std::to_string(l) + "/" + std::to_string(k) + "/" + std::to_string(j);
+          if (shaping.monotone_in_app && j > 0 && later(layer[k][j - 1], layer[k][j])) {
+            return Status::FieldError(at, what + pair(k) + " falls from " + kph(layer[k][j - 1]) + " at " + app(j - 1) +
+                                              " to " + kph(layer[k][j]) + " at " + app(j));
+          }
+          if (shaping.ordered_pairs && k > 0 && later(layer[k - 1][j], layer[k][j])) {
+            return Status::FieldError(at, what + pair(k) + " at " + kph(layer[k][j]) + " comes before " + what +
+                                              pair(k - 1) + " at " + kph(layer[k - 1][j]) + " (" + app(j) + ")");
+          }
+        }
+      }
+    }
+    for (size_t k = 0; k < s.upshift_mps[l].size(); ++k) {
+      for (size_t j = 0; j < s.app.size(); ++j) {
+        const double up = s.upshift_mps[l][k][j];
+        const double dn = s.downshift_mps[l][k][j];
+        if (std::isnan(up) != std::isnan(dn)) {
+          return Status::FieldError("/downshift_kph/" + std::to_string(l) + "/" + std::to_string(k) + "/" +
+                                        std::to_string(j),
+                                    "pair " + pair(k) + " at " + app(j) + ": upshift " + kph(up) + " but downshift " +
+                                        kph(dn));
+        }
+        if (!std::isnan(up) && up - dn < shaping.min_gap_mps - kTol) {
+          return Status::FieldError("/downshift_kph/" + std::to_string(l) + "/" + std::to_string(k) + "/" +
+                                        std::to_string(j),
+                                    "pair " + pair(k) + " at " + app(j) + ": downshift " + kph(dn) + " is only " +
+                                        FormatNumber(units::MpsToKph(up - dn)) + " kph below the upshift " + kph(up) +
+                                        " (min_gap_kph " + FormatNumber(units::MpsToKph(shaping.min_gap_mps)) + ")");
+        }
+      }
+    }
+    if (shaping.max_island_cells > 0) {
+      LayerMap copy = s.gear_map[l];
+      std::vector<char> changed(copy.size(), 0);
+      RemoveIslands(&copy, shaping.max_island_cells, &changed);
+      for (size_t j = 0; j < copy.size(); ++j) {
+        if (!changed[j]) continue;
+        for (size_t i = 0; i < copy[j].size(); ++i) {
+          if (copy[j][i] != s.gear_map[l][j][i]) {
+            return Status::FieldError("/gear_map/" + std::to_string(l) + "/" + std::to_string(j) + "/" + std::to_string(i),
+                                      "gear " + std::to_string(s.gear_map[l][j][i]) + " at " + app(j) + ", " +
+                                          kph(s.speed_mps[i]) + " is an island of at most " +
+                                          std::to_string(shaping.max_island_cells) + " cells inside gear " +
+                                          std::to_string(copy[j][i]));
+          }
+        }
+      }
+    }
+  }
+  return Status::Ok();
 }
 
 }  // namespace hevcal

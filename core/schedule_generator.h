@@ -56,6 +56,31 @@
 //   the motor's limits), T_m = 0 at standstill and exactly 0 when I_min = 0. The 2-D
 //   schedule is the same computation with T_m ≡ 0, so a layer at the target SOC equals it
 //   bit for bit.
+// - Driveability shaping (ShapingParams, on by default; the unshaped result is kept in
+//   ShiftSchedule::raw), per layer, after the monotone rows:
+//   1. Islands: a 4-connected region of one gear of at most max_island_cells cells whose
+//      every neighbouring cell carries one and the same other gear (the grid's edge does
+//      not shelter it) takes that gear. Rows stay non-decreasing in speed.
+//   2. Lines from the rows as above, then each upshift line is made non-decreasing in
+//      APP by a least-squares isotonic fit (pool adjacent violators): the smallest change
+//      in the L2 sense, neither always raising nor always lowering. A "never" (NaN) counts
+//      as one grid step beyond the top grid speed in the fit, and a fitted value above the
+//      top grid speed is "never" again: a run of nevers at high APP stays never, a hole of
+//      a few nevers amid finite upshifts is filled by its neighbours rather than removing
+//      the gear from every higher APP.
+//   3. Pairs ordered: UP_{k+1} = max(UP_{k+1}, UP_k) at every APP (NaN stays NaN above).
+//   4. Bounds: v_min(k+1) + gap ≤ UP_k ≤ v_max(k) (v_min(k+1) the speed of min_rpm in
+//      gear k+1, v_max(k) that of max_rpm in gear k, gap = max(hysteresis, min_gap)).
+//      These bounds rise with k, so 2–4 keep each other's properties.
+//   5. Downshifts: DN_k = max(UP_k − max(hysteresis, min_gap), v_min(k+1)) — at least
+//      min_gap below the upshift, non-decreasing in APP and ordered like the upshifts,
+//      gear k+1 never below min_rpm above it and gear k never above max_rpm below it.
+//   6. The gear map is rebuilt from the lines: gear(APP_j, v_i) = 1 + #{k : UP_k(APP_j) ≤
+//      v_i}, so map and lines agree; if that leaves an island (possible only in a corner
+//      of the grid), steps 1–6 repeat on the rows it changed, at most 4 times.
+//   With shaping the shortest engine-speed window must hold a pair: when v_max(k) <
+//   v_min(k+1) + gap the upshift sits at v_max(k) and the gap wins over min_rpm (the shift
+//   logic's protection then covers the band). CheckShapedSchedule tests the properties.
 // - The grids are taken as given (any strictly increasing APP in [0, 1], speeds ≥ 0, SOC
 //   layers in (0, 1)); the target SOC need not be one of the layers (then no layer equals
 //   the 2-D schedule).
@@ -86,6 +111,18 @@ std::vector<double> UniformGrid(double lo, double hi, double step);
 std::vector<double> DefaultAppGrid();
 std::vector<double> DefaultSpeedGrid();
 
+// Driveability shaping (see the header comment); JSON names of the params' "shaping"
+// object in brackets. Plain data.
+struct ShapingParams {
+  bool enabled = true;                   // false: the unshaped schedule of MODEL.md §3 [enabled]
+  bool monotone_in_app = true;           // lines non-decreasing in APP [monotone_in_app]
+  bool ordered_pairs = true;             // UP_k ≤ UP_{k+1}, DN_k ≤ DN_{k+1} [ordered_pairs]
+  double min_gap_mps = 5.0 / 3.6;        // UP_k − DN_k ≥ this, m/s, ≥ 0; default MODEL.md's
+                                         // 5 kph hysteresis [min_gap_kph]
+  int max_island_cells = 4;              // islands up to this size are removed, 0..10000;
+                                         // 0 = keep islands [max_island_cells]
+};
+
 // Generation parameters (JSON names in the schedule's "params" object in brackets).
 // Plain data; thread-compatible.
 struct GenerationParams {
@@ -104,6 +141,7 @@ struct GenerationParams {
   double soc_target = 0.35;              // SOC_target, fraction [soc_target_pct], 35 %
   double current_saturation_a = 45.0;    // I_sat of the sigmoid, A, ≥ 0 [current_saturation_a]
   double soc_sigma = 0.025;              // σ of the sigmoid, fraction, > 0 [soc_sigma_pct], 2.5 %
+  ShapingParams shaping;                 // driveability shaping [shaping]
 };
 
 // Checks every field; messages name the params JSON field ("/app_pct: ...").
@@ -125,6 +163,18 @@ struct GenerationControl {
 // Thread-safe: it reads `vehicle` only, so several generations may share one vehicle.
 Result<ShiftSchedule> GenerateSchedule(const Vehicle& vehicle, const GenerationParams& params,
                                        bool soc_dependent = false, const GenerationControl& control = {});
+
+// Checks the shaping properties of a schedule's lines and map for `vehicle` (shapes those
+// of a schedule that passed ValidateShiftSchedule; another gear count is a field error at
+// "/gears"): every gear-map cell and both gears at each end of every hysteresis band keep
+// the engine within [min_rpm, max_rpm] (gear 1 below min_rpm: launch), and, each only when
+// `shaping` asks for it, upshift and downshift lines non-decreasing in APP; pairs ordered;
+// UP_k − DN_k ≥ min_gap; no island of at most max_island_cells cells in the gear map. The
+// first failure is a field error naming the layer, pair and APP ("/upshift_kph/3/1/20:
+// upshift 2→3 falls from 31.25 kph at 38 % APP to 28.1 kph at 40 %"). Lines are compared
+// with a tolerance of 1e-9 m/s and engine speeds with 1e-9 relative, so a schedule read
+// back from its JSON (12 significant digits) passes.
+Status CheckShapedSchedule(const ShiftSchedule& schedule, const Vehicle& vehicle, const ShapingParams& shaping);
 
 // The raw Eq 12 gear map of one layer, [app][speed] (before rows are made monotone), at
 // battery SOC `soc` (fraction; soc == params.soc_target gives the 2-D search). For

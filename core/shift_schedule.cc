@@ -37,6 +37,34 @@ Status ValidateLines(std::string_view name, const std::vector<std::vector<std::v
   return Status::Ok();
 }
 
+Status ValidateGearMap(std::string_view name, const std::vector<std::vector<std::vector<int>>>& map,
+                       const ShiftSchedule& s) {
+  if (map.size() != s.soc.size()) {
+    return Status::FieldError(name, "has " + std::to_string(map.size()) + " layers, soc_pct has " +
+                                        std::to_string(s.soc.size()));
+  }
+  for (size_t l = 0; l < map.size(); ++l) {
+    if (map[l].size() != s.app.size()) {
+      return Status::FieldError(P(name, l), "has " + std::to_string(map[l].size()) + " rows, app_pct has " +
+                                                std::to_string(s.app.size()));
+    }
+    for (size_t j = 0; j < map[l].size(); ++j) {
+      if (map[l][j].size() != s.speed_mps.size()) {
+        return Status::FieldError(P(name, l, j), "has " + std::to_string(map[l][j].size()) +
+                                                     " values, speed_kph has " + std::to_string(s.speed_mps.size()));
+      }
+      for (size_t i = 0; i < map[l][j].size(); ++i) {
+        const int g = map[l][j][i];
+        if (g < 1 || g > s.gears) {
+          return Status::FieldError(P(P(name, l, j), i),
+                                    "gear " + std::to_string(g) + " is outside 1.." + std::to_string(s.gears));
+        }
+      }
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status ValidateShiftSchedule(const ShiftSchedule& s) {
@@ -53,32 +81,14 @@ Status ValidateShiftSchedule(const ShiftSchedule& s) {
   if (!s.soc_dependent && s.soc.size() != 1) {
     return Status::FieldError("/soc_pct", "a SOC-independent schedule has exactly one layer");
   }
-  if (s.gear_map.size() != s.soc.size()) {
-    return Status::FieldError("/gear_map", "has " + std::to_string(s.gear_map.size()) +
-                                               " layers, soc_pct has " + std::to_string(s.soc.size()));
-  }
-  for (size_t l = 0; l < s.gear_map.size(); ++l) {
-    if (s.gear_map[l].size() != s.app.size()) {
-      return Status::FieldError(P("/gear_map", l), "has " + std::to_string(s.gear_map[l].size()) +
-                                                       " rows, app_pct has " + std::to_string(s.app.size()));
-    }
-    for (size_t j = 0; j < s.gear_map[l].size(); ++j) {
-      if (s.gear_map[l][j].size() != s.speed_mps.size()) {
-        return Status::FieldError(P("/gear_map", l, j),
-                                  "has " + std::to_string(s.gear_map[l][j].size()) +
-                                      " values, speed_kph has " + std::to_string(s.speed_mps.size()));
-      }
-      for (size_t i = 0; i < s.gear_map[l][j].size(); ++i) {
-        const int g = s.gear_map[l][j][i];
-        if (g < 1 || g > s.gears) {
-          return Status::FieldError(P(P("/gear_map", l, j), i), "gear " + std::to_string(g) +
-                                                                    " is outside 1.." + std::to_string(s.gears));
-        }
-      }
-    }
-  }
+  HEVCAL_RETURN_IF_ERROR(ValidateGearMap("/gear_map", s.gear_map, s));
   HEVCAL_RETURN_IF_ERROR(ValidateLines("/upshift_kph", s.upshift_mps, s));
   HEVCAL_RETURN_IF_ERROR(ValidateLines("/downshift_kph", s.downshift_mps, s));
+  if (s.raw) {
+    HEVCAL_RETURN_IF_ERROR(ValidateGearMap("/raw/gear_map", s.raw->gear_map, s));
+    HEVCAL_RETURN_IF_ERROR(ValidateLines("/raw/upshift_kph", s.raw->upshift_mps, s));
+    HEVCAL_RETURN_IF_ERROR(ValidateLines("/raw/downshift_kph", s.raw->downshift_mps, s));
+  }
   return Status::Ok();
 }
 

@@ -12,12 +12,25 @@
 #ifndef HEVCAL_CORE_SHIFT_SCHEDULE_H_
 #define HEVCAL_CORE_SHIFT_SCHEDULE_H_
 
+#include <optional>
 #include <vector>
 
 #include "core/status.h"
 #include "core/table.h"
+#include "core/vehicle.h"
 
 namespace hevcal {
+
+// What the generator produced before driveability shaping (core/schedule_generator.h),
+// kept with a shaped schedule so that reports and diffs can show what shaping changed:
+// gear_map is the raw Eq 12 argmax map (before rows are made monotone), the lines those
+// of the monotone rows (MODEL.md §3 without shaping). Same layout and units as the
+// schedule's own fields. Plain data.
+struct RawSchedule {
+  std::vector<std::vector<std::vector<int>>> gear_map;
+  std::vector<std::vector<std::vector<double>>> upshift_mps;
+  std::vector<std::vector<std::vector<double>>> downshift_mps;
+};
 
 // Plain data. Thread-compatible.
 struct ShiftSchedule {
@@ -29,10 +42,11 @@ struct ShiftSchedule {
   std::vector<std::vector<std::vector<int>>> gear_map;
   std::vector<std::vector<std::vector<double>>> upshift_mps;
   std::vector<std::vector<std::vector<double>>> downshift_mps;
+  std::optional<RawSchedule> raw;  // generated schedules only (JSON "raw")
 };
 
-// Shapes, ranges and axes. Messages use the JSON names ("/gear_map/0/3/7: gear 9 is
-// outside 1..8").
+// Shapes, ranges and axes (the raw schedule's too, under "/raw/..."). Messages use the
+// JSON names ("/gear_map/0/3/7: gear 9 is outside 1..8").
 Status ValidateShiftSchedule(const ShiftSchedule& s);
 
 // Run-time lookup of shift speeds, linear in APP and in SOC, clamped at the edges.

@@ -96,6 +96,10 @@ class Vehicle {
   bool EngineSpeedValid(double v, int k) const;
   // The speed the engine turns at in gear k: min_rpm in gear 1 below it (launch slip).
   double EngineEvalSpeed(double v, int k) const;
+  // The vehicle speed (m/s) at which gear k turns the engine at engine_radps.
+  double SpeedAtEngineSpeed(double engine_radps, int k) const {
+    return engine_radps * spec_.wheel_radius_m / (spec_.final_drive * gear_ratio(k));
+  }
 
   // Torque referral (see the header comment).
   double EngineToOutput(double te, int k) const { return te * gear_ratio(k) * gear_efficiency(k); }

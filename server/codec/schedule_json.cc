@@ -89,6 +89,27 @@ Status ReadSpeedOrNull(const Json& e, const std::string& pointer, double& out) {
   return Status::Ok();
 }
 
+// The required "gear_map", "upshift_kph" and "downshift_kph" of `r` (a schedule or its
+// "raw" object).
+void ReadMapAndLines(ObjectReader& r, std::vector<std::vector<std::vector<int>>>* gear_map,
+                     std::vector<std::vector<std::vector<double>>>* up,
+                     std::vector<std::vector<std::vector<double>>>* down) {
+  for (const char* key : {"gear_map", "upshift_kph", "downshift_kph"}) {
+    const Json* e = r.Raw(key);
+    if (e == nullptr) {
+      r.Fail(key, "missing");
+      continue;
+    }
+    if (!r.ok()) continue;
+    const std::string pointer = r.PointerTo(key);
+    if (std::string(key) == "gear_map") {
+      r.FailStatus(ReadNested3<int>(*e, pointer, ReadGear, *gear_map));
+    } else {
+      r.FailStatus(ReadNested3<double>(*e, pointer, ReadSpeedOrNull, std::string(key) == "upshift_kph" ? *up : *down));
+    }
+  }
+}
+
 }  // namespace
 
 Json ScheduleToJson(const ShiftSchedule& s, const Json& params, const Json& source) {
@@ -102,6 +123,11 @@ Json ScheduleToJson(const ShiftSchedule& s, const Json& params, const Json& sour
   j["gear_map"] = s.gear_map;
   j["upshift_kph"] = Lines(s.upshift_mps);
   j["downshift_kph"] = Lines(s.downshift_mps);
+  if (s.raw) {
+    j["raw"] = {{"gear_map", s.raw->gear_map},
+                {"upshift_kph", Lines(s.raw->upshift_mps)},
+                {"downshift_kph", Lines(s.raw->downshift_mps)}};
+  }
   j["params"] = params;
   j["source"] = source;
   return j;
@@ -118,21 +144,12 @@ Result<ScheduleDocument> ScheduleDocumentFromJson(const Json& j) {
   s.speed_mps = r.Numbers("speed_kph", units::KphToMps);
   s.soc = r.Numbers("soc_pct", units::PctToFraction);
   s.soc_dependent = r.BoolOr("soc_dependent", s.soc.size() > 1);
-  for (const char* key : {"gear_map", "upshift_kph", "downshift_kph"}) {
-    const Json* e = r.Raw(key);
-    if (e == nullptr) {
-      r.Fail(key, "missing");
-      continue;
-    }
-    if (!r.ok()) continue;
-    const std::string pointer = r.PointerTo(key);
-    if (std::string(key) == "gear_map") {
-      r.FailStatus(ReadNested3<int>(*e, pointer, ReadGear, s.gear_map));
-    } else {
-      r.FailStatus(ReadNested3<double>(*e, pointer, ReadSpeedOrNull,
-                                       std::string(key) == "upshift_kph" ? s.upshift_mps : s.downshift_mps));
-    }
-  }
+  ReadMapAndLines(r, &s.gear_map, &s.upshift_mps, &s.downshift_mps);
+  r.Object("raw", false, [&](ObjectReader& o) {
+    RawSchedule raw;
+    ReadMapAndLines(o, &raw.gear_map, &raw.upshift_mps, &raw.downshift_mps);
+    if (o.ok()) s.raw = std::move(raw);
+  });
   for (const char* key : {"params", "source"}) {
     const Json* e = r.Raw(key);
     if (e == nullptr) continue;
@@ -163,6 +180,11 @@ Json GenerationParamsToJson(const GenerationParams& p) {
   j["soc_target_pct"] = RoundSignificant(units::FractionToPct(p.soc_target));
   j["current_saturation_a"] = p.current_saturation_a;
   j["soc_sigma_pct"] = RoundSignificant(units::FractionToPct(p.soc_sigma));
+  j["shaping"] = {{"enabled", p.shaping.enabled},
+                  {"monotone_in_app", p.shaping.monotone_in_app},
+                  {"ordered_pairs", p.shaping.ordered_pairs},
+                  {"min_gap_kph", RoundSignificant(units::MpsToKph(p.shaping.min_gap_mps))},
+                  {"max_island_cells", p.shaping.max_island_cells}};
   return j;
 }
 
@@ -202,6 +224,14 @@ Result<GenerationParams> GenerationParamsFromJson(const Json& j) {
   if (auto t = r.OptNumber("soc_target_pct")) p.soc_target = units::PctToFraction(*t);
   p.current_saturation_a = r.NumberOr("current_saturation_a", p.current_saturation_a);
   if (auto s = r.OptNumber("soc_sigma_pct")) p.soc_sigma = units::PctToFraction(*s);
+  r.Object("shaping", false, [&](ObjectReader& o) {
+    ShapingParams& sp = p.shaping;
+    sp.enabled = o.BoolOr("enabled", sp.enabled);
+    sp.monotone_in_app = o.BoolOr("monotone_in_app", sp.monotone_in_app);
+    sp.ordered_pairs = o.BoolOr("ordered_pairs", sp.ordered_pairs);
+    if (auto g = o.OptNumber("min_gap_kph")) sp.min_gap_mps = units::KphToMps(*g);
+    sp.max_island_cells = o.OptInteger("max_island_cells").value_or(sp.max_island_cells);
+  });
   HEVCAL_RETURN_IF_ERROR(r.Finish());
   HEVCAL_RETURN_IF_ERROR(ValidateGenerationParams(p));
   return p;

@@ -51,7 +51,14 @@ TEST_F(GenerateCommand, WritesAContractScheduleForTheDemoCamaro) {
   EXPECT_EQ(k["soc_dependent"], true);
   EXPECT_EQ(k["soc_pct"], Json::array({30, 35, 40}));
   EXPECT_EQ(k["gear_map"].size(), 3u);
-  EXPECT_EQ(k["gear_map"][1], j["gear_map"][0]);  // the target layer is the 2-D map
+  // The target layer is the 2-D map of the same params (the hysteresis moves the shaped
+  // upshifts too: each sits at least the gap above the next gear's min_rpm speed).
+  ASSERT_EQ(Run({"--vehicle", vehicle, "--params", params, "--out", Path("flat.json")}), 0) << err_.str();
+  const Json flat = Json::parse(testing::ReadFile(Path("flat.json")));
+  EXPECT_EQ(k["gear_map"][1], flat["gear_map"][0]);
+  EXPECT_EQ(k["upshift_kph"][1], flat["upshift_kph"][0]);
+  EXPECT_EQ(k["raw"]["gear_map"][1], flat["raw"]["gear_map"][0]);
+  EXPECT_EQ(k["params"]["shaping"]["enabled"], true);
 }
 
 // Bad vehicles: one line, "FILE: /field: reason", exit 2.

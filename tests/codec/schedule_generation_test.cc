@@ -163,13 +163,19 @@ TEST_F(CamaroSchedule, LayersBelowTargetMoveMoreCellsToALowerGearThanToAHigherOn
   }
 }
 
+// Without shaping the stored map is Eq 12 with its rows made monotone (MODEL.md §3).
 TEST_F(CamaroSchedule, MonotoneRowsKeepRawRowsThatAreAlreadyMonotone) {
+  GenerationParams unshaped_params;
+  unshaped_params.shaping.enabled = false;
+  auto unshaped = GenerateSchedule(*vehicle_, unshaped_params);
+  ASSERT_TRUE(unshaped.ok());
   auto raw = SearchGearMap(*vehicle_, GenerationParams{}, GenerationParams{}.soc_target);
   ASSERT_TRUE(raw.ok());
+  EXPECT_EQ(flat_->raw->gear_map[0], *raw);
   int changed = 0;
   for (size_t j = 0; j < flat_->app.size(); ++j) {
     const std::vector<int>& r = (*raw)[j];
-    const std::vector<int>& m = flat_->gear_map[0][j];
+    const std::vector<int>& m = unshaped->gear_map[0][j];
     EXPECT_TRUE(std::is_sorted(m.begin(), m.end())) << "row " << j;
     if (std::is_sorted(r.begin(), r.end())) { EXPECT_EQ(r, m) << "row " << j; }
     for (size_t i = 0; i < r.size(); ++i) changed += r[i] != m[i];
@@ -181,14 +187,57 @@ TEST_F(CamaroSchedule, MonotoneRowsKeepRawRowsThatAreAlreadyMonotone) {
 TEST_F(CamaroSchedule, FineGridAgreesWithTheDefaultGridAtSharedPoints) {
   GenerationParams fine;
   fine.app = UniformGrid(0.0, 1.0, 0.01);
+  fine.shaping.enabled = false;
+  GenerationParams coarse;
+  coarse.shaping.enabled = false;
   auto s = GenerateSchedule(*vehicle_, fine);
-  ASSERT_TRUE(s.ok());
+  auto c = GenerateSchedule(*vehicle_, coarse);
+  ASSERT_TRUE(s.ok() && c.ok());
   // The APP axis only adds rows; every other row is the default grid's row (same speeds).
   int differ = 0;
-  for (size_t j = 0; j < flat_->app.size(); ++j) {
-    differ += s->gear_map[0][2 * j] != flat_->gear_map[0][j];
+  for (size_t j = 0; j < c->app.size(); ++j) {
+    differ += s->gear_map[0][2 * j] != c->gear_map[0][j];
   }
   EXPECT_LE(differ, 2);
+  // Shaped, the finer grid's lines still lie near the default's (isotonic fits of nearly
+  // the same points).
+  fine.shaping.enabled = true;
+  auto shaped = GenerateSchedule(*vehicle_, fine);
+  ASSERT_TRUE(shaped.ok());
+  EXPECT_TRUE(CheckShapedSchedule(*shaped, *vehicle_, fine.shaping).ok());
+  int far = 0;
+  for (size_t k = 0; k < 7; ++k) {
+    for (size_t j = 0; j < flat_->app.size(); ++j) {
+      const double a = shaped->upshift_mps[0][k][2 * j];
+      const double b = flat_->upshift_mps[0][k][j];
+      if (std::isnan(a) != std::isnan(b) || (!std::isnan(a) && std::abs(a - b) > units::KphToMps(6.25))) ++far;
+    }
+  }
+  EXPECT_LE(far, 7 * 51 / 10);
+}
+
+// Issue 12's finding: on the demo Camaro's 3-D schedule (35 % layer) the 1→2 upshift fell
+// from 25 kph at 30 % APP to 15.6 at 50–80 %, and 7→8 from 94 kph at 10 % to 72 at
+// 20–50 %. Shaped, every line rises with the pedal, on every layer, and every property of
+// the shaping holds (islands, gaps, order, engine speed range).
+TEST_F(CamaroSchedule, ShapedLinesRiseWithThePedalAndKeepEveryShapingProperty) {
+  for (const ShiftSchedule* s : {flat_, layered_}) {
+    const Status shaped = CheckShapedSchedule(*s, *vehicle_, GenerationParams{}.shaping);
+    EXPECT_TRUE(shaped.ok()) << shaped.ToString();
+    ASSERT_TRUE(s->raw.has_value());
+  }
+  // The raw lines show the problem the shaping removed.
+  const auto& raw_12 = layered_->raw->upshift_mps[3][0];
+  EXPECT_GT(raw_12[15], raw_12[25] + units::KphToMps(5));  // 30 % APP above 50 %
+  const auto& shaped_12 = layered_->upshift_mps[3][0];
+  for (size_t j = 1; j < shaped_12.size(); ++j) {
+    if (!std::isnan(shaped_12[j])) { EXPECT_GE(shaped_12[j], shaped_12[j - 1]) << j; }
+  }
+  GenerationParams off;
+  off.shaping.enabled = false;
+  auto unshaped = GenerateSchedule(*vehicle_, off, true);
+  ASSERT_TRUE(unshaped.ok());
+  EXPECT_FALSE(CheckShapedSchedule(*unshaped, *vehicle_, GenerationParams{}.shaping).ok());
 }
 
 }  // namespace

@@ -96,6 +96,73 @@ TEST(ScheduleJson, RejectsBadSchedulesWithPointers) {
   EXPECT_EQ(ScheduleFromJson(j).status().message(), "/colour: unknown field");
 }
 
+TEST(ScheduleJson, KeepsTheRawScheduleBesideTheShapedOneAndReadsOldDocuments) {
+  const ShiftSchedule s = ToySchedule(true);
+  ASSERT_TRUE(s.raw.has_value());
+  const Json j = ScheduleToJson(s);
+  ASSERT_TRUE(j.contains("raw"));
+  EXPECT_EQ(j["raw"].size(), 3u);
+  EXPECT_EQ(j["raw"]["gear_map"].size(), 7u);
+  auto back = ScheduleFromJson(Json::parse(j.dump()));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  ASSERT_TRUE(back->raw.has_value());
+  EXPECT_EQ(back->raw->gear_map, s.raw->gear_map);
+  EXPECT_TRUE(SameLines(back->raw->upshift_mps, s.raw->upshift_mps));
+  EXPECT_TRUE(SameLines(back->raw->downshift_mps, s.raw->downshift_mps));
+  // A document written before "raw" existed reads as it did.
+  Json old = j;
+  old.erase("raw");
+  auto plain = ScheduleFromJson(old);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(plain->raw.has_value());
+  EXPECT_FALSE(ScheduleToJson(*plain).contains("raw"));
+  // A raw schedule is checked like the schedule, under /raw.
+  Json bad = j;
+  bad["raw"].erase("downshift_kph");
+  EXPECT_EQ(ScheduleFromJson(bad).status().message(), "/raw/downshift_kph: missing");
+  bad = j;
+  bad["raw"]["gear_map"][2][4][7] = 9;
+  EXPECT_EQ(ScheduleFromJson(bad).status().message(), "/raw/gear_map/2/4/7: gear 9 is outside 1..4");
+  bad = j;
+  bad["raw"]["upshift_kph"].erase(1);
+  EXPECT_EQ(ScheduleFromJson(bad).status().Pointer(), "/raw/upshift_kph");
+  bad = j;
+  bad["raw"]["notes"] = "x";
+  EXPECT_EQ(ScheduleFromJson(bad).status().message(), "/raw/notes: unknown field");
+}
+
+TEST(GenerationParamsJson, ShapingParamsRoundTripAndDefaultToOn) {
+  GenerationParams p;
+  p.shaping.enabled = false;
+  p.shaping.monotone_in_app = false;
+  p.shaping.ordered_pairs = false;
+  p.shaping.min_gap_mps = units::KphToMps(8);
+  p.shaping.max_island_cells = 0;
+  const Json j = GenerationParamsToJson(p);
+  EXPECT_EQ(j["shaping"], (Json{{"enabled", false}, {"monotone_in_app", false}, {"ordered_pairs", false},
+                                {"min_gap_kph", 8}, {"max_island_cells", 0}}));
+  auto back = GenerationParamsFromJson(Json::parse(j.dump()));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_FALSE(back->shaping.enabled);
+  EXPECT_FALSE(back->shaping.monotone_in_app);
+  EXPECT_FALSE(back->shaping.ordered_pairs);
+  EXPECT_EQ(back->shaping.min_gap_mps, p.shaping.min_gap_mps);
+  EXPECT_EQ(back->shaping.max_island_cells, 0);
+  // Params written before shaping existed (no "shaping") read with shaping on.
+  Json old = j;
+  old.erase("shaping");
+  auto on = GenerationParamsFromJson(old);
+  ASSERT_TRUE(on.ok());
+  EXPECT_TRUE(on->shaping.enabled);
+  EXPECT_EQ(on->shaping.min_gap_mps, GenerationParams{}.hysteresis_mps);
+  EXPECT_EQ(on->shaping.max_island_cells, 4);
+  EXPECT_EQ(GenerationParamsFromJson(Json{{"shaping", {{"gap", 5}}}}).status().message(), "/shaping/gap: unknown field");
+  EXPECT_EQ(GenerationParamsFromJson(Json{{"shaping", {{"min_gap_kph", -1}}}}).status().Pointer(),
+            "/shaping/min_gap_kph");
+  EXPECT_EQ(GenerationParamsFromJson(Json{{"shaping", {{"max_island_cells", 1.5}}}}).status().Pointer(),
+            "/shaping/max_island_cells");
+}
+
 TEST(GenerationParamsJson, RoundTripsToTheSameDoubles) {
   GenerationParams p;
   p.hysteresis_mps = units::KphToMps(7.5);
