@@ -47,6 +47,13 @@ Status BatteryModel::CheckInWindow(double soc, std::string_view pointer) const {
                                          ".." + FormatNumber(spec_.soc_max * 100) + " %");
 }
 
+Status BatteryModel::CheckStartSoc(double soc, std::string_view pointer) const {
+  if (soc >= 0.0 && soc <= spec_.soc_max) return Status::Ok();
+  return Status::FieldError(pointer, "must be from 0 to the battery's soc_max " + FormatNumber(spec_.soc_max * 100) +
+                                         " % (below soc_min " + FormatNumber(spec_.soc_min * 100) +
+                                         " % the run starts under the floor)");
+}
+
 std::optional<double> BatteryModel::CurrentForPower(double p_w, double soc) const {
   const double ocv = Ocv(soc);
   const double r = Resistance(soc, p_w);

@@ -61,6 +61,10 @@ class BatteryModel {
   // OK when soc lies in [soc_min, soc_max]; else a field error at `pointer` naming the
   // window in percent ("must lie within the battery's window 20..80 %").
   Status CheckInWindow(double soc, std::string_view pointer) const;
+  // The SOCs a run may start from: 0..soc_max. Below soc_min the run starts under the
+  // floor, which forbids the motor to discharge (core/powertrain_step.h), so the
+  // strategy charges back; a field error at `pointer` otherwise.
+  Status CheckStartSoc(double soc, std::string_view pointer) const;
   double max_discharge_a() const { return spec_.max_discharge_a; }
   double max_charge_a() const { return spec_.max_charge_a; }
   // Means over the table's breakpoints (used by the offline PL_EV table, MODEL.md §4).

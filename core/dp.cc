@@ -114,7 +114,9 @@ StepCandidates BuildCandidates(const Powertrain& pt, const StepDemand& d, int ge
   bool any_on = false;
   for (int g = 1; g <= gears; ++g) {
     const GearPoint gp = g == 1 ? first : pt.AtGear(d, g);
-    const bool ok = !d.moving || gp.engine_speed_valid;
+    // Kinematic validity (not the decoupled idle outside traction): gears in use stay
+    // within the engine's speed range whenever the vehicle moves.
+    const bool ok = !d.moving || pt.vehicle().EngineSpeedValid(d.v_mps, g);
     c.gear_ok[static_cast<size_t>(g - 1)] = ok ? 1 : 0;
     const size_t before = c.fuel_g.size();
     if (ok) {
@@ -384,7 +386,7 @@ Status RunForward(const Powertrain& pt, const std::vector<StepInput>& steps, con
 
 Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle) {
   const BatteryModel& bat = vehicle.battery();
-  HEVCAL_RETURN_IF_ERROR(bat.CheckInWindow(p.initial_soc, "/initial_soc_pct"));
+  HEVCAL_RETURN_IF_ERROR(bat.CheckStartSoc(p.initial_soc, "/initial_soc_pct"));
   if (!(p.soc_step > 0 && p.soc_step <= 0.05)) return Status::FieldError("/soc_step_pct", "must be > 0 and <= 5 %");
   if (!(p.soc_window >= 0 && p.soc_window <= 1)) return Status::FieldError("/soc_window_pct", "must be from 0 to 100 %");
   if (p.motor_torque_levels < 2 || p.motor_torque_levels > 401) {
@@ -419,7 +421,14 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
   // SOC grid anchored at the initial SOC.
   const double s0 = params.initial_soc;
   const double step = params.soc_step;
-  const double lo_limit = params.soc_window > 0 ? std::max(bat.soc_min(), s0 - params.soc_window) : bat.soc_min();
+  // Below the floor the accessories may still draw (core/powertrain_step.h), so the grid
+  // reaches below min(soc_min, SOC_0) by what they take over the whole cycle (10 % margin
+  // on the current at the table's lowest OCV).
+  const double duration_s = cycle.time_s().back() - cycle.time_s().front();
+  const double lowest_ocv_v = *std::min_element(bat.spec().ocv_v.begin(), bat.spec().ocv_v.end());
+  const double accessory_drop = 1.1 * veh.aux_power_w() / lowest_ocv_v * duration_s / bat.capacity_as();
+  const double floor_lo = std::max(0.0, std::min(bat.soc_min(), s0) - accessory_drop);
+  const double lo_limit = params.soc_window > 0 ? std::max(floor_lo, s0 - params.soc_window) : floor_lo;
   const double hi_limit = params.soc_window > 0 ? std::min(bat.soc_max(), s0 + params.soc_window) : bat.soc_max();
   const int k_down = static_cast<int>(std::floor((s0 - lo_limit) / step + 1e-9));
   const int k_up = static_cast<int>(std::floor((hi_limit - s0) / step + 1e-9));

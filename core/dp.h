@@ -31,10 +31,14 @@
 //
 // SOC grid and boundaries. Points soc_step apart (default 0.1 %), anchored at the initial
 // SOC (which is a grid point), over [SOC_0 − soc_window, SOC_0 + soc_window] (default
-// ±15 %: 301 points) clipped to the battery's [soc_min, soc_max]; soc_window = 0 takes the
-// battery's whole window. The value function is linear in SOC between grid points; a
-// step whose SOC would leave the grid is infeasible (the window edges are hard limits,
-// like the battery's own limits, which Battery() enforces through the current window).
+// ±15 %: 301 points) clipped to the battery's window; soc_window = 0 takes the
+// battery's whole window. The window's bottom is min(soc_min, SOC_0) less what the
+// accessories draw over the cycle: the SOC floor forbids the motor to discharge, not the
+// accessories (core/powertrain_step.h), so a run at the floor dips below it while
+// standing and must charge back. The initial SOC may be anywhere in 0..soc_max. The
+// value function is linear in SOC between grid points; a step whose SOC would leave the
+// grid is infeasible (the window edges are hard limits, like the battery's own limits,
+// which Battery() enforces through the current window).
 // Infinite values are stored as kDpInfeasibleG (1e30); anything above 1e20 is infeasible.
 // Terminal constraint SOC_N ≥ final_soc_min (default the initial SOC: charge
 // sustaining), handled by the boundary-line method: for every step and state the lowest

@@ -84,6 +84,12 @@ GearPoint Powertrain::AtGear(const StepDemand& d, int gear) const {
     g.engine_kinematic_speed_radps = d.output_speed_radps * veh.gear_ratio(gear);
     g.engine_speed_valid = veh.EngineSpeedValid(d.v_mps, gear);
     g.engine_speed_radps = veh.EngineEvalSpeed(d.v_mps, gear);
+    if (!g.engine_speed_valid && !d.traction && g.engine_kinematic_speed_radps < e.min_radps()) {
+      // Coasting or braking below min_rpm above gear 1: the launch device opens and the
+      // engine idles decoupled, as at standstill.
+      g.engine_speed_valid = true;
+      g.engine_speed_radps = e.idle_radps();
+    }
   } else {
     g.engine_speed_valid = true;  // decoupled, idling
     g.engine_speed_radps = e.idle_radps();
@@ -100,9 +106,12 @@ BatteryPoint Powertrain::Battery(double soc, double dt_s) const {
   b.ocv_v = bat.Ocv(soc);
   b.r_discharge_ohm = bat.RDischarge(soc);
   b.r_charge_ohm = bat.RCharge(soc);
-  const double soc_room_down_a = (soc - bat.soc_min()) * capacity_as_ / dt_s;
-  const double soc_room_up_a = (bat.soc_max() - soc) * capacity_as_ / dt_s;
-  b.max_current_a = std::min({bat.max_discharge_a(), b.ocv_v / (2.0 * b.r_discharge_ohm), soc_room_down_a});
+  const double soc_room_down_a = std::max(0.0, soc - bat.soc_min()) * capacity_as_ / dt_s;
+  const double soc_room_up_a = std::max(0.0, bat.soc_max() - soc) * capacity_as_ / dt_s;
+  // The floor limits the motor, not the accessories (see the header comment).
+  b.accessory_current_a = CurrentForPower(b, aux_w_);
+  b.max_current_a = std::min({bat.max_discharge_a(), b.ocv_v / (2.0 * b.r_discharge_ohm),
+                              std::max(soc_room_down_a, b.accessory_current_a)});
   b.min_current_a = -std::min(bat.max_charge_a(), soc_room_up_a);
   auto power = [&](double i) { return (b.ocv_v - i * (i > 0 ? b.r_discharge_ohm : b.r_charge_ohm)) * i; };
   b.max_power_w = power(b.max_current_a);
@@ -224,7 +233,9 @@ StepOutcome Powertrain::Complete(const StepDemand& d, const GearPoint& g, const 
   o.battery_voltage_v = b.ocv_v - i * r;
   o.soc_start = b.soc;
   o.soc_end = b.soc - i * d.dt_s / capacity_as_;
-  if ((i > 0 && o.soc_end < bat.soc_min() - 1e-12) || (i < 0 && o.soc_end > bat.soc_max() + 1e-12)) {
+  const double floor_current_a = std::max((b.soc - bat.soc_min()) * capacity_as_ / d.dt_s, b.accessory_current_a);
+  if ((i > 0 && o.soc_end < bat.soc_min() - 1e-12 && i > floor_current_a + 1e-9) ||
+      (i < 0 && o.soc_end > bat.soc_max() + 1e-12)) {
     viol |= kViolationSoc;
   }
   o.violations = viol;

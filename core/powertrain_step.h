@@ -33,9 +33,22 @@
 // - An engine that is on burns the map's fuel at T_E (the map is clamped, so T_E = 0 reads
 //   its lowest torque column); it turns at the gear's speed, at min_rpm in gear 1 below it
 //   (launch slip, the slip power T_E·(ω_eval − ω_kinematic) is a loss), and at idle_rpm
-//   at standstill, where it is decoupled. No deceleration fuel cut-off is modelled.
+//   at standstill, where it is decoupled. Coasting or braking in a gear above the first
+//   below min_rpm, the launch device opens too: the engine idles decoupled (the gear is
+//   speed-valid for that step), so the shift logic need not force downshifts while the
+//   vehicle slows (core/shift_schedule.h). No deceleration fuel cut-off is modelled.
 // - At standstill (mean speed 0) the motor gives no torque: only T_m = 0 is feasible.
 // - Aux power (vehicle aux_power_w) is drawn from the battery terminals every step.
+// - The SOC window (Battery()): the floor soc_min forbids the *motor* to discharge the
+//   battery below it, never the accessories, engine-only driving or charging. The
+//   largest current of a step is the one that ends it at soc_min, but never less than
+//   the accessories' own current (a P3 motor cannot charge at standstill, and the
+//   accessories must be served), so the SOC may dip below soc_min by the accessory load;
+//   at and below the floor every candidate whose motor does not discharge (engine-only,
+//   charging, regeneration, standing) stays feasible, and none has to restore the floor
+//   within one step. The ceiling soc_max forbids charging above it (there the motor may
+//   still generate up to the accessory load). A step flags kViolationSoc only when it
+//   discharges below soc_min by more than the accessories draw, or charges above soc_max.
 // - Feasibility is checked with a tolerance of 1e-6 N·m on torques and 1e-6 W on powers,
 //   so an operating point placed exactly on a limit is feasible.
 //
@@ -63,7 +76,8 @@ enum StepViolation : uint32_t {
   kViolationDemand = 1u << 3,         // engine off and the motor does not meet the demand,
                                       // or motoring / over-regenerating while braking
   kViolationBatteryPower = 1u << 4,   // terminal power outside the current/circuit window
-  kViolationSoc = 1u << 5,            // the step would leave [soc_min, soc_max]
+  kViolationSoc = 1u << 5,            // the step would leave [soc_min, soc_max] (below
+                                      // soc_min: by more than the accessories draw)
 };
 
 // What the trace needs over one step. Independent of gear and control.
@@ -90,9 +104,10 @@ struct StepDemand {
 // The engine side of a step in one gear. Independent of the control.
 struct GearPoint {
   int gear = 1;
-  bool engine_speed_valid = false;      // the engine may run coupled (V_S of MODEL.md §3)
+  bool engine_speed_valid = false;      // the engine may run (V_S of MODEL.md §3, or
+                                        // decoupled below min_rpm outside traction)
   double engine_speed_radps = 0.0;      // speed when on: gear speed, min_rpm in launch slip,
-                                        // idle_rpm at standstill
+                                        // idle_rpm at standstill and when decoupled
   double engine_kinematic_speed_radps = 0.0;  // output speed × G_k
   double engine_max_torque_nm = 0.0;    // WOT at engine_speed_radps
   double engine_to_output = 0.0;        // G_k·η_k
@@ -106,7 +121,9 @@ struct BatteryPoint {
   double r_discharge_ohm = 0.0;
   double r_charge_ohm = 0.0;
   double min_current_a = 0.0;         // most negative allowed (charge limit, SOC max)
-  double max_current_a = 0.0;         // largest allowed (discharge limit, SOC min, circuit)
+  double max_current_a = 0.0;         // largest allowed (discharge limit, circuit, SOC min
+                                      // but never below accessory_current_a)
+  double accessory_current_a = 0.0;   // the accessory load's current (always allowed)
   double min_power_w = 0.0;           // terminal power at min_current_a (≤ 0)
   double max_power_w = 0.0;           // terminal power at max_current_a
 };

@@ -90,7 +90,7 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
   const Powertrain& pt = split_.powertrain();
   const Vehicle& veh = pt.vehicle();
   const BatteryModel& bat = veh.battery();
-  HEVCAL_RETURN_IF_ERROR(bat.CheckInWindow(opt.initial_soc, "/initial_soc_pct"));
+  HEVCAL_RETURN_IF_ERROR(bat.CheckStartSoc(opt.initial_soc, "/initial_soc_pct"));
   if (!(opt.max_step_s > 0) || !std::isfinite(opt.max_step_s)) return Status::FieldError("/max_step_s", "must be > 0");
   const int gears = veh.gear_count();
   if (opt.initial_gear < 1 || opt.initial_gear > gears) {

@@ -173,6 +173,71 @@ TEST(PowertrainStep, BatteryWindowCombinesCurrentLimitsAndTheSocWindow) {
   EXPECT_TRUE(o.violations & kViolationSoc);
 }
 
+// The floor forbids the motor to discharge, never the accessories, engine-only driving,
+// charging or regeneration; at soc_max charging beyond the accessories stops.
+TEST(PowertrainStep, SocFloorForbidsMotorDischargeButNeverTheAccessoriesOrCharging) {
+  VehicleSpec spec = testing::ToyVehicleSpec();
+  spec.aux_power_w = 700;
+  const Powertrain pt = Toy(spec);
+  const double aux_a = 2.0 * 700 / (350 + std::sqrt(350.0 * 350 - 4 * 0.1 * 700));
+  const StepDemand stand = pt.Demand(0.0, 0.0, 1.0);
+  const StepDemand cruise = pt.Demand(10.0, 10.0, 1.0);
+  const StepDemand brake = pt.Demand(10.0, 8.0, 1.0);
+  for (const double soc : {0.2, 0.2 - 1e-5, 0.15}) {
+    const BatteryPoint b = pt.Battery(soc, 1.0);
+    EXPECT_NEAR(b.accessory_current_a, aux_a, 1e-12);
+    EXPECT_NEAR(b.max_current_a, aux_a, 1e-12) << soc;
+    // Standing with the accessories on: feasible, and the SOC dips below the floor.
+    const StepOutcome idle = pt.Evaluate(stand, pt.AtGear(stand, 1), b, 0.0, false);
+    EXPECT_TRUE(idle.feasible()) << soc << " " << idle.violations;
+    EXPECT_LT(idle.soc_end, soc);
+    // Engine-only driving and charging while driving: feasible.
+    const GearPoint g = pt.AtGear(cruise, 2);
+    EXPECT_TRUE(pt.Evaluate(cruise, g, b, 0.0, true).feasible()) << soc;
+    const StepOutcome charge = pt.Evaluate(cruise, g, b, -50.0, true);
+    EXPECT_TRUE(charge.feasible()) << soc;
+    EXPECT_GT(charge.soc_end, soc);
+    EXPECT_TRUE(Powertrain::BatteryPowerFeasible(b, charge.mech.battery_power_w));
+    // Regeneration: feasible.
+    EXPECT_TRUE(pt.Complete(brake, pt.AtGear(brake, 2), b, pt.EngineOff(brake, b)).feasible()) << soc;
+    // Motor discharge: not.
+    const StepOutcome assist = pt.Evaluate(cruise, g, b, 2.0, true);  // T_E 3.25 N·m, 1.3 kW
+    EXPECT_TRUE(assist.violations & kViolationSoc) << soc;
+    EXPECT_FALSE(Powertrain::BatteryPowerFeasible(b, assist.mech.battery_power_w));
+    EXPECT_FALSE(pt.EngineOff(cruise, b).feasible() && Powertrain::BatteryPowerFeasible(b, pt.EngineOff(cruise, b).battery_power_w));
+  }
+  // Just above the floor the motor may discharge down to it.
+  const BatteryPoint above = pt.Battery(0.2 + 50.0 / (40 * 3600), 1.0);
+  EXPECT_NEAR(above.max_current_a, 50.0, 1e-6);
+  // At soc_max: no charging beyond what the accessories draw; the motor may generate that.
+  const BatteryPoint full = pt.Battery(0.8, 1.0);
+  EXPECT_DOUBLE_EQ(full.min_current_a, 0.0);
+  const GearPoint g = pt.AtGear(cruise, 2);
+  const double p_aux_only = pt.Mechanical(cruise, g, 0.0, true).battery_power_w;
+  EXPECT_NEAR(p_aux_only, 700.0, 1e-9);
+  EXPECT_TRUE(pt.Evaluate(cruise, g, full, -1.0, true).feasible());
+  EXPECT_TRUE(pt.Evaluate(cruise, g, full, -50.0, true).violations & kViolationSoc);
+  const double regen = pt.RegenTorque(brake, full);
+  EXPECT_LT(regen, 0.0);
+  EXPECT_NEAR(pt.Mechanical(brake, pt.AtGear(brake, 2), regen, false).battery_power_w, 0.0, 1e-3);
+}
+
+TEST(PowertrainStep, BelowMinRpmOutsideTractionAnUpperGearIdlesTheEngineDecoupled) {
+  const Powertrain pt = Toy();
+  // 2nd reaches 1000 rpm at 3.927 m/s: braking from 3 to 2 m/s in 2nd.
+  const StepDemand brake = pt.Demand(3.0, 2.0, 1.0);
+  const GearPoint g = pt.AtGear(brake, 2);
+  EXPECT_TRUE(g.engine_speed_valid);
+  EXPECT_DOUBLE_EQ(g.engine_speed_radps, units::RpmToRadps(800));
+  const StepOutcome o = pt.Evaluate(brake, g, pt.Battery(0.5, 1.0), 0.0, true);
+  EXPECT_TRUE(o.feasible());
+  EXPECT_NEAR(o.mech.fuel_gps, testing::ToyFuelGps(units::RpmToRadps(1000), 0), 1e-12);  // clamped lowest row
+  EXPECT_NEAR(Imbalance(o), 0.0, 1e-6);
+  // In traction the same gear cannot run the engine.
+  const StepDemand pull = pt.Demand(2.0, 3.0, 1.0);
+  EXPECT_FALSE(pt.AtGear(pull, 2).engine_speed_valid);
+}
+
 TEST(PowertrainStep, MaxOutputIsWotPlusTheBatteryLimitedMotor) {
   const Powertrain pt = Toy();
   const StepDemand d = pt.Demand(10.0, 20.0, 1.0);
