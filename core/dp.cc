@@ -360,14 +360,17 @@ Status RunForward(const Powertrain& pt, const std::vector<StepInput>& steps, con
       return Status::Internal(StepContext(t, s) + ": the optimal operating point fails the step's limits (flags " +
                               std::to_string(o.violations) + ")");
     }
-    const int shifted = std::abs(best_g - gear);
-    const bool started = o.mech.engine_on && !engine_on;
+    StepEvents events;
+    events.time_s = s.t_start_s;
+    events.gear_from = gear;
+    events.gear = best_g;
+    events.engine_started = o.mech.engine_on && !engine_on;
     res->objective_g += o.mech.fuel_gps * s.dt_s + best_pen;
-    run.totals.Add(d, o, m_eff, s.v_start_mps, s.v_end_mps, shifted, started);
+    run.totals.Add(d, o, m_eff, s.v_start_mps, s.v_end_mps, events);
     while (span < params.segments.size() && params.segments[span].end_s <= s.t_start_s + 1e-9) ++span;
     if (span < params.segments.size() && params.segments[span].start_s <= s.t_start_s + 1e-9) {
       run.segment_totals[static_cast<size_t>(params.segments[span].segment)].Add(d, o, m_eff, s.v_start_mps,
-                                                                                 s.v_end_mps, shifted, started);
+                                                                                 s.v_end_mps, events);
     }
     const double app = d.traction ? veh.AppForTorque(d.wheel_torque_nm, d.v_mps) : 0.0;
     if (d.moving) res->votes.push_back({app, d.v_mps, soc, best_g, o.mech.engine_on, s.dt_s});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "core/units.h"
 
@@ -83,8 +84,29 @@ double PctChange(double driven, double target) { return target != 0 ? (driven - 
 }  // namespace
 
 void RunTotals::Add(const StepDemand& d, const StepOutcome& o, double effective_mass_kg, double target_v_start_mps,
-                    double target_v_end_mps, int shifted, bool started) {
+                    double target_v_end_mps, const StepEvents& events) {
   const double dt = d.dt_s;
+  const bool gap = std::abs(events.time_s - last_end_s_) > 1e-9 * std::max(1.0, std::abs(events.time_s));
+  if (gap) {
+    gap_since_shift_ = true;
+    engine_on_since_s_ = -1.0;
+    engine_was_on_ = o.mech.engine_on && !events.engine_started;
+  }
+  last_end_s_ = events.time_s + dt;
+  if (events.gear != events.gear_from) {
+    shift_records.push_back({events.time_s, events.gear_from, events.gear, gap_since_shift_});
+    gap_since_shift_ = false;
+    if (events.forced_shift) ++forced_shifts;
+  }
+  if (o.mech.engine_on && !engine_was_on_) {
+    engine_on_since_s_ = events.time_s;
+  } else if (!o.mech.engine_on && engine_was_on_) {
+    if (engine_on_since_s_ >= 0.0) engine_on_periods_s.push_back(events.time_s - engine_on_since_s_);
+    engine_on_since_s_ = -1.0;
+  }
+  engine_was_on_ = o.mech.engine_on;
+  const int shifted = events.shifts();
+  const bool started = events.engine_started;
   if (steps == 0) initial_soc = o.soc_start;
   ++steps;
   duration_s += dt;
@@ -140,6 +162,78 @@ void RunTotals::Add(const StepDemand& d, const StepOutcome& o, double effective_
   if (!o.feasible()) ++limit_violation_steps;
 }
 
+void RunTotals::AddTraceExcursions(std::span<const TraceExcursion> excursions, double from_s, double to_s,
+                                   const TraceToleranceParams& params) {
+  for (const TraceExcursion& e : excursions) {
+    const double a = std::max(e.start_s, from_s);
+    const double b = std::min(e.end_s, to_s);
+    if (!(b > a)) continue;
+    trace_out_of_tolerance_s += b - a;
+    longest_trace_excursion_s = std::max(longest_trace_excursion_s, b - a);
+    if (b - a >= params.max_excursion_s - 1e-9) {
+      if (long_trace_excursions == 0) first_long_excursion_s = a;
+      ++long_trace_excursions;
+    }
+  }
+}
+
+std::vector<TraceExcursion> TraceExcursions(std::span<const double> time_s, std::span<const double> target_mps,
+                                            std::span<const double> driven_mps, const TraceToleranceParams& params) {
+  std::vector<TraceExcursion> out;
+  const size_t n = time_s.size();
+  if (n == 0 || target_mps.size() != n || driven_mps.size() != n) return out;
+  // The trace's speed at time t (linear between points, clamped at the ends).
+  auto target_at = [&](double t, size_t hint) {
+    size_t j = hint;
+    while (j > 0 && time_s[j] > t) --j;
+    while (j + 1 < n && time_s[j + 1] <= t) ++j;
+    if (j + 1 >= n || t <= time_s[j]) return target_mps[j];
+    const double f = (t - time_s[j]) / (time_s[j + 1] - time_s[j]);
+    return target_mps[j] + f * (target_mps[j + 1] - target_mps[j]);
+  };
+  // Exceedance at sample i: how far the driven speed lies outside the band (> 0 outside).
+  std::vector<double> e(n);
+  size_t lo = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double t0 = time_s[i] - params.time_window_s;
+    const double t1 = time_s[i] + params.time_window_s;
+    while (lo < n && time_s[lo] < t0) ++lo;
+    double vmin = std::min(target_at(t0, i), target_at(t1, i));
+    double vmax = std::max(target_at(t0, i), target_at(t1, i));
+    for (size_t j = lo; j < n && time_s[j] <= t1; ++j) {
+      vmin = std::min(vmin, target_mps[j]);
+      vmax = std::max(vmax, target_mps[j]);
+    }
+    const double below = (vmin - params.speed_tolerance_mps) - driven_mps[i];
+    const double above = driven_mps[i] - (vmax + params.speed_tolerance_mps);
+    e[i] = std::max(below, above);
+  }
+  // Where the exceedance crosses zero between samples i and i+1 (linear).
+  auto crossing = [&](size_t i) {
+    const double a = e[i];
+    const double b = e[i + 1];
+    const double f = a == b ? 0.5 : a / (a - b);
+    return time_s[i] + std::clamp(f, 0.0, 1.0) * (time_s[i + 1] - time_s[i]);
+  };
+  for (size_t i = 0; i < n;) {
+    if (!(e[i] > 0)) {
+      ++i;
+      continue;
+    }
+    TraceExcursion x;
+    x.start_s = i == 0 ? time_s[0] : crossing(i - 1);
+    size_t j = i;
+    while (j < n && e[j] > 0) {
+      x.max_error_mps = std::max(x.max_error_mps, e[j]);
+      ++j;
+    }
+    x.end_s = j == n ? time_s[n - 1] : crossing(j - 1);
+    out.push_back(x);
+    i = j;
+  }
+  return out;
+}
+
 double EnergyBalanceErrorPct(const RunTotals& t) {
   const double sources = t.fuel_energy_j + t.battery_chemical_out_j - t.battery_chemical_in_j;
   const double sinks = t.engine_loss_j + t.launch_slip_loss_j + t.gearbox_loss_j + t.motor_loss_j +
@@ -192,6 +286,51 @@ RunSummary Summarize(const RunTotals& t, const Vehicle& vehicle, const MetricsPa
   s.max_speed_error_mps = t.max_speed_error_mps;
   s.distance_short_m = std::max(0.0, t.target_distance_m - t.distance_m);
   s.limit_violation_steps = t.limit_violation_steps;
+
+  s.forced_shifts = t.forced_shifts;
+  std::vector<double> in_gear;
+  in_gear.reserve(t.shift_records.size());
+  for (size_t i = 1; i < t.shift_records.size(); ++i) {
+    const ShiftRecord& a = t.shift_records[i - 1];
+    const ShiftRecord& b = t.shift_records[i];
+    if (b.after_gap) continue;
+    in_gear.push_back(b.time_s - a.time_s);
+    if (b.to == a.from && b.from == a.to && b.time_s - a.time_s <= params.hunting_window_s + 1e-9) ++s.hunting_events;
+  }
+  if (in_gear.empty()) {
+    s.shortest_time_in_gear_s = std::numeric_limits<double>::quiet_NaN();
+    s.median_time_in_gear_s = std::numeric_limits<double>::quiet_NaN();
+  } else {
+    s.shortest_time_in_gear_s = *std::min_element(in_gear.begin(), in_gear.end());
+    std::sort(in_gear.begin(), in_gear.end());
+    const size_t m = in_gear.size() / 2;
+    s.median_time_in_gear_s = in_gear.size() % 2 == 1 ? in_gear[m] : 0.5 * (in_gear[m - 1] + in_gear[m]);
+  }
+  s.hunting_per_100km = Ratio(s.hunting_events * 100.0, km);
+  s.engine_starts_per_km = Ratio(t.engine_starts, km);
+  for (double p : t.engine_on_periods_s) {
+    if (p < params.short_engine_on_s - 1e-9) ++s.short_engine_on_events;
+  }
+
+  s.trace_out_of_tolerance_s = t.trace_out_of_tolerance_s;
+  s.longest_trace_excursion_s = t.longest_trace_excursion_s;
+  const TraceToleranceParams& tol = params.trace_tolerance;
+  if (t.long_trace_excursions > 0) {
+    s.valid = false;
+    s.invalid_reason = "the driven speed left the trace tolerance (" +
+                       FormatNumber(units::MpsToMph(tol.speed_tolerance_mps)) + " mph within " +
+                       FormatNumber(tol.time_window_s) + " s) for " + FormatNumber(t.longest_trace_excursion_s) +
+                       " s at most (" + std::to_string(t.long_trace_excursions) + " excursion" +
+                       (t.long_trace_excursions == 1 ? "" : "s") + " of " + FormatNumber(tol.max_excursion_s) +
+                       " s or longer, the first at t = " + FormatNumber(t.first_long_excursion_s) + " s; " +
+                       FormatNumber(t.trace_out_of_tolerance_s) + " s outside in all)";
+  }
+  if (t.limit_violation_steps > 0) {
+    s.valid = false;
+    if (!s.invalid_reason.empty()) s.invalid_reason += "; ";
+    s.invalid_reason += std::to_string(t.limit_violation_steps) + " step" +
+                        (t.limit_violation_steps == 1 ? "" : "s") + " ran outside a battery limit";
+  }
   return s;
 }
 
@@ -276,7 +415,7 @@ namespace {
 
 constexpr double kJPerKwh = 3.6e6;
 
-const std::array<MetricField, 40> kFields = {{
+const std::array<MetricField, 49> kFields = {{
     {"initial_soc_pct", "Initial SOC", "%", [](const RunSummary& s) { return s.initial_soc * 100.0; }},
     {"final_soc_pct", "Final SOC", "%", [](const RunSummary& s) { return s.final_soc * 100.0; }},
     {"fuel_g", "Fuel", "g", [](const RunSummary& s) { return s.fuel_g; }},
@@ -305,6 +444,16 @@ const std::array<MetricField, 40> kFields = {{
     {"shifts", "Shifts", "", [](const RunSummary& s) { return static_cast<double>(s.shifts); }},
     {"shifts_per_km", "Shifts per km", "1/km", [](const RunSummary& s) { return s.shifts_per_km; }},
     {"engine_starts", "Engine starts", "", [](const RunSummary& s) { return static_cast<double>(s.engine_starts); }},
+    {"engine_starts_per_km", "Engine starts per km", "1/km", [](const RunSummary& s) { return s.engine_starts_per_km; }},
+    {"short_engine_on_events", "Short engine-on events (< 5 s by default)", "",
+     [](const RunSummary& s) { return static_cast<double>(s.short_engine_on_events); }},
+    {"forced_shifts", "Forced (protection) shifts", "",
+     [](const RunSummary& s) { return static_cast<double>(s.forced_shifts); }},
+    {"hunting_events", "Hunting events (A-B-A within 3 s by default)", "",
+     [](const RunSummary& s) { return static_cast<double>(s.hunting_events); }},
+    {"hunting_per_100km", "Hunting events per 100 km", "1/100 km", [](const RunSummary& s) { return s.hunting_per_100km; }},
+    {"shortest_time_in_gear_s", "Shortest time in gear", "s", [](const RunSummary& s) { return s.shortest_time_in_gear_s; }},
+    {"median_time_in_gear_s", "Median time in gear", "s", [](const RunSummary& s) { return s.median_time_in_gear_s; }},
     {"energy_balance_error_pct", "Energy balance error", "%",
      [](const RunSummary& s) { return s.energy_balance_error_pct; }},
     {"fuel_energy_kwh", "Fuel energy", "kWh", [](const RunSummary& s) { return s.fuel_energy_j / kJPerKwh; }},
@@ -324,6 +473,10 @@ const std::array<MetricField, 40> kFields = {{
     {"distance_short_m", "Distance short of the trace", "m", [](const RunSummary& s) { return s.distance_short_m; }},
     {"limit_violation_steps", "Steps outside a battery limit", "",
      [](const RunSummary& s) { return static_cast<double>(s.limit_violation_steps); }},
+    {"trace_out_of_tolerance_s", "Time outside the trace tolerance", "s",
+     [](const RunSummary& s) { return s.trace_out_of_tolerance_s; }},
+    {"longest_trace_excursion_s", "Longest excursion from the trace tolerance", "s",
+     [](const RunSummary& s) { return s.longest_trace_excursion_s; }},
     {"j2951_er_pct", "J2951 Energy Rating (ER)", "%", [](const RunSummary& s) { return s.j2951_er_pct; }},
     {"j2951_dr_pct", "J2951 Distance Rating (DR)", "%", [](const RunSummary& s) { return s.j2951_dr_pct; }},
     {"j2951_eer_pct", "J2951 Energy Economy Rating (EER)", "%", [](const RunSummary& s) { return s.j2951_eer_pct; }},

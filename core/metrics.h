@@ -23,7 +23,34 @@
 //   alone, so the check fails when the torque the powertrain delivers is not the torque the
 //   motion needs.
 // - Engine starts count off→on transitions; shifts count gear changes (schedule and
-//   protection shifts alike).
+//   protection shifts alike); forced_shifts the protection shifts among them
+//   (core/shift_schedule.h).
+// - Driveability (from the shift and engine events the steps report, StepEvents):
+//   time in gear = the time between two consecutive shifts (the stints before the first
+//   and after the last shift are not complete and not counted); shortest and median over
+//   the run, NaN (JSON null) when fewer than two shifts. A hunting event is a shift B→A
+//   that reverses the previous shift A→B within hunting_window_s (default 3 s);
+//   hunting_per_100km = events / distance. Engine starts per km = starts / distance.
+//   Short engine-on events: engine-on periods (start to stop) shorter than
+//   short_engine_on_s (default 5 s); a period still running at the end is not counted.
+//   A gap in time between two added steps (a segment made of separate pieces) ends every
+//   open interval, so segment totals count only what lies inside the segment.
+// - Trace tolerance and validity: the EPA dynamometer speed tolerance (40 CFR 86.115-78(b)
+//   and 600.109-08(b)(2): at any time the driven speed must lie within 2 mph of the
+//   highest/lowest trace point within 1 s of that time; excursions "for less than 2
+//   seconds on any occasion" are acceptable). hevcal uses it because it is the rule a
+//   dynamometer driver is held to on exactly these cycles, it reads the per-second trace
+//   the way the simulator drives it, and it ignores the simulator's tiny
+//   catch-up shortfalls, which the J2951 ratings (no pass/fail limits, whole-cycle
+//   averages) cannot separate from a vehicle that falls behind. EPA also accepts slower
+//   speeds "at maximum available power"; hevcal does not, because a run that does not
+//   drive the trace does not measure the same thing as one that does (the simulator
+//   only ever misses at maximum available power). TraceExcursions() finds each interval
+//   in which the driven speed leaves the band (start and end by linear interpolation of
+//   the exceedance between samples); a run with an excursion of max_excursion_s or longer
+//   (default 2 s), or with a step outside a battery limit, is invalid (RunSummary::valid
+//   false, invalid_reason says why). Comparisons (sweep tables) show invalid runs as
+//   invalid, never as a % difference.
 // - Zero denominators give 0 (e.g. no motoring step → motor discharge efficiency 0).
 //
 // SAE J2951 (FACTS.md §7): both speed traces resampled to 10 Hz (linear), each smoothed
@@ -38,6 +65,7 @@
 #define HEVCAL_CORE_METRICS_H_
 
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -47,12 +75,52 @@
 
 namespace hevcal {
 
+// The trace tolerance (see the header comment). Plain data.
+struct TraceToleranceParams {
+  double speed_tolerance_mps = 0.89408;      // 2 mph, either side of the trace
+  double time_window_s = 1.0;                // the band spans the trace within ±1 s
+  double max_excursion_s = 2.0;              // an excursion this long or longer is a miss
+};
+
 struct MetricsParams {
   double ess_correction_factor = 0.25;       // c of Eq 15
   double lhv_gasoline_wh_per_gal = 33705.0;  // LHV_E10 of Eq 16
+  double hunting_window_s = 3.0;             // A→B→A within this is a hunting event, s
+  double short_engine_on_s = 5.0;            // engine-on events shorter than this, s
+  TraceToleranceParams trace_tolerance;
 };
 
-// Sums over the steps of a run (or of a segment of it). J in joules, m, s, g.
+// What a step reports besides its energy, for the driveability metrics.
+struct StepEvents {
+  double time_s = 0.0;                       // the step's start on the cycle's time axis
+  int gear_from = 1;                         // the gear of the step before
+  int gear = 1;                              // the gear of this step
+  bool forced_shift = false;                 // gear_from → gear was a protection shift
+  bool engine_started = false;
+  int shifts() const { return gear > gear_from ? gear - gear_from : gear_from - gear; }
+};
+
+// A shift as the driveability metrics see it.
+struct ShiftRecord {
+  double time_s = 0.0;
+  int from = 1;
+  int to = 1;
+  bool after_gap = false;                    // time was not continuous since the previous one
+};
+
+// An interval in which the driven speed left the trace tolerance band.
+struct TraceExcursion {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  double max_error_mps = 0.0;                // the largest distance outside the band
+  double duration_s() const { return end_s - start_s; }
+};
+// The excursions of `driven` from `target`, both sampled at time_s (see the header).
+std::vector<TraceExcursion> TraceExcursions(std::span<const double> time_s, std::span<const double> target_mps,
+                                            std::span<const double> driven_mps, const TraceToleranceParams& params);
+
+// Sums over the steps of a run (or of a segment of it). J in joules, m, s, g. Add()
+// allocates only when a gear changes or the engine stops.
 struct RunTotals {
   int steps = 0;
   double duration_s = 0.0;
@@ -91,11 +159,29 @@ struct RunTotals {
   double miss_time_s = 0.0;
   double max_speed_error_mps = 0.0;          // largest target − driven at a step's end
   int limit_violation_steps = 0;             // steps run outside a battery/SOC limit
+  int forced_shifts = 0;
+  std::vector<ShiftRecord> shift_records;    // every gear change, in order
+  std::vector<double> engine_on_periods_s;   // complete engine-on periods
+  // Trace tolerance (set by the simulator from TraceExcursions, not by Add).
+  double trace_out_of_tolerance_s = 0.0;     // Σ excursion durations
+  double longest_trace_excursion_s = 0.0;
+  int long_trace_excursions = 0;             // excursions of max_excursion_s or longer
+  double first_long_excursion_s = 0.0;       // start of the first of them
 
-  // Adds one step. `target_v_start/end` are the trace's speeds over the step; `shifted` the
-  // number of gear changes at its start; `started` whether the engine started.
+  // Adds one step. `target_v_start/end` are the trace's speeds over the step; `events`
+  // its time, gears, a protection shift and an engine start.
   void Add(const StepDemand& d, const StepOutcome& o, double effective_mass_kg, double target_v_start_mps,
-           double target_v_end_mps, int shifted, bool started);
+           double target_v_end_mps, const StepEvents& events);
+  // Folds the excursions that overlap [from_s, to_s] (clipped to it) into the trace
+  // tolerance fields.
+  void AddTraceExcursions(std::span<const TraceExcursion> excursions, double from_s, double to_s,
+                          const TraceToleranceParams& params);
+
+ private:
+  double last_end_s_ = -1e300;               // end of the last step added
+  bool engine_was_on_ = false;
+  double engine_on_since_s_ = -1.0;          // < 0: not known (started before a gap)
+  bool gap_since_shift_ = true;
 };
 
 // Table 1 and the rest, in the units their names say (SOC and efficiencies as fractions).
@@ -134,6 +220,19 @@ struct RunSummary {
   double max_speed_error_mps = 0.0;
   double distance_short_m = 0.0;
   int limit_violation_steps = 0;
+  // Driveability (see the header comment).
+  int forced_shifts = 0;
+  int hunting_events = 0;
+  double hunting_per_100km = 0.0;
+  double shortest_time_in_gear_s = 0.0;      // NaN: fewer than two shifts
+  double median_time_in_gear_s = 0.0;        // NaN: fewer than two shifts
+  double engine_starts_per_km = 0.0;
+  int short_engine_on_events = 0;
+  // Trace tolerance and validity.
+  double trace_out_of_tolerance_s = 0.0;
+  double longest_trace_excursion_s = 0.0;
+  bool valid = true;
+  std::string invalid_reason;                // empty when valid
   // SAE J2951 of the driven trace against the target (all 0 when it followed exactly).
   double j2951_er_pct = 0.0;
   double j2951_dr_pct = 0.0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace hevcal {
 namespace {
@@ -137,27 +138,65 @@ int ShiftLookup::MapGear(double app, double v, double soc) const {
                            [nearest(schedule_.speed_mps, v)];
 }
 
-ShiftLogic::ShiftLogic(const ShiftLookup* lookup, ShiftLogicParams params, int initial_gear)
-    : lookup_(lookup), params_(params), gear_(initial_gear), time_in_gear_s_(kInf) {}
-
-int ShiftLogic::Update(double v, double app, double soc, double dt) {
-  time_in_gear_s_ += dt;
-  if (time_in_gear_s_ < params_.min_time_in_gear_s) return gear_;
-  if (gear_ < lookup_->gears() && v > lookup_->UpshiftSpeed(gear_, app, soc)) {
-    ++gear_;
-    time_in_gear_s_ = 0.0;
-  } else if (gear_ > 1 && v < lookup_->DownshiftSpeed(gear_ - 1, app, soc)) {
-    --gear_;
-    time_in_gear_s_ = 0.0;
-  }
-  return gear_;
+Status ValidateShiftLogicParams(const ShiftLogicParams& p) {
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_time_in_gear_s", p.min_time_in_gear_s, 0, 3600));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/kickdown_horizon_s", p.kickdown_horizon_s, 0, 3600));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/upshift_torque_reserve", p.upshift_torque_reserve, 0, 10));
+  return Status::Ok();
 }
 
-void ShiftLogic::Force(int gear) {
-  if (gear != gear_) {
-    gear_ = gear;
-    time_in_gear_s_ = 0.0;
+std::vector<GearSpeedWindow> GearSpeedWindows(const Vehicle& vehicle) {
+  std::vector<GearSpeedWindow> w(static_cast<size_t>(vehicle.gear_count()));
+  for (int k = 1; k <= vehicle.gear_count(); ++k) {
+    GearSpeedWindow& g = w[static_cast<size_t>(k - 1)];
+    g.min_mps = k == 1 ? 0.0 : vehicle.SpeedAtEngineSpeed(vehicle.engine().min_radps(), k);
+    g.max_mps = vehicle.SpeedAtEngineSpeed(vehicle.engine().max_radps(), k);
   }
+  return w;
+}
+
+ShiftLogic::ShiftLogic(const ShiftLookup* lookup, ShiftLogicParams params, std::vector<GearSpeedWindow> windows,
+                       int initial_gear)
+    : lookup_(lookup), params_(params), windows_(std::move(windows)), gear_(initial_gear), time_in_gear_s_(kInf) {}
+
+void ShiftLogic::Shift(int gear) {
+  gear_ = gear;
+  time_in_gear_s_ = 0.0;
+}
+
+ShiftDecision ShiftLogic::Update(const ShiftInput& in) {
+  time_in_gear_s_ += in.dt_s;
+  ShiftDecision d;
+  d.from = gear_;
+  const int top = lookup_->gears();
+  const double v = in.v_mps;
+  auto window = [&](int k) { return windows_[static_cast<size_t>(k - 1)]; };
+  const TorqueReach& reach = in.reach;
+  const bool check = in.traction && reach.known;
+  const double need = reach.demand_nm * (1.0 - 1e-9) - 1e-6;
+  // In an under-speed gear the engine cannot run, so reach.current_nm is the motor's alone.
+  const bool motor_suffices = check && reach.current_nm >= need;
+  if (gear_ < top && v > window(gear_).max_mps) {
+    Shift(gear_ + 1);
+    d.forced = true;
+  } else if (in.traction && gear_ > 1 && v < window(gear_).min_mps && !motor_suffices) {
+    Shift(gear_ - 1);
+    d.forced = true;
+  } else if (time_in_gear_s_ >= params_.min_time_in_gear_s) {
+    const bool short_of_torque = check && reach.current_nm < need;
+    if (short_of_torque && gear_ > 1 && reach.lower_nm > reach.current_nm && v <= window(gear_ - 1).max_mps) {
+      Shift(gear_ - 1);
+    } else if (gear_ < top && !in.braking && v > lookup_->UpshiftSpeed(gear_, in.app, in.soc) &&
+               v >= window(gear_ + 1).min_mps &&
+               !(check && reach.higher_nm < need * (1.0 + params_.upshift_torque_reserve))) {
+      Shift(gear_ + 1);
+    } else if (gear_ > 1 && v < lookup_->DownshiftSpeed(gear_ - 1, in.app, in.soc) &&
+               v <= window(gear_ - 1).max_mps) {
+      Shift(gear_ - 1);
+    }
+  }
+  d.gear = gear_;
+  return d;
 }
 
 }  // namespace hevcal

@@ -74,28 +74,109 @@ class ShiftLookup {
   Axis soc_axis_;
 };
 
+// Shift-logic parameters (JSON: the calibration's "shift_logic" object). Plain data.
 struct ShiftLogicParams {
-  double min_time_in_gear_s = 2.0;  // least time between two shifts (s)
+  double min_time_in_gear_s = 2.0;      // least time between two shifts (s); only a
+                                        // forced (protection) shift may come sooner, and
+                                        // is counted [min_time_in_gear_s]
+  double kickdown_horizon_s = 10.0;     // the kickdown counts on the battery discharge it
+                                        // could sustain this long (s, ≥ 0; see Simulator)
+                                        // [kickdown_horizon_s]
+  double upshift_torque_reserve = 0.2;  // an upshift in traction needs the next gear to
+                                        // deliver the demand with this margin (fraction,
+                                        // ≥ 0) [upshift_torque_reserve]
+};
+// Field errors use the JSON names ("/min_time_in_gear_s: must be >= 0").
+Status ValidateShiftLogicParams(const ShiftLogicParams& p);
+
+// The vehicle speeds (m/s) between which a gear keeps the engine within [min_rpm, max_rpm]
+// (gear 1 from 0: launch slip). See Vehicle::GearSpeedWindows().
+struct GearSpeedWindow {
+  double min_mps = 0.0;
+  double max_mps = 0.0;
 };
 
-// The shift-logic state machine: upshift when v > UP_k(APP, SOC), downshift when
-// v < DN_k(APP, SOC), one gear per decision, at least min_time_in_gear_s between shifts.
-// Thread-compatible.
+// One window per gear (index k-1): from the speed of min_rpm (0 for gear 1) to the speed
+// of max_rpm, consistent with Vehicle::EngineSpeedValid.
+std::vector<GearSpeedWindow> GearSpeedWindows(const Vehicle& vehicle);
+
+// What the current gear k and its neighbours can deliver in a step, for the kickdown rule
+// of ShiftLogic (torques at the transmission output shaft, N·m: the engine at WOT when
+// speed-valid plus the motor within the battery's window, Powertrain::MaxOutput). With
+// `known` false the rule is off.
+struct TorqueReach {
+  bool known = false;
+  double demand_nm = 0.0;   // what the step needs
+  double lower_nm = 0.0;    // gear k-1 (0 when k = 1)
+  double current_nm = 0.0;  // gear k
+  double higher_nm = 0.0;   // gear k+1 (0 when k = K)
+};
+
+// What one step tells the shift logic.
+struct ShiftInput {
+  double v_mps = 0.0;        // the step's mean speed
+  double app = 0.0;          // pedal, 0..1 (0 outside traction)
+  double soc = 0.0;          // fraction, at the step's start
+  double dt_s = 0.0;         // the clock advances by this
+  bool traction = false;     // the step needs positive torque
+  bool braking = false;      // decelerating without traction (braking or coasting down)
+  TorqueReach reach;         // what the gears around the current one can deliver
+};
+
+// One decision of the shift logic.
+struct ShiftDecision {
+  int gear = 1;          // the gear of this step
+  int from = 1;          // the gear of the step before
+  bool forced = false;   // a protection shift (see ShiftLogic)
+  int shifts() const { return gear != from ? 1 : 0; }
+};
+
+// The shift-logic state machine of MODEL.md §3, the same in every mode (traction, EV,
+// charging, regeneration, braking, standstill). Each step (Update):
+// 1. The clock (time since the last shift) advances by dt.
+// 2. Protection, only when the engine would leave its speed range in the current gear k
+//    at the step's mean speed v: an upshift when v > max(k) (over-speed), a downshift
+//    when k > 1, v < min(k) and the step needs traction that the motor alone cannot give
+//    (the engine is needed and could not run coupled; with TorqueReach unknown, whenever
+//    the step needs traction). Outside traction (coasting, braking, standing) an
+//    under-speed gear is kept: the launch device opens and an engine that is on idles
+//    decoupled (core/powertrain_step.h), so nothing is forced; in traction the motor
+//    drives alone while the schedule catches up. A forced shift ignores the clock, is
+//    one gear, restarts the clock and is reported (ShiftDecision::forced; the run summary
+//    counts it in forced_shifts). With a shaped schedule (core/schedule_generator.h)
+//    whose lines keep both gears of each pair inside their windows, forced shifts happen
+//    only when the clock holds a gear the speed has already left.
+// 3. Otherwise, once the clock has reached min_time_in_gear_s:
+//    a. Kickdown (MODEL.md is silent; what a transmission controller does): in traction,
+//       when gear k cannot deliver the demand (TorqueReach) and gear k-1 can deliver more
+//       and is not above its window at v, downshift. The schedule assumes the motor's
+//       full torque (MODEL.md §3's V_T); at the SOC floor or a current limit the battery
+//       cannot give it, and without this rule the vehicle would fall behind the trace.
+//    b. The schedule: upshift when v > UP_k(APP, SOC), gear k+1 is not below its window
+//       at v, the vehicle is not braking (lifting off the pedal at speed reads the APP-0
+//       lines, which would upshift only to downshift again as the vehicle slows) and, in
+//       traction, gear k+1 can deliver the demand with upshift_torque_reserve to spare;
+//       else downshift when v < DN_{k-1}(APP, SOC) and gear k-1 is not above its window
+//       at v (so the schedule never picks a gear that protection or the kickdown would
+//       leave again).
+// One gear per decision. Thread-compatible.
 class ShiftLogic {
  public:
-  ShiftLogic(const ShiftLookup* lookup, ShiftLogicParams params, int initial_gear = 1);
+  // `windows` has one entry per gear (index k-1).
+  ShiftLogic(const ShiftLookup* lookup, ShiftLogicParams params, std::vector<GearSpeedWindow> windows,
+             int initial_gear = 1);
 
-  // Advances the clock by dt and decides; returns the gear to use for this step.
-  int Update(double v, double app, double soc, double dt);
-  // Imposes a gear (a protection shift by the caller, e.g. engine over-speed); restarts
-  // the time-in-gear clock.
-  void Force(int gear);
+  // Advances the clock by in.dt_s and decides the gear of the step.
+  ShiftDecision Update(const ShiftInput& in);
   int gear() const { return gear_; }
   double time_in_gear_s() const { return time_in_gear_s_; }
 
  private:
+  void Shift(int gear);
+
   const ShiftLookup* lookup_;
   ShiftLogicParams params_;
+  std::vector<GearSpeedWindow> windows_;
   int gear_;
   double time_in_gear_s_;
 };

@@ -77,9 +77,7 @@ Result<Simulator> Simulator::Create(const Powertrain& powertrain, const Calibrat
                                                      std::to_string(powertrain.vehicle().gear_count()));
   }
   s.lookup_ = std::make_shared<const ShiftLookup>(std::move(lookup).value());
-  if (!(calibration.shift_logic.min_time_in_gear_s >= 0) || !std::isfinite(calibration.shift_logic.min_time_in_gear_s)) {
-    return Status::FieldError("/shift_logic/min_time_in_gear_s", "must be >= 0");
-  }
+  HEVCAL_RETURN_IF_ERROR(ValidateShiftLogicParams(calibration.shift_logic).Prefixed("/shift_logic"));
   auto split = TorqueSplit::Create(powertrain, calibration.torque_split);
   if (!split.ok()) return split.status().Prefixed("/torque_split");
   s.split_ = std::move(split).value();
@@ -109,21 +107,18 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
   const std::vector<double>& vs = cycle.speed_mps();
   const size_t n = ts.size();
   const double m_eff = veh.effective_mass_kg();
-  const double engine_min = veh.engine().min_radps();
-  const double engine_max = veh.engine().max_radps();
 
   SimulationResult res;
   res.segment_totals.resize(static_cast<size_t>(segment_count));
   std::vector<double> driven(n);
   driven[0] = vs[0];
 
-  ShiftLogic logic(lookup_.get(), calibration_.shift_logic, opt.initial_gear);
+  ShiftLogic logic(lookup_.get(), calibration_.shift_logic, GearSpeedWindows(veh), opt.initial_gear);
   ControllerState ctrl;
   double soc = opt.initial_soc;
   double v = vs[0];
   double target_distance_m = 0.0;
   double distance_m = 0.0;
-  int prev_gear = opt.initial_gear;
   size_t span = 0;
   long step = 0;
   if (opt.record_timeseries) {
@@ -132,7 +127,7 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
     r.time_s = ts[0];
     r.target_speed_mps = vs[0];
     r.speed_mps = v;
-    r.gear = prev_gear;
+    r.gear = opt.initial_gear;
     r.soc = soc;
     r.battery_voltage_v = bat.Ocv(soc);
     res.timeseries.push_back(r);
@@ -158,16 +153,34 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
 
       StepDemand d = pt.Demand(v, vt_b, h);
       const double app = d.traction ? veh.AppForTorque(d.wheel_torque_nm, d.v_mps) : 0.0;
-      int gear = logic.Update(d.v_mps, app, soc, h);
-      const int scheduled = gear;
-      while (gear < gears && veh.EngineSpeed(d.v_mps, gear) > engine_max) ++gear;
-      while (gear > 1 && veh.EngineSpeed(d.v_mps, gear) < engine_min) --gear;
-      if (gear != scheduled) logic.Force(gear);
-      const int shifted = std::abs(gear - prev_gear);
-      prev_gear = gear;
+      const BatteryPoint b = pt.Battery(soc, h);
+      TorqueReach reach;
+      if (d.traction) {
+        const int k = logic.gear();
+        // The battery as the kickdown counts on it: what it could sustain over the horizon.
+        const double horizon_s = calibration_.shift_logic.kickdown_horizon_s;
+        const BatteryPoint bh = horizon_s > h ? pt.Battery(soc, horizon_s) : b;
+        auto max_out = [&](int gear) {
+          return gear < 1 || gear > gears ? 0.0 : pt.MaxOutput(d, pt.AtGear(d, gear), bh).output_torque_nm;
+        };
+        reach.known = true;
+        reach.demand_nm = d.output_torque_nm;
+        reach.lower_nm = max_out(k - 1);
+        reach.current_nm = max_out(k);
+        reach.higher_nm = max_out(k + 1);
+      }
+      ShiftInput in;
+      in.v_mps = d.v_mps;
+      in.app = app;
+      in.soc = soc;
+      in.dt_s = h;
+      in.traction = d.traction;
+      in.braking = d.moving && !d.traction && d.accel_mps2 < 0;
+      in.reach = reach;
+      const ShiftDecision shift = logic.Update(in);
+      const int gear = shift.gear;
 
       GearPoint g = pt.AtGear(d, gear);
-      const BatteryPoint b = pt.Battery(soc, h);
       const SplitDecision dec = split_.Decide(d, g, b, ctrl);
       StepOutcome o;
       if (dec.found) {
@@ -177,16 +190,20 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
       } else {
         o = pt.Complete(d, g, b, pt.Mechanical(d, g, pt.RegenTorque(d, b), ctrl.engine_on && g.engine_speed_valid));
       }
-      const bool started = o.mech.engine_on && !ctrl.engine_on;
+      StepEvents events;
+      events.time_s = ta;
+      events.gear_from = shift.from;
+      events.gear = gear;
+      events.forced_shift = shift.forced;
+      events.engine_started = o.mech.engine_on && !ctrl.engine_on;
       split_.Commit(o.mech, h, &ctrl);
       soc = o.soc_end;
       v = d.v_end_mps;
 
-      res.totals.Add(d, o, m_eff, vt_a, vt_b, shifted, started);
+      res.totals.Add(d, o, m_eff, vt_a, vt_b, events);
       while (span < opt.segments.size() && opt.segments[span].end_s <= ta + 1e-9) ++span;
       if (span < opt.segments.size() && opt.segments[span].start_s <= ta + 1e-9) {
-        res.segment_totals[static_cast<size_t>(opt.segments[span].segment)].Add(d, o, m_eff, vt_a, vt_b, shifted,
-                                                                                started);
+        res.segment_totals[static_cast<size_t>(opt.segments[span].segment)].Add(d, o, m_eff, vt_a, vt_b, events);
       }
       target_distance_m += 0.5 * (vt_a + vt_b) * h;
       distance_m += d.v_mps * h;
@@ -198,6 +215,12 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
     driven[i] = v;
   }
 
+  const std::vector<TraceExcursion> excursions = TraceExcursions(ts, vs, driven, opt.metrics.trace_tolerance);
+  res.totals.AddTraceExcursions(excursions, ts.front(), ts.back(), opt.metrics.trace_tolerance);
+  for (const SegmentSpan& sp : opt.segments) {
+    res.segment_totals[static_cast<size_t>(sp.segment)].AddTraceExcursions(excursions, sp.start_s, sp.end_s,
+                                                                           opt.metrics.trace_tolerance);
+  }
   res.summary = Summarize(res.totals, veh, opt.metrics);
   if (opt.compute_drive_quality && res.totals.miss_steps > 0) {
     const DriveQuality q = ComputeJ2951(ts, vs, driven, J2951RoadLoadFor(veh));

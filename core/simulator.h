@@ -7,10 +7,18 @@
 // 1. Demand from the driven speed at the step start to the trace's speed at its end (after
 //    a miss the driver tries to catch up).
 // 2. Pedal: APP = clamp(T_W / T_W,max(v̄), 0, 1) in traction, 0 otherwise (Vehicle::
-//    AppForTorque, MODEL.md §2). Shift logic (ShiftLogic: schedule lines in APP and SOC,
-//    min_time_in_gear_s) at the step's mean speed, then protection shifts: up while the
-//    engine would over-speed, down while it would under-speed (gear 1 is always allowed
-//    below max_rpm: launch slip). Protection shifts count as shifts.
+//    AppForTorque, MODEL.md §2). Shift logic (ShiftLogic of core/shift_schedule.h) at the
+//    step's mean speed, the same in every mode: one gear per decision, at least
+//    min_time_in_gear_s between two shifts (braking and regeneration included). The
+//    schedule is read with the kickdown rule: a gear that cannot deliver the demand with
+//    the battery as it is (Powertrain::MaxOutput of gears k-1, k, k+1) is left for the
+//    lower gear and not shifted into (at the SOC floor the motor cannot help). The one
+//    exception is a forced (protection) shift, one gear at a time, when the engine would
+//    leave its speed range in the current gear: up on over-speed in any mode, down on
+//    under-speed only when the step needs traction the motor alone cannot give (coasting
+//    and braking, an under-speed gear idles the engine decoupled, and in traction the
+//    motor may drive alone, so nothing is forced; gear 1 is always allowed below max_rpm:
+//    launch slip). Forced shifts count as shifts and in forced_shifts.
 // 3. Torque split for the gear; the chosen operating point is completed (battery
 //    current, voltage, SOC by coulomb counting, losses).
 // 4. When no candidate is feasible in traction the vehicle gets what is available: the
@@ -21,6 +29,15 @@
 //    a battery at soc_min while standing), the step runs with the engine state held and
 //    is counted in limit_violation_steps.
 // 5. Totals, per-segment totals (options.segments) and, when asked, a time-series row.
+// 6. After the run: the trace-tolerance excursions of the driven speed at the cycle's
+//    points (core/metrics.h, TraceExcursions: the EPA ±2 mph / 1 s band, excursions of
+//    2 s or longer make the run invalid), for the run and for each segment, and the J2951
+//    ratings when the trace was missed.
+//
+// The SOC floor: the run may start anywhere in 0..soc_max; at and below soc_min the motor
+// may not discharge but every other operating point is available (engine-only driving,
+// charging, regeneration, standing with the accessories drawing; core/powertrain_step.h),
+// so a run from or below the floor drives the trace while the strategy charges back.
 //
 // The engine starts off; gear 1 at the start unless options say otherwise. The time series
 // has one row per cycle point (row 0: the initial state) when dt ≤ max_step_s, one per

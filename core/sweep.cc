@@ -28,8 +28,12 @@ void BuildSweepRows(SweepTable* table) {
     row.values.reserve(n);
     for (const SweepColumn& c : table->columns) row.values.push_back(f.value(c.summary));
     const double r = ref < n ? row.values[ref] : 0.0;
-    for (double v : row.values) {
-      if (r != 0) {
+    const bool ref_valid = ref < n && table->columns[ref].valid();
+    for (size_t c = 0; c < n; ++c) {
+      const double v = row.values[c];
+      if (!ref_valid || !table->columns[c].valid()) {
+        row.diff_pct.push_back(std::numeric_limits<double>::quiet_NaN());
+      } else if (r != 0) {
         row.diff_pct.push_back((v - r) / std::abs(r) * 100.0);
       } else {
         row.diff_pct.push_back(v == 0 ? 0.0 : std::numeric_limits<double>::quiet_NaN());

@@ -6,7 +6,9 @@
 // Columns are ordered calibration-major, then cycle, then initial SOC (the order of the
 // spec's lists). Rows are the metrics of MetricFields() (core/metrics.h) in their report
 // units. diff_pct = (value − reference) / |reference| · 100; 0 when both are 0; NaN when
-// only the reference is 0. Runs are independent: one Simulator per calibration is built
+// only the reference is 0, and NaN in every row of an invalid column and of every column
+// when the reference is invalid (RunSummary::valid: the run left the trace tolerance or a
+// battery limit; it is shown as invalid, never as a % difference). Runs are independent: one Simulator per calibration is built
 // once and shared read-only by the workers; each run keeps its state on its own stack.
 // A failing run fails the sweep with that run's error (naming the column); the cancel
 // flag is polled between runs and by each run; progress(done, total) is called after each
@@ -57,6 +59,7 @@ struct SweepColumn {
   RunSummary summary;
   std::optional<WeightedSummary> weighted;  // composites only
   std::string Label() const;                // "3d / eec2 / 35 %"
+  bool valid() const { return summary.valid; }
 };
 
 struct SweepRow {

@@ -72,7 +72,8 @@ struct CostFunctionParams {
 
 // ECMS (Eq 1–2).
 struct EcmsParams {
-  double equivalence_factor = 3.75;    // s, dimensionless (3.75 sustains 35 % on eec2 with the demo car)
+  double equivalence_factor = 4.25;    // s, dimensionless (4.25 keeps eec2 with the demo car and
+                                       // its shaped schedules within 1.2 % of 35 % from 30, 35 and 40 %)
   double soc_min = 0.30;               // SOC_min of Eq 2, fraction
   double soc_max = 0.40;               // SOC_max of Eq 2, fraction
   int penalty_exponent = 3;            // a of Eq 2, odd, ≥ 1

@@ -96,6 +96,7 @@ int RunSimulate(const std::vector<std::string>& argv, std::ostream& out, std::os
     const Status w = WriteTextFile(*ts, codec::TimeSeriesToCsv(r->timeseries));
     if (!w.ok()) return Fail(w, err);
   }
+  if (!r->summary.valid) err << kWhere << ": warning: the run is invalid: " << r->summary.invalid_reason << "\n";
   return kExitOk;
 }
 
@@ -190,6 +191,9 @@ int RunSweepCommand(const std::vector<std::string>& argv, std::ostream& out, std
   if (auto p = args->Get("csv")) {
     const Status w = WriteTextFile(*p, codec::SweepTableToCsv(*table));
     if (!w.ok()) return Fail(w, err);
+  }
+  for (const SweepColumn& c : table->columns) {
+    if (!c.valid()) err << kWhere << ": warning: " << c.Label() << " is invalid: " << c.summary.invalid_reason << "\n";
   }
   return kExitOk;
 }

@@ -89,7 +89,10 @@ Json CalibrationToJson(const Calibration& c, const Json& source, const Json& sch
   return {{"kind", "calibration"},
           {"name", c.name},
           {"schedule", ScheduleToJson(c.schedule, schedule_params)},
-          {"shift_logic", {{"min_time_in_gear_s", c.shift_logic.min_time_in_gear_s}}},
+          {"shift_logic",
+           {{"min_time_in_gear_s", c.shift_logic.min_time_in_gear_s},
+            {"kickdown_horizon_s", c.shift_logic.kickdown_horizon_s},
+            {"upshift_torque_reserve", c.shift_logic.upshift_torque_reserve}}},
           {"torque_split", TorqueSplitParamsToJson(c.torque_split)},
           {"source", source}};
 }
@@ -118,8 +121,10 @@ Result<CalibrationDocument> CalibrationDocumentFromJson(const Json& j) {
   d.calibration.schedule = std::move(s->schedule);
   d.schedule_params = std::move(s->params);
   r.Object("shift_logic", false, [&](ObjectReader& o) {
-    d.calibration.shift_logic.min_time_in_gear_s =
-        o.NumberOr("min_time_in_gear_s", d.calibration.shift_logic.min_time_in_gear_s);
+    ShiftLogicParams& sl = d.calibration.shift_logic;
+    sl.min_time_in_gear_s = o.NumberOr("min_time_in_gear_s", sl.min_time_in_gear_s);
+    sl.kickdown_horizon_s = o.NumberOr("kickdown_horizon_s", sl.kickdown_horizon_s);
+    sl.upshift_torque_reserve = o.NumberOr("upshift_torque_reserve", sl.upshift_torque_reserve);
   });
   if (const Json* ts = r.Raw("torque_split")) {
     auto p = TorqueSplitParamsFromJson(*ts, "/torque_split");
@@ -131,9 +136,7 @@ Result<CalibrationDocument> CalibrationDocumentFromJson(const Json& j) {
     d.source = *src;
   }
   HEVCAL_RETURN_IF_ERROR(r.Finish());
-  if (!(d.calibration.shift_logic.min_time_in_gear_s >= 0)) {
-    return Status::FieldError("/shift_logic/min_time_in_gear_s", "must be >= 0");
-  }
+  HEVCAL_RETURN_IF_ERROR(ValidateShiftLogicParams(d.calibration.shift_logic).Prefixed("/shift_logic"));
   return d;
 }
 

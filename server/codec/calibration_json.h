@@ -8,7 +8,7 @@
 //                      "w4_transient": 0.05, "cs_k_norm": 20, "cs_k_exp": 3,
 //                      "trns_k_sat_nm": 50, "trns_k_norm_per_nm": 0.02,
 //                      "engine_off_cost": 0},
-//    "ecms": {"equivalence_factor": 3.75, "soc_min_pct": 30, "soc_max_pct": 40,
+//    "ecms": {"equivalence_factor": 4.25, "soc_min_pct": 30, "soc_max_pct": 40,
 //             "penalty_exponent": 3}}
 // Only the object of the chosen strategy may be given. Writing emits every field of the
 // chosen strategy.
@@ -16,7 +16,9 @@
 // Calibration JSON:
 //   {"kind": "calibration", "name": "...",             name optional ("" by default)
 //    "schedule": {schedule JSON, server/codec/schedule_json.h},
-//    "shift_logic": {"min_time_in_gear_s": 2},         optional
+//    "shift_logic": {"min_time_in_gear_s": 2,          optional; every field optional
+//                    "kickdown_horizon_s": 10,         (core/shift_schedule.h)
+//                    "upshift_torque_reserve": 0.2},
 //    "torque_split": {torque-split params JSON},       optional
 //    "source": {...}}                                  optional free object: the versions
 //                                                      of the vehicle and maps it came from

@@ -45,6 +45,8 @@ Json SummaryToJson(const RunSummary& s) {
       j[std::string(f.name)] = Num(v);
     }
   }
+  j["valid"] = s.valid;
+  if (!s.valid) j["invalid_reason"] = s.invalid_reason;
   return j;
 }
 
@@ -154,7 +156,9 @@ Json SweepTableToJson(const SweepTable& t) {
     Json col = {{"label", c.Label()},
                 {"calibration", c.calibration},
                 {"cycle", c.cycle},
-                {"initial_soc_pct", Num(c.initial_soc * 100.0)}};
+                {"initial_soc_pct", Num(c.initial_soc * 100.0)},
+                {"valid", c.valid()}};
+    if (!c.valid()) col["invalid_reason"] = c.summary.invalid_reason;
     if (c.weighted) col["weighted"] = WeightedSummaryToJson(*c.weighted);
     cols.push_back(std::move(col));
   }
@@ -179,12 +183,22 @@ std::string SweepTableToCsv(const SweepTable& t) {
       out += ',';
       AppendNumber(&out, v);
     }
-    for (double d : r.diff_pct) {
+    const bool ref_valid = static_cast<size_t>(t.reference_column) < t.columns.size() &&
+                           t.columns[static_cast<size_t>(t.reference_column)].valid();
+    for (size_t c = 0; c < r.diff_pct.size(); ++c) {
       out += ',';
-      AppendNumber(&out, d);
+      if (c < t.columns.size() && (!t.columns[c].valid() || !ref_valid)) {
+        out += t.columns[c].valid() ? "invalid reference" : "invalid";
+      } else {
+        AppendNumber(&out, r.diff_pct[c]);
+      }
     }
     out += '\n';
   }
+  out += "invalid_reason,Why a run is invalid,";
+  for (const SweepColumn& c : t.columns) out += "," + CsvField(c.summary.invalid_reason);
+  for (size_t c = 0; c < t.columns.size(); ++c) out += ',';
+  out += '\n';
   return out;
 }
 

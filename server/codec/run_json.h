@@ -3,7 +3,12 @@
 // column-oriented JSON) and sweep tables (JSON and CSV).
 //
 // Summary JSON: one flat object with every MetricFields() name at the top level
-// ("initial_soc_pct", "final_soc_pct", "fuel_g", "distance_km", ...), plus "cycle",
+// ("initial_soc_pct", "final_soc_pct", "fuel_g", "distance_km", ..., the driveability
+// metrics "forced_shifts", "hunting_events", "hunting_per_100km", "shortest_time_in_gear_s"
+// and "median_time_in_gear_s" (null with fewer than two shifts), "engine_starts_per_km",
+// "short_engine_on_events", the trace tolerance's "trace_out_of_tolerance_s" and
+// "longest_trace_excursion_s"), "valid" (false when the run left the trace tolerance or a
+// battery limit, core/metrics.h) with "invalid_reason" when false, plus "cycle",
 // "calibration" and "strategy"; for composite cycles "segments" (each segment's name,
 // "weight_pct" and its own metrics) and "weighted" (WeightedSummary: ec_fuel_wh_per_km,
 // ec_ess_wh_per_km, ec_fuel_corrected_wh_per_km, vehicle_fuel_economy_mpgge,
@@ -20,9 +25,13 @@
 // names as arrays.
 //
 // Sweep table JSON: {"reference_column", "columns": [{"label", "calibration", "cycle",
-// "initial_soc_pct", "weighted"?}], "rows": [{"name", "label", "unit", "values": [...],
-// "diff_pct": [...]}]} (a NaN difference is null). Sweep CSV: a header
-// "metric,label,unit,<column labels>,<column labels> diff_pct", then one line per metric.
+// "initial_soc_pct", "valid", "invalid_reason"?, "weighted"?}], "rows": [{"name",
+// "label", "unit", "values": [...], "diff_pct": [...]}]} (a NaN difference is null; every
+// difference of an invalid column, and every one when the reference is invalid, is null).
+// Sweep CSV: a header "metric,label,unit,<column labels>,<column labels> diff_pct", then
+// one line per metric (an invalid column's differences read "invalid", and "invalid
+// reference" when only the reference is), then a line "invalid_reason,..." with each
+// column's reason (empty when valid).
 //
 // Stateless functions; thread-safe.
 #ifndef HEVCAL_SERVER_CODEC_RUN_JSON_H_

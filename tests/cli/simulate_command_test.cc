@@ -133,6 +133,76 @@ TEST_F(SimulateCommand, BadInputIsOneLineNamingFileAndFieldWithExit2) {
   EXPECT_NE(err_.str().find("--calibration is required"), std::string::npos);
 }
 
+// Issue 12: from the battery's soc_min (20 %) the run used to stand still (fuel 0, 1 111
+// trace-miss steps) and exit 0. It drives the trace now and charges back.
+TEST_F(SimulateCommand, FromTheSocFloorTheRunDrivesTheTraceAndChargesBack) {
+  ASSERT_EQ(Simulate({"--vehicle", vehicle_, "--calibration", Schedule(false), "--cycle", "udds", "--cycles-dir", cycles_,
+                      "--initial-soc-pct", "20", "--out", Path("s.json")}),
+            0)
+      << err_.str();
+  EXPECT_EQ(err_.str(), "");
+  const Json s = Read(Path("s.json"));
+  EXPECT_TRUE(s["valid"].get<bool>());
+  EXPECT_FALSE(s.contains("invalid_reason"));
+  EXPECT_GT(s["fuel_g"].get<double>(), 900.0);
+  EXPECT_NEAR(s["distance_km"].get<double>(), 11.99, 0.01);
+  EXPECT_EQ(s["limit_violation_steps"], 0);
+  EXPECT_LT(s["longest_trace_excursion_s"].get<double>(), 2.0);
+  EXPECT_GT(s["final_soc_pct"].get<double>(), 20.0);
+  for (const char* key : {"forced_shifts", "hunting_events", "hunting_per_100km", "shortest_time_in_gear_s",
+                          "median_time_in_gear_s", "engine_starts_per_km", "short_engine_on_events",
+                          "trace_out_of_tolerance_s"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_GE(s["shortest_time_in_gear_s"].get<double>(), 2.0);
+  // Slightly below the floor is a run too (a depleted battery); above soc_max is not.
+  EXPECT_EQ(Simulate({"--vehicle", vehicle_, "--calibration", Schedule(false), "--cycle", "udds", "--cycles-dir", cycles_,
+                      "--initial-soc-pct", "19.5", "--out", Path("s.json")}),
+            0)
+      << err_.str();
+  EXPECT_TRUE(Read(Path("s.json"))["valid"].get<bool>());
+}
+
+TEST_F(SimulateCommand, AnInvalidRunIsWrittenAndWarnedAbout) {
+  // 0 to 200 km/h in 10 s: no powertrain follows it.
+  const std::string cycle = Write("sprint.csv", "time_s,speed_kph\n0,0\n10,200\n20,200\n30,0\n");
+  ASSERT_EQ(Simulate({"--vehicle", vehicle_, "--calibration", Schedule(false), "--cycle", cycle, "--out",
+                      Path("s.json")}),
+            0)
+      << err_.str();
+  const Json s = Read(Path("s.json"));
+  EXPECT_FALSE(s["valid"].get<bool>());
+  EXPECT_NE(s["invalid_reason"].get<std::string>().find("trace tolerance"), std::string::npos) << s.dump();
+  EXPECT_EQ(err_.str().rfind("hevcal simulate: warning: the run is invalid: the driven speed left", 0), 0u)
+      << err_.str();
+
+  // In a sweep the invalid column has no differences, and an invalid reference none at all.
+  ASSERT_EQ(Sweep({"--vehicle", vehicle_, "--calibrations", Schedule(false), "--cycles", "udds," + cycle, "--cycles-dir",
+                   cycles_, "--out", Path("t.json"), "--csv", Path("t.csv")}),
+            0)
+      << err_.str();
+  EXPECT_NE(err_.str().find("sprint / 35 % is invalid"), std::string::npos) << err_.str();
+  const Json t = Read(Path("t.json"));
+  ASSERT_EQ(t["columns"].size(), 2u);
+  EXPECT_TRUE(t["columns"][0]["valid"].get<bool>());
+  EXPECT_FALSE(t["columns"][1]["valid"].get<bool>());
+  EXPECT_TRUE(t["columns"][1].contains("invalid_reason"));
+  for (const Json& row : t["rows"]) {
+    EXPECT_TRUE(row["diff_pct"][1].is_null()) << row["name"];
+    EXPECT_TRUE(row["values"][1].is_number() || row["values"][1].is_null());
+  }
+  const std::string csv = testing::ReadFile(Path("t.csv"));
+  EXPECT_NE(csv.find("fuel_g,Fuel,g,"), std::string::npos);
+  EXPECT_NE(csv.find(",invalid\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\ninvalid_reason,"), std::string::npos);
+  ASSERT_EQ(Sweep({"--vehicle", vehicle_, "--calibrations", Schedule(false), "--cycles", "udds," + cycle, "--cycles-dir",
+                   cycles_, "--reference", "1", "--out", Path("t.json")}),
+            0);
+  for (const Json& row : Read(Path("t.json"))["rows"]) {
+    EXPECT_TRUE(row["diff_pct"][0].is_null() && row["diff_pct"][1].is_null()) << row["name"];
+  }
+}
+
 TEST_F(SimulateCommand, SweepWritesOneTableWithDifferencesAgainstTheReference) {
   const std::string c2 = Schedule(false);
   const std::string c3 = Schedule(true);

@@ -2,6 +2,8 @@
 // calibration, and pointer errors.
 #include "server/codec/calibration_json.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "server/codec/run_json.h"
@@ -27,6 +29,8 @@ TEST(CalibrationJson, RoundTripsEveryParameter) {
   c.name = "mine";
   c.schedule = TwoGear();
   c.shift_logic.min_time_in_gear_s = 1.5;
+  c.shift_logic.kickdown_horizon_s = 4;
+  c.shift_logic.upshift_torque_reserve = 0.35;
   c.torque_split.soc_target = 0.4;
   c.torque_split.motor_torque_candidates = 21;
   c.torque_split.min_engine_state_s = 5;
@@ -45,6 +49,8 @@ TEST(CalibrationJson, RoundTripsEveryParameter) {
   const Calibration& b = back->calibration;
   EXPECT_EQ(b.name, "mine");
   EXPECT_DOUBLE_EQ(b.shift_logic.min_time_in_gear_s, 1.5);
+  EXPECT_DOUBLE_EQ(b.shift_logic.kickdown_horizon_s, 4.0);
+  EXPECT_DOUBLE_EQ(b.shift_logic.upshift_torque_reserve, 0.35);
   EXPECT_DOUBLE_EQ(b.torque_split.soc_target, 0.4);
   EXPECT_EQ(b.torque_split.motor_torque_candidates, 21);
   const auto& bcf = std::get<CostFunctionParams>(b.torque_split.strategy);
@@ -90,6 +96,12 @@ TEST(CalibrationJson, ErrorsCarryAbsolutePointers) {
   j = CalibrationToJson(Calibration{"c", TwoGear(), {}, {}});
   j["kind"] = "map";
   EXPECT_EQ(CalibrationDocumentFromJson(j).status().Pointer(), "/kind");
+  j = CalibrationToJson(Calibration{"c", TwoGear(), {}, {}});
+  j["shift_logic"]["upshift_torque_reserve"] = -1;
+  EXPECT_EQ(CalibrationDocumentFromJson(j).status().Pointer(), "/shift_logic/upshift_torque_reserve");
+  j["shift_logic"].erase("upshift_torque_reserve");
+  j["shift_logic"]["kickdown"] = 1;
+  EXPECT_EQ(CalibrationDocumentFromJson(j).status().message(), "/shift_logic/kickdown: unknown field");
   EXPECT_EQ(TorqueSplitParamsFromJson(Json::parse(R"({"soc_target_pct": 120})")).status().Pointer(), "/soc_target_pct");
 }
 
@@ -118,6 +130,42 @@ TEST(RunJson, SweepCsvAndTimeSeriesJsonCarryUnits) {
     saw_null |= row["diff_pct"][1].is_null();
   }
   EXPECT_FALSE(saw_null);  // 0 vs 0 is 0, not null
+  // An invalid column: no differences, its reason in the JSON and the CSV.
+  t.columns[1].summary.valid = false;
+  t.columns[1].summary.invalid_reason = "left the trace, badly";
+  BuildSweepRows(&t);
+  const Json invalid = SweepTableToJson(t);
+  EXPECT_FALSE(invalid["columns"][1]["valid"].get<bool>());
+  EXPECT_EQ(invalid["columns"][1]["invalid_reason"], "left the trace, badly");
+  EXPECT_TRUE(invalid["columns"][0]["valid"].get<bool>());
+  EXPECT_FALSE(invalid["columns"][0].contains("invalid_reason"));
+  for (const Json& row : invalid["rows"]) {
+    EXPECT_TRUE(row["diff_pct"][1].is_null()) << row["name"];
+    EXPECT_FALSE(row["diff_pct"][0].is_null()) << row["name"];
+  }
+  const std::string invalid_csv = SweepTableToCsv(t);
+  EXPECT_NE(invalid_csv.find("\nfuel_g,Fuel,g,100,110,0,invalid\n"), std::string::npos) << invalid_csv;
+  EXPECT_NE(invalid_csv.find("\ninvalid_reason,Why a run is invalid,,,\"left the trace, badly\",,\n"),
+            std::string::npos)
+      << invalid_csv;
+  t.reference_column = 1;
+  BuildSweepRows(&t);
+  EXPECT_NE(SweepTableToCsv(t).find("\nfuel_g,Fuel,g,100,110,invalid reference,invalid\n"), std::string::npos);
+  // The summary JSON says whether the run is valid and why not; time in gear without two
+  // shifts is null.
+  RunSummary sum;
+  sum.shortest_time_in_gear_s = std::nan("");
+  Json sj = SummaryToJson(sum);
+  EXPECT_TRUE(sj["valid"].get<bool>());
+  EXPECT_FALSE(sj.contains("invalid_reason"));
+  EXPECT_TRUE(sj["shortest_time_in_gear_s"].is_null());
+  EXPECT_TRUE(sj["hunting_events"].is_number_integer());
+  sum.valid = false;
+  sum.invalid_reason = "why";
+  sj = SummaryToJson(sum);
+  EXPECT_FALSE(sj["valid"].get<bool>());
+  EXPECT_EQ(sj["invalid_reason"], "why");
+
   TimeSeriesRow r;
   r.speed_mps = 10;
   r.soc = 0.35;

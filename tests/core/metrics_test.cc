@@ -146,5 +146,134 @@ TEST(Metrics, FieldNamesAreUniqueAndCarryTheContractNames) {
   EXPECT_EQ(FindMetricField("nope"), nullptr);
 }
 
+// Adds one-second steps of 10 m/s to `t` from `gears` and `engine` (one entry per step),
+// starting at time t0; returns the end time.
+double AddSteps(RunTotals* t, double t0, const std::vector<int>& gears, const std::vector<bool>& engine,
+                int gear_before = 1, bool engine_before = false) {
+  StepDemand d;
+  d.dt_s = 1.0;
+  d.v_start_mps = d.v_end_mps = d.v_mps = 10.0;
+  d.moving = true;
+  for (size_t i = 0; i < gears.size(); ++i) {
+    StepOutcome o;
+    o.mech.engine_on = engine[i];
+    StepEvents e;
+    e.time_s = t0 + static_cast<double>(i);
+    e.gear_from = i == 0 ? gear_before : gears[i - 1];
+    e.gear = gears[i];
+    e.forced_shift = i == 3;
+    const bool was_on = i == 0 ? engine_before : static_cast<bool>(engine[i - 1]);
+    e.engine_started = engine[i] && !was_on;
+    t->Add(d, o, 1000.0, 10.0, 10.0, e);
+  }
+  return t0 + static_cast<double>(gears.size());
+}
+
+TEST(Metrics, DriveabilityFromShiftAndEngineEvents) {
+  RunTotals t;
+  // Shifts at 1 (1→2), 3 (2→3), 4 (3→2: reverses 2→3 after 1 s), 9 (2→3), 13 (3→2, after 4 s).
+  const std::vector<int> gears = {1, 2, 2, 3, 2, 2, 2, 2, 2, 3, 3, 3, 3, 2, 2, 2};
+  // Engine on 2..4 (3 s, short), 6..13 (8 s), 15.. (still on at the end: not counted).
+  const std::vector<bool> engine = {false, false, true, true, true, false, true, true,
+                                    true,  true,  true, true, true, true,  false, true};
+  AddSteps(&t, 0.0, gears, engine);
+  const RunSummary s = Summarize(t, Toy());
+  EXPECT_EQ(s.shifts, 5);
+  EXPECT_EQ(s.forced_shifts, 1);  // the step at index 3
+  EXPECT_EQ(s.hunting_events, 1);
+  // Times between shifts: 2, 1, 5, 4 → shortest 1, median 3.
+  EXPECT_DOUBLE_EQ(s.shortest_time_in_gear_s, 1.0);
+  EXPECT_DOUBLE_EQ(s.median_time_in_gear_s, 3.0);
+  EXPECT_EQ(s.engine_starts, 3);
+  EXPECT_NEAR(s.engine_starts_per_km, 3 / 0.16, 1e-9);
+  EXPECT_EQ(s.short_engine_on_events, 1);
+  EXPECT_NEAR(s.hunting_per_100km, 100.0 / 0.16, 1e-9);
+
+  // The same reversal 4 s apart is not hunting; 3 s apart is (the window is inclusive).
+  MetricsParams p;
+  p.hunting_window_s = 0.5;
+  EXPECT_EQ(Summarize(t, Toy(), p).hunting_events, 0);
+  p.hunting_window_s = 4.0;
+  EXPECT_EQ(Summarize(t, Toy(), p).hunting_events, 2);
+  p.short_engine_on_s = 10.0;
+  EXPECT_EQ(Summarize(t, Toy(), p).short_engine_on_events, 2);
+}
+
+TEST(Metrics, TimeInGearNeedsTwoShiftsAndAGapInTimeEndsEveryInterval) {
+  RunTotals none;
+  AddSteps(&none, 0.0, {1, 1, 2, 2}, {false, false, false, false});
+  const RunSummary one = Summarize(none, Toy());
+  EXPECT_EQ(one.shifts, 1);
+  EXPECT_TRUE(std::isnan(one.shortest_time_in_gear_s));
+  EXPECT_TRUE(std::isnan(one.median_time_in_gear_s));
+  // A segment made of two pieces: 0..4 and 100..104. The reversal across the gap and the
+  // engine-on period across it are not events of the segment.
+  RunTotals seg;
+  AddSteps(&seg, 0.0, {1, 1, 2, 2}, {false, true, true, true});
+  AddSteps(&seg, 100.0, {1, 1, 1, 1}, {true, false, false, false}, 2, true);
+  const RunSummary s = Summarize(seg, Toy());
+  EXPECT_EQ(s.shifts, 2);
+  EXPECT_EQ(s.hunting_events, 0);
+  EXPECT_TRUE(std::isnan(s.shortest_time_in_gear_s));
+  EXPECT_EQ(s.short_engine_on_events, 0);
+}
+
+TEST(TraceTolerance, ExcursionsAreTimedByLinearCrossingsOfTheBand) {
+  // A 20 m/s cruise, driven 1 m/s slow from 10 to 12 s and 3 m/s slow from 20 to 23 s.
+  std::vector<double> t, target, driven;
+  for (int i = 0; i <= 40; ++i) {
+    t.push_back(i);
+    target.push_back(20.0);
+    driven.push_back(i >= 10 && i <= 12 ? 19.0 : (i >= 20 && i <= 23 ? 17.0 : 20.0));
+  }
+  const TraceToleranceParams p;  // 2 mph = 0.894 m/s
+  const std::vector<TraceExcursion> x = TraceExcursions(t, target, driven, p);
+  ASSERT_EQ(x.size(), 2u);
+  // 1 m/s slow exceeds the band by 0.106 m/s; it crosses back in within the neighbouring
+  // seconds at 0.106/1.0 of the way: from 9.894 to 12.106 s.
+  EXPECT_NEAR(x[0].start_s, 9.0 + (1.0 - 0.10592 / 1.0) , 1e-3);
+  EXPECT_NEAR(x[0].duration_s(), 2.0 + 2 * 0.10592, 1e-3);
+  EXPECT_NEAR(x[0].max_error_mps, 1.0 - 0.89408, 1e-12);
+  EXPECT_NEAR(x[1].max_error_mps, 3.0 - 0.89408, 1e-12);
+  RunTotals totals;
+  totals.AddTraceExcursions(x, 0.0, 40.0, p);
+  EXPECT_EQ(totals.long_trace_excursions, 2);
+  EXPECT_NEAR(totals.first_long_excursion_s, x[0].start_s, 1e-12);
+  const RunSummary s = Summarize(totals, Toy());
+  EXPECT_FALSE(s.valid);
+  EXPECT_NE(s.invalid_reason.find("2 excursions of 2 s or longer"), std::string::npos) << s.invalid_reason;
+  // Clipped to a window that holds only the first excursion's start.
+  RunTotals part;
+  part.AddTraceExcursions(x, 0.0, 11.0, p);
+  EXPECT_EQ(part.long_trace_excursions, 0);
+  EXPECT_TRUE(Summarize(part, Toy()).valid);
+}
+
+TEST(TraceTolerance, TheBandSpansTheTraceWithinOneSecondAndBothSides) {
+  // A step in the trace from 10 to 20 m/s at 5 s: driving it a second late stays inside
+  // (the lower limit at 5 s is the lowest trace point within ±1 s); two seconds late not.
+  std::vector<double> t, target, late1, late2, fast;
+  for (int i = 0; i <= 10; ++i) {
+    t.push_back(i);
+    target.push_back(i < 5 ? 10.0 : 20.0);
+    late1.push_back(i < 6 ? 10.0 : 20.0);
+    late2.push_back(i < 7 ? 10.0 : 20.0);
+    fast.push_back(i == 2 ? 11.5 : target.back());
+  }
+  const TraceToleranceParams p;
+  EXPECT_TRUE(TraceExcursions(t, target, late1, p).empty());
+  const auto x = TraceExcursions(t, target, late2, p);
+  ASSERT_EQ(x.size(), 1u);
+  EXPECT_GT(x[0].start_s, 5.0);
+  EXPECT_LT(x[0].end_s, 7.0);
+  ASSERT_EQ(TraceExcursions(t, target, fast, p).size(), 1u);  // 1.5 m/s above a flat trace
+  // A step outside a battery limit makes a run invalid as well.
+  RunTotals limits;
+  limits.limit_violation_steps = 3;
+  const RunSummary s = Summarize(limits, Toy());
+  EXPECT_FALSE(s.valid);
+  EXPECT_EQ(s.invalid_reason, "3 steps ran outside a battery limit");
+}
+
 }  // namespace
 }  // namespace hevcal

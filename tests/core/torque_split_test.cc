@@ -148,6 +148,7 @@ TEST(TorqueSplit, BrakingRegeneratesWhateverTheStrategy) {
 TEST(TorqueSplit, EcmsPenaltyMakesBatteryEnergyDearBelowTarget) {
   TorqueSplitParams p;
   p.strategy = EcmsParams{};
+  std::get<EcmsParams>(p.strategy).equivalence_factor = 3.75;
   p.soc_target = 0.5;
   std::get<EcmsParams>(p.strategy).soc_min = 0.45;
   std::get<EcmsParams>(p.strategy).soc_max = 0.55;

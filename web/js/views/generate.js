@@ -32,7 +32,7 @@ const SPLIT = [
   ['torque_split.cost_function.w2_ic_loss', 'w2 IC loss', 1],
   ['torque_split.cost_function.w3_charge_sustaining', 'w3 charge sustaining', 2],
   ['torque_split.cost_function.w4_transient', 'w4 transient', 0.05],
-  ['torque_split.ecms.equivalence_factor', 'ECMS equivalence factor s', 3.75],
+  ['torque_split.ecms.equivalence_factor', 'ECMS equivalence factor s', 4.25],
 ];
 
 function numberInput(name, value) {
