@@ -45,6 +45,14 @@ std::optional<double> ParseDouble(const std::string& s) {
   return v;
 }
 
+// A schedule that does not meet its own driveability shaping (edited by hand, or made
+// before shaping existed) still runs, with a warning naming the first failing field.
+void WarnIfNotDriveable(std::string_view where, const std::string& path, const codec::CalibrationDocument& cal,
+                        const Vehicle& vehicle, std::ostream& err) {
+  const Status shaped = codec::CheckScheduleShaping(cal, vehicle);
+  if (!shaped.ok()) err << where << ": warning: " << path << ": the schedule is not driveable: " << shaped.message() << "\n";
+}
+
 }  // namespace
 
 int RunSimulate(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
@@ -78,6 +86,7 @@ int RunSimulate(const std::vector<std::string>& argv, std::ostream& out, std::os
 
   auto sim = Simulator::Create(*vehicle, cal->calibration);
   if (!sim.ok()) return Fail(Status(sim.status().code(), cal_path + ": " + sim.status().message()), err);
+  WarnIfNotDriveable(kWhere, cal_path, *cal, **vehicle, err);
   SimulationOptions o;
   o.initial_soc = units::PctToFraction(soc_pct);
   o.segments = cycle->spans;
@@ -142,6 +151,7 @@ int RunSweepCommand(const std::vector<std::string>& argv, std::ostream& out, std
     auto cal = LoadCalibration(path);
     if (!cal.ok()) return Fail(cal.status(), err);
     if (eq != std::string::npos) cal->calibration.name = item.substr(0, eq);
+    if (cal->calibration.schedule.gears == (*vehicle)->gear_count()) WarnIfNotDriveable(kWhere, path, *cal, **vehicle, err);
     spec.calibrations.push_back(std::move(cal->calibration));
   }
   const std::string cycles_dir = args->GetOr("cycles-dir", DefaultCyclesDir());

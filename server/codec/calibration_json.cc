@@ -140,4 +140,15 @@ Result<CalibrationDocument> CalibrationDocumentFromJson(const Json& j) {
   return d;
 }
 
+ShapingParams ScheduleShapingParams(const CalibrationDocument& d) {
+  auto p = GenerationParamsFromJson(d.schedule_params);
+  return p.ok() ? p->shaping : ShapingParams{};
+}
+
+Status CheckScheduleShaping(const CalibrationDocument& d, const Vehicle& vehicle) {
+  const ShapingParams shaping = ScheduleShapingParams(d);
+  if (!shaping.enabled) return Status::Ok();
+  return CheckShapedSchedule(d.calibration.schedule, vehicle, shaping).Prefixed("/schedule");
+}
+
 }  // namespace hevcal::codec

@@ -34,6 +34,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/schedule_generator.h"
 #include "core/simulator.h"
 #include "core/status.h"
 #include "core/torque_split.h"
@@ -55,6 +56,16 @@ struct CalibrationDocument {
 Json CalibrationToJson(const Calibration& c, const Json& source = Json::object(),
                        const Json& schedule_params = Json::object());
 Result<CalibrationDocument> CalibrationDocumentFromJson(const Json& j);
+
+// The driveability shaping a calibration's schedule was made with: the "shaping" object of
+// its generation params (server/codec/schedule_json.h); the defaults (shaping on) when the
+// params have none or are not generation params (a schedule written by hand).
+ShapingParams ScheduleShapingParams(const CalibrationDocument& d);
+// CheckShapedSchedule (core/schedule_generator.h) of the calibration's schedule on
+// `vehicle` with ScheduleShapingParams; OK when that shaping is switched off. The first
+// failure names the layer, pair and APP under "/schedule" ("/schedule/upshift_kph/3/0/12:
+// upshift 1→2 falls from ...").
+Status CheckScheduleShaping(const CalibrationDocument& d, const Vehicle& vehicle);
 
 }  // namespace hevcal::codec
 

@@ -203,6 +203,37 @@ TEST_F(SimulateCommand, AnInvalidRunIsWrittenAndWarnedAbout) {
   }
 }
 
+// A schedule that does not meet its driveability shaping (here: the unshaped Eq 12 lines,
+// written as a schedule made before shaping existed) runs, with a warning naming the first
+// failing field; with its shaping switched off in its params it runs without one.
+TEST_F(SimulateCommand, AScheduleThatIsNotDriveableRunsWithAWarning) {
+  auto v = codec::VehicleModelFromJson(Json::parse(testing::ReadFile(vehicle_)));
+  GenerationParams off;
+  off.shaping.enabled = false;
+  auto s = GenerateSchedule(*v, off);
+  ASSERT_TRUE(s.ok());
+  s->raw.reset();
+  const std::string old = Write("old.json", codec::ScheduleToJson(*s).dump());
+  ASSERT_EQ(Simulate({"--vehicle", vehicle_, "--calibration", old, "--cycle", "udds", "--cycles-dir", cycles_, "--out",
+                      Path("s.json")}),
+            0)
+      << err_.str();
+  EXPECT_EQ(err_.str().rfind("hevcal simulate: warning: " + old + ": the schedule is not driveable: /schedule/", 0), 0u)
+      << err_.str();
+  EXPECT_TRUE(Read(Path("s.json"))["valid"].get<bool>());
+  ASSERT_EQ(Sweep({"--vehicle", vehicle_, "--calibrations", "old=" + old, "--cycles", "udds", "--cycles-dir", cycles_,
+                   "--out", Path("t.json")}),
+            0)
+      << err_.str();
+  EXPECT_NE(err_.str().find("hevcal sweep: warning: " + old + ": the schedule is not driveable"), std::string::npos)
+      << err_.str();
+  const std::string unshaped = Write("unshaped.json", codec::ScheduleToJson(*s, codec::GenerationParamsToJson(off)).dump());
+  ASSERT_EQ(Simulate({"--vehicle", vehicle_, "--calibration", unshaped, "--cycle", "udds", "--cycles-dir", cycles_,
+                      "--out", Path("s.json")}),
+            0);
+  EXPECT_EQ(err_.str(), "");
+}
+
 TEST_F(SimulateCommand, SweepWritesOneTableWithDifferencesAgainstTheReference) {
   const std::string c2 = Schedule(false);
   const std::string c3 = Schedule(true);
