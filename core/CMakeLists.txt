@@ -4,6 +4,6 @@
 add_library(hevcal_core STATIC
   baseline_schedule.cc battery.cc composite_cycle.cc dp.cc dp_schedule.cc drive_cycle.cc engine.cc
   metrics.cc modal_cycles.cc motor.cc powertrain_step.cc schedule_generator.cc shift_schedule.cc
-  simulator.cc status.cc sweep.cc synthetic_maps.cc table.cc torque_split.cc vehicle.cc)
+  simulator.cc status.cc sweep.cc synthetic_maps.cc table.cc torque_split.cc validation.cc vehicle.cc)
 target_include_directories(hevcal_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hevcal_core PUBLIC Threads::Threads)

@@ -50,7 +50,7 @@ hevcal_layer(util SOURCES
 hevcal_layer(codec SOURCES
   codec/calibration_json.cc codec/csv.cc codec/dp_json.cc codec/json_parse.cc codec/json_reader.cc
   codec/map_form.cc codec/model_json.cc codec/problem_json.cc codec/reference_json.cc codec/run_json.cc
-  codec/schedule_json.cc codec/schemas.cc
+  codec/schedule_json.cc codec/schemas.cc codec/validation_json.cc
   LINKS hevcal_util nlohmann_json::nlohmann_json)
 
 # migrations/NNNN_name.sql are compiled into the binary (see server/storage/migrator.h);

@@ -74,6 +74,10 @@ Json SummarySchema() {
                                           : Json{{"type", {"number", "null"}}, {"description", description}};
     required.push_back(std::string(f.name));
   }
+  properties["valid"] = Json{{"type", "boolean"},
+                             {"description", "false when the run left the trace tolerance or a battery limit"}};
+  properties["invalid_reason"] = Json{{"type", "string"}, {"description", "why the run is invalid (only when it is)"}};
+  required.push_back("valid");
   return Json{{"type", "object"}, {"required", std::move(required)}, {"properties", std::move(properties)}};
 }
 
@@ -125,12 +129,14 @@ Json SweepTableSchema() {
                  {{"type", "array"},
                   {"items",
                    {{"type", "object"},
-                    {"required", {"label", "calibration", "cycle", "initial_soc_pct"}},
+                    {"required", {"label", "calibration", "cycle", "initial_soc_pct", "valid"}},
                     {"properties",
                      {{"label", {{"type", "string"}}},
                       {"calibration", {{"type", "string"}}},
                       {"cycle", {{"type", "string"}}},
                       {"initial_soc_pct", {{"type", {"number", "null"}}}},
+                      {"valid", {{"type", "boolean"}}},
+                      {"invalid_reason", {{"type", "string"}}},
                       {"weighted", WeightedSchema()}}}}}}},
                 {"rows",
                  {{"type", "array"},
