@@ -1,7 +1,9 @@
 #include "core/validation.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
+#include <utility>
 
 #include "core/units.h"
 
@@ -19,17 +21,25 @@ Result<ResolvedComposite> Resolve(const std::string& name, const CycleLookup& lo
   return r;
 }
 
+// A gated check that passes when measured ≤ threshold; the caller adds the detail.
+ValidationCheck AtMost(std::string name, std::string unit, double measured, double threshold) {
+  ValidationCheck c;
+  c.name = std::move(name);
+  c.unit = std::move(unit);
+  c.measured = measured;
+  c.threshold = threshold;
+  c.passed = measured <= threshold + 1e-12;
+  return c;
+}
+
 ValidationCheck ChargeSustaining(const RunSummary& s, const Vehicle& veh, double target, const ValidationParams& p) {
   const BatteryModel& bat = veh.battery();
   const double wh_per_soc = bat.capacity_ah() * bat.nominal_v();
   const double nec_j = (s.final_soc - target) * wh_per_soc * units::kJoulesPerWh;
-  ValidationCheck c;
-  c.name = "charge_sustaining";
-  c.unit = "% of fuel energy";
-  c.threshold = units::FractionToPct(p.charge_sustaining_fraction);
-  c.measured = s.fuel_energy_j > 0 ? std::abs(nec_j) / s.fuel_energy_j * 100.0
-                                   : (nec_j == 0 ? 0.0 : std::numeric_limits<double>::infinity());
-  c.passed = c.measured <= c.threshold + 1e-12;
+  const double measured = s.fuel_energy_j > 0 ? std::abs(nec_j) / s.fuel_energy_j * 100.0
+                                             : (nec_j == 0 ? 0.0 : std::numeric_limits<double>::infinity());
+  ValidationCheck c =
+      AtMost("charge_sustaining", "% of fuel energy", measured, units::FractionToPct(p.charge_sustaining_fraction));
   const double tol_soc = p.charge_sustaining_fraction * s.fuel_energy_j / units::kJoulesPerWh / wh_per_soc;
   c.detail = "final SOC " + Pct(s.final_soc) + " against the target " + Pct(target) + ": " +
              FormatNumber(nec_j / units::kJoulesPerWh) + " Wh, " + FormatNumber(c.measured) +
@@ -52,12 +62,7 @@ ValidationCheck Trace(const RunSummary& s, const ValidationParams& p) {
 }
 
 ValidationCheck Hunting(const RunSummary& s, const ValidationParams& p) {
-  ValidationCheck c;
-  c.name = "hunting";
-  c.unit = "1/100 km";
-  c.measured = s.hunting_per_100km;
-  c.threshold = p.max_hunting_per_100km;
-  c.passed = c.measured <= c.threshold + 1e-12;
+  ValidationCheck c = AtMost("hunting", "1/100 km", s.hunting_per_100km, p.max_hunting_per_100km);
   c.detail = std::to_string(s.hunting_events) + " hunting event" + (s.hunting_events == 1 ? "" : "s") + " in " +
              FormatNumber(s.distance_m / 1000.0) + " km (" + FormatNumber(c.measured) + " per 100 km, at most " +
              FormatNumber(c.threshold) + ")";
@@ -65,12 +70,8 @@ ValidationCheck Hunting(const RunSummary& s, const ValidationParams& p) {
 }
 
 ValidationCheck EnergyBalance(const RunSummary& s, const ValidationParams& p) {
-  ValidationCheck c;
-  c.name = "energy_balance";
-  c.unit = "%";
-  c.measured = std::abs(s.energy_balance_error_pct);
-  c.threshold = p.max_energy_balance_error_pct;
-  c.passed = c.measured <= c.threshold + 1e-12;
+  ValidationCheck c =
+      AtMost("energy_balance", "%", std::abs(s.energy_balance_error_pct), p.max_energy_balance_error_pct);
   c.detail = "energy balance closes within " + FormatNumber(s.energy_balance_error_pct) + " % (at most " +
              FormatNumber(c.threshold) + " %)";
   return c;
