@@ -22,8 +22,12 @@ add_custom_command(
   COMMENT "Embedding migrations/*.sql"
   VERBATIM)
 
+# server/mdf4 is its own library (the MDF4 reader and writer, tested and fuzzed alone).
+add_subdirectory(mdf4)
+
 file(GLOB_RECURSE HEVCAL_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(FILTER HEVCAL_SERVER_SOURCES EXCLUDE REGEX ".*/main\\.cc$")
+list(FILTER HEVCAL_SERVER_SOURCES EXCLUDE REGEX ".*/server/mdf4/.*")
 add_library(hevcal_server STATIC ${HEVCAL_SERVER_SOURCES} ${HEVCAL_EMBEDDED_MIGRATIONS})
 target_include_directories(hevcal_server PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 # GCC 12 reports -Wrestrict false positives for `"literal" + std::string(...)` at -O2 and
@@ -31,7 +35,7 @@ target_include_directories(hevcal_server PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(hevcal_server PUBLIC -Wno-restrict)
 endif()
-target_link_libraries(hevcal_server PUBLIC hevcal_core Boost::headers nlohmann_json::nlohmann_json
+target_link_libraries(hevcal_server PUBLIC hevcal_core hevcal_mdf4 Boost::headers nlohmann_json::nlohmann_json
   SQLite::SQLite3 OpenSSL::Crypto ZLIB::ZLIB Threads::Threads PkgConfig::NLOPT)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)

@@ -22,7 +22,7 @@ function(hevcal_add_test_suite name dir)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(sub IN ITEMS core codec cli sim server export api web bench)
+foreach(sub IN ITEMS core mdf4 codec cli sim server export api web bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
