@@ -7,7 +7,7 @@
 //                                  from properties.csv and an optional fields.json whose
 //                                  members are merged into the map
 //   json/vehicles/*.json           vehicles (maps inline or by reference)
-//   cycles/*.csv, cycles/*.txt, cycles/*.json
+//   cycles/*.csv, cycles/*.tsv, cycles/*.txt, cycles/*.json
 //                                  drive cycles named after the file
 // Each document is stored on its own (the same content again is a no-op). A CSV map folder
 // whose data lack required fields (ADVISOR files carry no operating limits) and a CSV in
@@ -208,14 +208,14 @@ class Importer {
     }
     for (const fs::path& path : SortedEntries(dir / "cycles", false)) {
       const std::string extension = path.extension().string();
-      if (extension != ".csv" && extension != ".txt" && extension != ".json") continue;
+      if (extension != ".csv" && extension != ".tsv" && extension != ".txt" && extension != ".json") continue;
       auto text = ReadFile(path);
       if (!text.ok()) {
         Done(path, text.status(), "cycle");
         continue;
       }
       const std::string head = text->substr(0, text->find('\n'));
-      if (extension == ".csv" && head.find("time") == std::string::npos) {
+      if ((extension == ".csv" || extension == ".tsv") && head.find("time") == std::string::npos) {
         Skip(path, Status::InvalidArgument("not a drive cycle (no time_s column)"));
         continue;
       }

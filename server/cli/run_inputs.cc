@@ -43,11 +43,11 @@ Result<DriveCycle> NamedCycle(const std::string& name, const std::string& dir) {
   if (dir.empty()) {
     return Status::NotFound(name + ": no cycles folder (give --cycles-dir DIR or set HEVCAL_CYCLES_DIR)");
   }
-  for (const char* ext : {".csv", ".json", ".txt"}) {
+  for (const char* ext : {".csv", ".json", ".txt", ".tsv"}) {
     const fs::path p = fs::path(dir) / (name + ext);
     if (fs::exists(p)) return ReadCycleFile(p.string());
   }
-  return Status::NotFound(name + ": no such cycle in " + dir + " (looked for " + name + ".csv, .json, .txt)");
+  return Status::NotFound(name + ": no such cycle in " + dir + " (looked for " + name + ".csv, .json, .txt, .tsv)");
 }
 
 }  // namespace
@@ -60,6 +60,8 @@ std::string DefaultCyclesDir() {
   const fs::path dir = exe.parent_path().parent_path().parent_path() / "shared" / "data" / "cycles";
   return fs::is_directory(dir, ec) ? dir.lexically_normal().string() : "";
 }
+
+Result<std::string> LoadBytes(const std::string& path) { return ReadText(path); }
 
 Result<codec::Json> LoadJson(const std::string& path) { return ReadJson(path); }
 
@@ -92,7 +94,7 @@ Result<LoadedCycle> LoadCycle(const std::string& argument, const std::string& cy
   }
   const fs::path p(argument);
   const std::string ext = p.extension().string();
-  if (ext == ".csv" || ext == ".json" || ext == ".txt") {
+  if (ext == ".csv" || ext == ".json" || ext == ".txt" || ext == ".tsv") {
     HEVCAL_ASSIGN_OR_RETURN(out.cycle, ReadCycleFile(argument));
   } else {
     HEVCAL_ASSIGN_OR_RETURN(out.cycle, NamedCycle(argument, cycles_dir));

@@ -2,10 +2,10 @@
 // JSON (or a schedule JSON, which is a calibration with default torque-split parameters),
 // and cycles given as files or by name.
 //
-// A cycle argument is either a file (.csv, .json or EPA .txt; the name is the file's
+// A cycle argument is either a file (.csv, .tsv, .json or EPA .txt; the name is the file's
 // stem), a built-in composite (`eec`, `eec2`, resolved from the cycles `udds`, `hwfet`
 // and `us06`), or the name of a cycle file in the cycles folder (`udds` → DIR/udds.csv,
-// .json or .txt, the first that exists). The cycles folder is --cycles-dir when given,
+// .json, .txt or .tsv, the first that exists). The cycles folder is --cycles-dir when given,
 // else $HEVCAL_CYCLES_DIR, else ../shared/data/cycles next to the repository the binary
 // was built in (the binary is REPO/BUILD/hevcal, so EXE_DIR/../../shared/data/cycles).
 //
@@ -32,6 +32,8 @@ namespace hevcal::cli {
 // The default cycles folder (see the file comment); empty when none can be found.
 std::string DefaultCyclesDir();
 
+// A file's bytes; kNotFound "PATH: cannot be read".
+Result<std::string> LoadBytes(const std::string& path);
 // A JSON file; errors start with the path ("params.json: /a/1: invalid JSON ...").
 Result<codec::Json> LoadJson(const std::string& path);
 Result<std::shared_ptr<const Vehicle>> LoadVehicle(const std::string& path);

@@ -409,54 +409,19 @@ Result<DriveCycle> CycleFromJson(const Json& j, std::string fallback_name) {
   // The other speed columns, if present, are accepted and ignored.
   r.Raw("speed_kph");
   r.Raw("speed_mph");
+  std::vector<double> grade = r.OptNumbers("grade_pct", Pct2Frac);
   HEVCAL_RETURN_IF_ERROR(r.Finish());
-  return DriveCycle::Create(std::move(name), std::move(t), std::move(v));
+  return DriveCycle::Create(std::move(name), std::move(t), std::move(v), std::move(grade));
 }
 
 Json CycleToJson(const DriveCycle& c) {
-  return Json{{"name", c.name()}, {"time_s", c.time_s()}, {"speed_mps", Rounded(c.speed_mps())}};
+  Json j{{"name", c.name()}, {"time_s", c.time_s()}, {"speed_mps", Rounded(c.speed_mps())}};
+  if (!c.grade().empty()) j["grade_pct"] = Rounded(c.grade(), ToPct);
+  return j;
 }
 
-Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name) {
-  const auto lines = Lines(text);
-  size_t i = 0;
-  while (i < lines.size() && (Blank(lines[i]) || lines[i].front() == '#')) ++i;
-  if (i == lines.size()) return Status::InvalidArgument("line 1: empty file (expected a header time_s,speed_mps)");
-  const auto header = SplitFields(lines[i], true);
-  int t_col = -1;
-  int v_col = -1;
-  double scale = 1.0;
-  int v_rank = 99;
-  for (size_t c = 0; c < header.size(); ++c) {
-    const std::string h = Lower(header[c]);
-    if (h == "time_s" || h == "time" || h == "t_s") t_col = static_cast<int>(c);
-    if (h == "speed_mps" && v_rank > 0) { v_col = static_cast<int>(c); scale = 1.0; v_rank = 0; }
-    if (h == "speed_kph" && v_rank > 1) { v_col = static_cast<int>(c); scale = 1.0 / 3.6; v_rank = 1; }
-    if (h == "speed_mph" && v_rank > 2) { v_col = static_cast<int>(c); scale = units::kMpsPerMph; v_rank = 2; }
-  }
-  if (t_col < 0) return Status::InvalidArgument("line " + std::to_string(i + 1) + ": header has no time_s column");
-  if (v_col < 0) {
-    return Status::InvalidArgument("line " + std::to_string(i + 1) +
-                                   ": header has no speed_mps, speed_kph or speed_mph column");
-  }
-  std::vector<double> t;
-  std::vector<double> v;
-  for (++i; i < lines.size(); ++i) {
-    if (Blank(lines[i]) || lines[i].front() == '#') continue;
-    const auto f = SplitFields(lines[i], true);
-    const size_t need = static_cast<size_t>(std::max(t_col, v_col)) + 1;
-    if (f.size() < need) {
-      return Status::InvalidArgument("line " + std::to_string(i + 1) + ": expected " + std::to_string(header.size()) +
-                                     " columns, got " + std::to_string(f.size()));
-    }
-    const auto tv = ParseDouble(f[static_cast<size_t>(t_col)]);
-    const auto vv = ParseDouble(f[static_cast<size_t>(v_col)]);
-    if (!tv) return Status::InvalidArgument("line " + std::to_string(i + 1) + ", " + header[static_cast<size_t>(t_col)] + ": not a number ('" + f[static_cast<size_t>(t_col)] + "')");
-    if (!vv) return Status::InvalidArgument("line " + std::to_string(i + 1) + ", " + header[static_cast<size_t>(v_col)] + ": not a number ('" + f[static_cast<size_t>(v_col)] + "')");
-    t.push_back(*tv);
-    v.push_back(*vv * scale);
-  }
-  return DriveCycle::Create(std::move(name), std::move(t), std::move(v));
+Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name, const CycleTextOptions& options) {
+  return CycleFromTable(text, std::move(name), options);
 }
 
 Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
@@ -489,7 +454,7 @@ Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
   return DriveCycle::Create(std::move(name), std::move(t), std::move(v));
 }
 
-Result<DriveCycle> CycleFromText(std::string_view text, std::string name) {
+Result<DriveCycle> CycleFromText(std::string_view text, std::string name, const CycleTextOptions& options) {
   const auto first = text.find_first_not_of(" \t\r\n\xef\xbb\xbf");
   if (first != std::string_view::npos && text[first] == '{') {
     Json j = Json::parse(text, nullptr, false);
@@ -499,7 +464,7 @@ Result<DriveCycle> CycleFromText(std::string_view text, std::string name) {
   if (Lower(text.substr(0, std::min<size_t>(text.size(), 4096))).find("test time") != std::string::npos) {
     return CycleFromEpaText(text, std::move(name));
   }
-  return CycleFromCsv(text, std::move(name));
+  return CycleFromCsv(text, std::move(name), options);
 }
 
 }  // namespace hevcal::codec

@@ -35,6 +35,7 @@
 #include "core/motor.h"
 #include "core/status.h"
 #include "core/vehicle.h"
+#include "server/codec/cycle_text.h"
 
 namespace hevcal::codec {
 
@@ -72,19 +73,22 @@ Json VehicleToJson(const VehicleSpec& s);  // maps inline
 Result<Vehicle> VehicleModelFromJson(const Json& j, const MapResolver& resolver = {});
 
 // Cycles. JSON {"name":..,"time_s":[..],"speed_mps":[..]} (speed_kph or speed_mph
-// accepted instead of speed_mps).
+// accepted instead of speed_mps; optional "grade_pct":[..], written back only when the
+// cycle has a grade, so cycles without one keep their canonical form).
 Result<DriveCycle> CycleFromJson(const Json& j, std::string fallback_name = "cycle");
 Json CycleToJson(const DriveCycle& c);
-// CSV with a header naming time_s and one of speed_mps, speed_kph, speed_mph (speed_mps
-// wins when several are present; other columns are ignored). Blank lines and lines
-// starting with '#' are skipped.
-Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name);
+// CSV or TSV through the tolerant importer of server/codec/cycle_text.h (CycleFromTable):
+// a header naming a time column (time_s, ...) and a speed column (speed_mps, speed_kph,
+// speed_mph, speed [km/h], ...; speed_mps wins when several are present; other columns
+// are ignored), or a speed-only column with its step. Blank lines and lines starting
+// with '#' are skipped.
+Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name, const CycleTextOptions& options = {});
 // The EPA dynamometer-schedule text: title line(s), then a header line with
 // "Test Time, secs" and "Target Speed, mph" (or km/h), then time/speed pairs separated
 // by tabs, spaces or commas.
 Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name);
 // Picks JSON, EPA text or CSV by content.
-Result<DriveCycle> CycleFromText(std::string_view text, std::string name);
+Result<DriveCycle> CycleFromText(std::string_view text, std::string name, const CycleTextOptions& options = {});
 
 }  // namespace hevcal::codec
 
