@@ -237,6 +237,15 @@ DriveQuality ComputeJ2951(std::span<const double> time_s, std::span<const double
   return q;
 }
 
+void SetDriveQuality(const DriveQuality& q, RunSummary* s) {
+  s->j2951_er_pct = q.er_pct;
+  s->j2951_dr_pct = q.dr_pct;
+  s->j2951_eer_pct = q.eer_pct;
+  s->j2951_ascr_pct = q.ascr_pct;
+  s->j2951_iwr_pct = q.iwr_pct;
+  s->j2951_rmsse_mps = q.rmsse_mps;
+}
+
 double CarbonBalanceFuelEconomyMpg(double hc_g, double co_g, double co2_g, double distance_km,
                                    double fuel_carbon_g_per_gal, double hc_carbon_fraction) {
   const double carbon_g = hc_carbon_fraction * hc_g + 0.429 * co_g + 0.273 * co2_g;

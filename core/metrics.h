@@ -168,6 +168,8 @@ struct DriveQuality {
 // The J2951 ratings of `driven` against `target`, both sampled at time_s.
 DriveQuality ComputeJ2951(std::span<const double> time_s, std::span<const double> target_mps,
                           std::span<const double> driven_mps, const J2951RoadLoad& road_load);
+// Copies the ratings into a summary's j2951_* fields.
+void SetDriveQuality(const DriveQuality& q, RunSummary* s);
 
 // Eq 18: engine fuel economy (mpg) from measured tailpipe emissions (grams over the run)
 // and the distance in km (the paper's Table 3 matches the engine-on distance):
