@@ -13,6 +13,7 @@
 #include "server/cli/command.h"
 #include "server/cli/run_inputs.h"
 #include "server/codec/run_json.h"
+#include "server/codec/timeseries_mdf4.h"
 
 namespace hevcal::cli {
 namespace {
@@ -51,7 +52,7 @@ int RunSimulate(const std::vector<std::string>& argv, std::ostream& out, std::os
   constexpr std::string_view kWhere = "hevcal simulate";
   constexpr const char* kUsage =
       "hevcal simulate --vehicle VEHICLE.json --calibration CALIBRATION.json --cycle CYCLE [--initial-soc-pct 35] "
-      "[--cycles-dir DIR] --out SUMMARY.json [--timeseries TS.csv]";
+      "[--cycles-dir DIR] --out SUMMARY.json [--timeseries TS.csv|TS.mf4]";
   if (argv.size() == 1 && (argv[0] == "--help" || argv[0] == "-h")) {
     out << kUsage << "\n";
     return kExitOk;
@@ -93,7 +94,18 @@ int RunSimulate(const std::vector<std::string>& argv, std::ostream& out, std::os
   const Status wrote = WriteTextFile(*args->Get("out"), codec::SimulationSummaryToJson(*r, labels).dump(1) + "\n");
   if (!wrote.ok()) return Fail(wrote, err);
   if (auto ts = args->Get("timeseries")) {
-    const Status w = WriteTextFile(*ts, codec::TimeSeriesToCsv(r->timeseries));
+    const std::string ext = std::filesystem::path(*ts).extension().string();
+    std::string bytes;
+    if (ext == ".mf4" || ext == ".mdf" || ext == ".MF4" || ext == ".MDF") {
+      codec::TimeSeriesMdf4Options mo;
+      mo.comment = cycle->name + ", " + cal->calibration.name + ", from " + FormatNumber(soc_pct) + " % SOC";
+      auto mdf = codec::TimeSeriesToMdf4(r->timeseries, mo);
+      if (!mdf.ok()) return Fail(mdf.status(), err);
+      bytes = std::move(mdf).value();
+    } else {
+      bytes = codec::TimeSeriesToCsv(r->timeseries);
+    }
+    const Status w = WriteTextFile(*ts, bytes);
     if (!w.ok()) return Fail(w, err);
   }
   return kExitOk;

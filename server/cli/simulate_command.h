@@ -2,9 +2,10 @@
 //
 //   hevcal simulate --vehicle VEHICLE.json --calibration CALIBRATION.json
 //                   --cycle CYCLE(.csv|.json|.txt)|NAME|eec|eec2 [--initial-soc-pct 35]
-//                   [--cycles-dir DIR] --out SUMMARY.json [--timeseries TS.csv]
+//                   [--cycles-dir DIR] --out SUMMARY.json [--timeseries TS.csv|TS.mf4]
 // writes the summary JSON of server/codec/run_json.h (for eec/eec2 with the per-segment
-// and weighted results) and, when asked, the time-series CSV.
+// and weighted results) and, when asked, the time series: CSV, or ASAM MDF 4.10 when the
+// file ends in .mf4 or .mdf (server/codec/timeseries_mdf4.h).
 //
 //   hevcal sweep --vehicle VEHICLE.json --calibrations [NAME=]CAL.json[,[NAME=]CAL.json...]
 //                --cycles CYCLE[,CYCLE...] [--initial-soc-pct 30,35,40]

@@ -88,29 +88,43 @@ Json SimulationSummaryToJson(const SimulationResult& r, const RunLabels& labels,
   return j;
 }
 
+namespace {
+
+using Kind = TimeSeriesColumn::Kind;
+
+constexpr TimeSeriesColumn kTimeSeriesColumns[] = {
+    {"time_s", "s", Kind::kNumber, [](const TimeSeriesRow& r) { return r.time_s; }},
+    {"target_speed_kph", "km/h", Kind::kNumber, [](const TimeSeriesRow& r) { return units::MpsToKph(r.target_speed_mps); }},
+    {"speed_kph", "km/h", Kind::kNumber, [](const TimeSeriesRow& r) { return units::MpsToKph(r.speed_mps); }},
+    {"app_pct", "%", Kind::kNumber, [](const TimeSeriesRow& r) { return r.app * 100.0; }},
+    {"gear", "", Kind::kInteger, [](const TimeSeriesRow& r) { return static_cast<double>(r.gear); }},
+    {"engine_on", "", Kind::kBool, [](const TimeSeriesRow& r) { return r.engine_on ? 1.0 : 0.0; }},
+    {"engine_speed_rpm", "rpm", Kind::kNumber, [](const TimeSeriesRow& r) { return units::RadpsToRpm(r.engine_speed_radps); }},
+    {"engine_torque_nm", "N·m", Kind::kNumber, [](const TimeSeriesRow& r) { return r.engine_torque_nm; }},
+    {"fuel_gps", "g/s", Kind::kNumber, [](const TimeSeriesRow& r) { return r.fuel_gps; }},
+    {"motor_speed_rpm", "rpm", Kind::kNumber, [](const TimeSeriesRow& r) { return units::RadpsToRpm(r.motor_speed_radps); }},
+    {"motor_torque_nm", "N·m", Kind::kNumber, [](const TimeSeriesRow& r) { return r.motor_torque_nm; }},
+    {"battery_current_a", "A", Kind::kNumber, [](const TimeSeriesRow& r) { return r.battery_current_a; }},
+    {"battery_voltage_v", "V", Kind::kNumber, [](const TimeSeriesRow& r) { return r.battery_voltage_v; }},
+    {"soc_pct", "%", Kind::kNumber, [](const TimeSeriesRow& r) { return r.soc * 100.0; }},
+    {"friction_brake_w", "W", Kind::kNumber, [](const TimeSeriesRow& r) { return r.friction_brake_w; }},
+};
+
+}  // namespace
+
+std::span<const TimeSeriesColumn> TimeSeriesColumns() { return kTimeSeriesColumns; }
+
 std::string TimeSeriesToCsv(std::span<const TimeSeriesRow> rows) {
-  std::string out =
-      "time_s,target_speed_kph,speed_kph,app_pct,gear,engine_on,engine_speed_rpm,engine_torque_nm,fuel_gps,"
-      "motor_speed_rpm,motor_torque_nm,battery_current_a,battery_voltage_v,soc_pct,friction_brake_w,mode\n";
+  std::string out;
+  for (const TimeSeriesColumn& c : kTimeSeriesColumns) {
+    out += c.name;
+    out += ',';
+  }
+  out += "mode\n";
   out.reserve(out.size() + rows.size() * 160);
   for (const TimeSeriesRow& r : rows) {
-    const double values[] = {r.time_s,
-                             units::MpsToKph(r.target_speed_mps),
-                             units::MpsToKph(r.speed_mps),
-                             r.app * 100.0,
-                             static_cast<double>(r.gear),
-                             r.engine_on ? 1.0 : 0.0,
-                             units::RadpsToRpm(r.engine_speed_radps),
-                             r.engine_torque_nm,
-                             r.fuel_gps,
-                             units::RadpsToRpm(r.motor_speed_radps),
-                             r.motor_torque_nm,
-                             r.battery_current_a,
-                             r.battery_voltage_v,
-                             r.soc * 100.0,
-                             r.friction_brake_w};
-    for (double v : values) {
-      AppendNumber(&out, v);
+    for (const TimeSeriesColumn& c : kTimeSeriesColumns) {
+      AppendNumber(&out, c.value(r));
       out += ',';
     }
     out += StepModeName(r.mode);
@@ -120,32 +134,28 @@ std::string TimeSeriesToCsv(std::span<const TimeSeriesRow> rows) {
 }
 
 Json TimeSeriesToJson(std::span<const TimeSeriesRow> rows) {
-  Json t = Json::array(), vt = Json::array(), v = Json::array(), app = Json::array(), gear = Json::array(),
-       on = Json::array(), we = Json::array(), te = Json::array(), fuel = Json::array(), wm = Json::array(),
-       tm = Json::array(), cur = Json::array(), volt = Json::array(), soc = Json::array(), brake = Json::array(),
-       mode = Json::array();
-  for (const TimeSeriesRow& r : rows) {
-    t.push_back(Num(r.time_s));
-    vt.push_back(Num(units::MpsToKph(r.target_speed_mps)));
-    v.push_back(Num(units::MpsToKph(r.speed_mps)));
-    app.push_back(Num(r.app * 100.0));
-    gear.push_back(r.gear);
-    on.push_back(r.engine_on);
-    we.push_back(Num(units::RadpsToRpm(r.engine_speed_radps)));
-    te.push_back(Num(r.engine_torque_nm));
-    fuel.push_back(Num(r.fuel_gps));
-    wm.push_back(Num(units::RadpsToRpm(r.motor_speed_radps)));
-    tm.push_back(Num(r.motor_torque_nm));
-    cur.push_back(Num(r.battery_current_a));
-    volt.push_back(Num(r.battery_voltage_v));
-    soc.push_back(Num(r.soc * 100.0));
-    brake.push_back(Num(r.friction_brake_w));
-    mode.push_back(std::string(StepModeName(r.mode)));
+  Json j = Json::object();
+  for (const TimeSeriesColumn& c : kTimeSeriesColumns) {
+    Json column = Json::array();
+    for (const TimeSeriesRow& r : rows) {
+      switch (c.kind) {
+        case Kind::kNumber:
+          column.push_back(Num(c.value(r)));
+          break;
+        case Kind::kInteger:
+          column.push_back(static_cast<long long>(std::llround(c.value(r))));
+          break;
+        case Kind::kBool:
+          column.push_back(c.value(r) != 0.0);
+          break;
+      }
+    }
+    j[std::string(c.name)] = std::move(column);
   }
-  return {{"time_s", t},           {"target_speed_kph", vt},  {"speed_kph", v},           {"app_pct", app},
-          {"gear", gear},          {"engine_on", on},         {"engine_speed_rpm", we},   {"engine_torque_nm", te},
-          {"fuel_gps", fuel},      {"motor_speed_rpm", wm},   {"motor_torque_nm", tm},    {"battery_current_a", cur},
-          {"battery_voltage_v", volt}, {"soc_pct", soc},      {"friction_brake_w", brake}, {"mode", mode}};
+  Json mode = Json::array();
+  for (const TimeSeriesRow& r : rows) mode.push_back(std::string(StepModeName(r.mode)));
+  j["mode"] = std::move(mode);
+  return j;
 }
 
 Json SweepTableToJson(const SweepTable& t) {

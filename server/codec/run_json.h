@@ -30,6 +30,7 @@
 
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -58,6 +59,17 @@ struct RunLabels {
 // The summary JSON of a run (see the file comment).
 Json SimulationSummaryToJson(const SimulationResult& r, const RunLabels& labels,
                              const MetricsParams& metrics = {});
+
+// The time series' numeric columns in CSV order (time_s first; "mode" follows them in the
+// CSV and JSON forms): the one list the CSV, JSON and MDF4 (timeseries_mdf4.h) forms read.
+struct TimeSeriesColumn {
+  enum class Kind { kNumber, kInteger, kBool };  // how the JSON form writes it
+  std::string_view name;  // "speed_kph"
+  std::string_view unit;  // "km/h" ("" for counts and flags)
+  Kind kind;
+  double (*value)(const TimeSeriesRow&);
+};
+std::span<const TimeSeriesColumn> TimeSeriesColumns();
 
 std::string TimeSeriesToCsv(std::span<const TimeSeriesRow> rows);
 Json TimeSeriesToJson(std::span<const TimeSeriesRow> rows);
