@@ -19,6 +19,7 @@ int RunSimulate(const std::vector<std::string>& args);
 int RunSweepCommand(const std::vector<std::string>& args);
 int RunDpCommand(const std::vector<std::string>& args);
 int RunOptimizeCommand(const std::vector<std::string>& args);
+int RunTestrun(const std::vector<std::string>& args);
 
 namespace {
 
@@ -60,6 +61,11 @@ constexpr Command kCommands[] = {
      "--out CALIBRATION.json [--report REPORT.json]",
      "tune the torque-split weights and schedule parameters for the least SOC-corrected fuel (NLopt)",
      RunOptimizeCommand},
+    {"testrun",
+     "testrun --vehicle VEHICLE.json --calibration CALIBRATION.json [--cycle CYCLE] --file RUN(.csv|.tsv|.mf4) "
+     "[--meta META.json] [--initial-soc-pct P] [--baseline-file RUN2 [--baseline-meta META2.json]] [--cycles-dir DIR] "
+     "--out SUMMARY.json",
+     "measured run (CSV/TSV or MDF4) against its simulation: Table 1 metrics, Eq 18, J2951, comparison", RunTestrun},
 };
 
 void PrintUsage(std::ostream& out) {
