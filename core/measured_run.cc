@@ -170,6 +170,46 @@ void BlankUnmeasured(const Availability& a, RunSummary* s) {
   s->energy_balance_error_pct = s->friction_brake_energy_j = s->aux_energy_j = kNaN;
 }
 
+// Mean squared speed error of the log against the cycle when the cycle starts at the
+// log's time `offset`.
+double AlignmentError(const MeasuredSeries& speed, const DriveCycle& cycle, double offset) {
+  Reader r(speed, false);
+  const std::vector<double>& ct = cycle.time_s();
+  const std::vector<double>& cv = cycle.speed_mps();
+  double sq = 0;
+  for (size_t k = 0; k < ct.size(); ++k) {
+    const double e = r.At(offset + (ct[k] - ct.front())) - cv[k];
+    sq += e * e;
+  }
+  return sq / static_cast<double>(ct.size());
+}
+
+// The offset (see the header comment) at which the logged speed matches the cycle best.
+double AlignedOffset(const MeasuredSeries& speed, const DriveCycle& cycle) {
+  const double first = speed.time_s.front();
+  const double last = speed.time_s.back() - cycle.duration_s();
+  double best = first;
+  double best_error = AlignmentError(speed, cycle, first);
+  for (double o = first + 1.0; o <= last + 1e-9; o += 1.0) {
+    const double e = AlignmentError(speed, cycle, o);
+    if (e < best_error) {
+      best_error = e;
+      best = o;
+    }
+  }
+  const double coarse = best;
+  for (int k = -20; k <= 20; ++k) {
+    const double o = coarse + 0.05 * k;
+    if (o < first - 1e-9 || o > last + 1e-9) continue;
+    const double e = AlignmentError(speed, cycle, o);
+    if (e < best_error) {
+      best_error = e;
+      best = o;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::string_view SignalName(Signal s) { return kSignalNames[static_cast<int>(s)]; }
@@ -194,12 +234,20 @@ Result<MeasuredMetrics> ComputeMeasuredMetrics(const MeasuredRun& run, const Pow
     return Status::FieldError("/initial_soc_pct", "must be within 0-100 %");
   }
   MeasuredMetrics out;
-  const double offset = run.time_offset_s.value_or(speed->time_s.front());
-  if (!std::isfinite(offset)) return Status::FieldError("/time_offset_s", "not finite");
-  out.time_offset_s = offset;
   const double c0 = cycle.time_s().front();
   const double c1 = cycle.time_s().back();
   constexpr double kEps = 1e-9;
+  double offset = speed->time_s.front();
+  out.time_offset_source = "first_sample";
+  if (run.time_offset_s) {
+    offset = *run.time_offset_s;
+    out.time_offset_source = "given";
+  } else if (speed->time_s.back() - speed->time_s.front() >= (c1 - c0) + 2.0) {
+    offset = AlignedOffset(*speed, cycle);
+    out.time_offset_source = "aligned";
+  }
+  if (!std::isfinite(offset)) return Status::FieldError("/time_offset_s", "not finite");
+  out.time_offset_s = offset;
 
   // The analysis samples: speed samples inside the cycle, on the cycle's clock.
   std::vector<double> tau;

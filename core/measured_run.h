@@ -2,8 +2,12 @@
 // own time bases, and the metrics of a run summary computed from it (MODEL.md §6: the
 // paper's Table 1 rows, Eq 13–17, and the carbon balance of Eq 18 as in its Table 3).
 //
-// Time alignment and window: the cycle's t = 0 is the measurement's time time_offset_s
-// (default: the first speed sample). The analysis runs over the speed samples inside
+// Time alignment and window: the cycle's t = 0 is the measurement's time time_offset_s.
+// Without one: the first speed sample, unless the speed log is longer than the cycle by
+// at least 2 s (a logger started before the trace), in which case the offset is the one
+// whose speed trace best matches the cycle (least mean squared speed error at the cycle's
+// points, 1 s steps over every offset that keeps the cycle inside the log, then ±1 s in
+// 0.05 s steps). The analysis runs over the speed samples inside
 // [0, cycle duration] on the cycle's clock; every other signal is interpolated onto them
 // (linearly; gear by holding the previous sample) and must cover that window (an edge gap
 // of up to one of its own sample intervals is held). A measurement that covers less than
@@ -148,6 +152,7 @@ struct MeasuredMetrics {
   double carbon_balance_difference_pct = 0.0;    // (Eq 18 − Eq 17) / Eq 18 · 100
   double measured_duration_s = 0.0;          // the analysis window
   double time_offset_s = 0.0;
+  std::string time_offset_source;            // "given" | "first_sample" | "aligned"
   MeasuredTrace trace;
 };
 

@@ -87,7 +87,11 @@ int RunTestrun(const std::vector<std::string>& argv, std::ostream& out, std::ost
   inputs.calibration = cal->calibration;
   inputs.cycle = std::move(cycle).value();
   inputs.meta = std::move(meta).value();
-  if (*soc_flag) inputs.initial_soc = units::PctToFraction(**soc_flag);
+  if (*soc_flag) {
+    inputs.initial_soc = units::PctToFraction(**soc_flag);
+    // Also the measured run's start when the file logs no SOC and the meta gives none.
+    if (!inputs.meta.initial_soc_pct) inputs.meta.initial_soc_pct = **soc_flag;
+  }
 
   const std::string file = *args->Get("file");
   auto bytes = LoadBytes(file);

@@ -7,7 +7,8 @@
 // decodes the file (server/testcell/measured_file.h; the meta of testrun_meta.h maps its
 // channels, else they are guessed by name), computes the measured metrics, simulates the
 // same vehicle, calibration, cycle and initial SOC (the measured one unless
-// --initial-soc-pct), and writes the report of server/testcell/testrun.h. --cycle may be
+// --initial-soc-pct, which is also the measured run's start when neither the file nor the
+// meta has one), and writes the report of server/testcell/testrun.h. --cycle may be
 // left out when the meta names the cycle ("cycle": a name or an inline cycle). With
 // --baseline-file the report adds "table2": the baseline run against this one, Table-2
 // style, with % differences against the baseline (e.g. stock against a candidate).

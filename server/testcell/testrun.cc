@@ -117,6 +117,7 @@ Json MeasuredSummaryToJson(const MeasuredMetrics& m, const TestRunCycle& cycle, 
   j["short_engine_on_events"] = engine ? Json(d.short_engine_on_events) : Json(nullptr);
   j["measured_duration_s"] = Num(m.measured_duration_s);
   j["time_offset_s"] = Num(m.time_offset_s);
+  j["time_offset_source"] = m.time_offset_source;
   j["unmeasured"] = m.unmeasured;
   if (!cycle.segment_names.empty() && cycle.segment_names.size() == m.segment_summaries.size()) {
     Json segs = Json::array();

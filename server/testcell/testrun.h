@@ -19,8 +19,8 @@
 // "emissions_source" ("bags" | "modal"), the driveability keys "shift_events",
 // "hunting_events", "min_time_in_gear_s", "median_time_in_gear_s",
 // "engine_starts_per_km", "short_engine_on_events", "measured_duration_s",
-// "time_offset_s", and for composite cycles "segments" and "weighted" as a simulation
-// summary has them. Comparison entries: "samples", "fuel_measured_g",
+// "time_offset_s" and "time_offset_source" ("given", "first_sample" or "aligned"), and
+// for composite cycles "segments" and "weighted" as a simulation summary has them. Comparison entries: "samples", "fuel_measured_g",
 // "fuel_simulated_g", "fuel_diff_pct", "final_soc_measured_pct",
 // "final_soc_simulated_pct", "soc_rmse_pct", "speed_rmse_kph", "app_rmse_pct",
 // "gear_agreement_pct", "shifts_measured", "shifts_simulated", "shift_count_diff",

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <tuple>
 
@@ -32,16 +33,20 @@ DriveCycle Ramp() {
   return std::move(c).value();
 }
 
-// A series at 2 Hz on the logger's clock, which starts at t = 100 s.
-MeasuredSeries Series(double (*f)(double)) {
+// f(t) every step_s for t = 0 .. span_s, stamped start_s + t on the logger's clock.
+template <typename F>
+MeasuredSeries Sampled(F f, double start_s, double step_s, double span_s) {
   MeasuredSeries s;
-  for (int i = 0; i <= 20; ++i) {
-    const double t = 0.5 * i;
-    s.time_s.push_back(100.0 + t);
-    s.values.push_back(f(t));
+  const int n = static_cast<int>(span_s / step_s + 0.5);
+  for (int i = 0; i <= n; ++i) {
+    s.time_s.push_back(start_s + step_s * i);
+    s.values.push_back(f(step_s * i));
   }
   return s;
 }
+
+// At 2 Hz over 10 s from the logger's t = 100 s.
+MeasuredSeries Series(double (*f)(double)) { return Sampled(f, 100.0, 0.5, 10.0); }
 
 void Set(MeasuredRun* r, Signal s, MeasuredSeries m) { r->series[static_cast<size_t>(s)] = std::move(m); }
 
@@ -153,6 +158,26 @@ TEST(MeasuredRun, ModalEmissionsWhenThereAreNoBags) {
   EXPECT_NEAR(m->emissions_g->hc_g, 0.1, 1e-12);
 }
 
+TEST(MeasuredRun, ALogStartedBeforeTheTraceIsAligned) {
+  // The logger ran from t = 100 s; the ramp starts at 106.3 s, the log ends at 125 s.
+  MeasuredRun r;
+  Set(&r, Signal::kSpeed, Sampled([](double t) { return std::clamp(t - 6.3, 0.0, 5.0); }, 100.0, 0.1, 25.0));
+  Set(&r, Signal::kFuelRate, Sampled([](double) { return 1.0; }, 100.0, 0.1, 25.0));
+  r.initial_soc = 0.5;
+  auto m = ComputeMeasuredMetrics(r, Toy(), Ramp(), {});
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  EXPECT_EQ(m->time_offset_source, "aligned");
+  EXPECT_NEAR(m->time_offset_s, 106.3, 1e-9);
+  EXPECT_NEAR(m->summary.distance_m, 37.5, 1e-6);
+  EXPECT_NEAR(m->summary.j2951_rmsse_mps, 0.0, 1e-6);
+  // Given explicitly, the offset is used as it is.
+  r.time_offset_s = 100.0;
+  auto given = ComputeMeasuredMetrics(r, Toy(), Ramp(), {});
+  ASSERT_TRUE(given.ok());
+  EXPECT_EQ(given->time_offset_source, "given");
+  EXPECT_GT(given->summary.j2951_rmsse_mps, 1.0);
+}
+
 TEST(MeasuredRun, RefusesRunsThatDoNotCoverTheCycle) {
   MeasuredRun r = RampRun();
   auto no_speed = r;
@@ -210,14 +235,7 @@ TEST(MeasuredRun, CarbonBalanceFromThePapersTable3) {
   ASSERT_TRUE(cycle.ok());
   const double fuel_gps = 21.3 / 18.0 * units::kLitersPerUsGallon * 781.0 / duration;
   MeasuredRun r;
-  auto constant = [](double x) {
-    MeasuredSeries s;
-    for (int i = 0; i <= 1000; ++i) {
-      s.time_s.push_back(i);
-      s.values.push_back(x);
-    }
-    return s;
-  };
+  auto constant = [](double x) { return Sampled([x](double) { return x; }, 0.0, 1.0, 1000.0); };
   Set(&r, Signal::kSpeed, constant(v));
   Set(&r, Signal::kFuelRate, constant(fuel_gps));
   Set(&r, Signal::kEngineSpeed, constant(250.0));
