@@ -32,6 +32,9 @@ namespace hevcal::cli {
 // The default cycles folder (see the file comment); empty when none can be found.
 std::string DefaultCyclesDir();
 
+// `s` with its message prefixed by the file it concerns ("vehicle.json: /mass_kg: ...").
+Status InFile(const std::string& path, const Status& s);
+
 // A file's bytes; kNotFound "PATH: cannot be read".
 Result<std::string> LoadBytes(const std::string& path);
 // A JSON file; errors start with the path ("params.json: /a/1: invalid JSON ...").
@@ -39,15 +42,8 @@ Result<codec::Json> LoadJson(const std::string& path);
 Result<std::shared_ptr<const Vehicle>> LoadVehicle(const std::string& path);
 Result<codec::CalibrationDocument> LoadCalibration(const std::string& path);
 
-// A cycle ready to run: the trace, and for composites the segments.
-struct LoadedCycle {
-  std::string name;
-  DriveCycle cycle;
-  std::vector<SegmentSpan> spans;
-  std::vector<std::string> segment_names;
-  std::vector<double> weights;
-};
-Result<LoadedCycle> LoadCycle(const std::string& argument, const std::string& cycles_dir);
+// A cycle ready to run (core/composite_cycle.h): the trace, and for composites the segments.
+Result<ReadyCycle> LoadCycle(const std::string& argument, const std::string& cycles_dir);
 
 // Writes `text` to `path`; kUnavailable "PATH: cannot be written" on failure.
 Status WriteTextFile(const std::string& path, const std::string& text);

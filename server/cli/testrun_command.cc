@@ -19,8 +19,6 @@ constexpr const char* kUsage =
     "[--meta META.json] [--initial-soc-pct P] [--baseline-file RUN2 [--baseline-meta META2.json]] [--cycles-dir DIR] "
     "--out SUMMARY.json";
 
-Status InFile(const std::string& path, const Status& s) { return Status(s.code(), path + ": " + s.message()); }
-
 Result<testcell::TestRunMeta> LoadMeta(const std::optional<std::string>& path) {
   if (!path) return testcell::TestRunMeta{};
   HEVCAL_ASSIGN_OR_RETURN(const codec::Json j, LoadJson(*path));
@@ -31,23 +29,14 @@ Result<testcell::TestRunMeta> LoadMeta(const std::optional<std::string>& path) {
 
 Result<testcell::TestRunCycle> ResolveCycle(const std::optional<std::string>& argument, const testcell::TestRunMeta& meta,
                                             const std::optional<std::string>& meta_path, const std::string& cycles_dir) {
-  testcell::TestRunCycle c;
   if (!argument && meta.cycle.is_object()) {
     auto cycle = codec::CycleFromJson(meta.cycle, "cycle");
     if (!cycle.ok()) return InFile(meta_path.value_or("meta"), cycle.status().Prefixed("/cycle"));
-    c.name = cycle->name();
-    c.cycle = std::move(cycle).value();
-    return c;
+    return PlainReadyCycle(std::move(cycle).value());
   }
   const std::string name = argument ? *argument : meta.cycle.is_string() ? meta.cycle.get<std::string>() : "";
   if (name.empty()) return Status::InvalidArgument("give --cycle, or a \"cycle\" in the meta");
-  HEVCAL_ASSIGN_OR_RETURN(LoadedCycle loaded, LoadCycle(name, cycles_dir));
-  c.name = loaded.name;
-  c.cycle = std::move(loaded.cycle);
-  c.segments = std::move(loaded.spans);
-  c.segment_names = std::move(loaded.segment_names);
-  c.weights = std::move(loaded.weights);
-  return c;
+  return LoadCycle(name, cycles_dir);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "server/codec/timeseries_mdf4.h"
 
+#include <cstddef>
 #include <vector>
 
 #include "server/codec/run_json.h"
@@ -11,13 +12,17 @@ Result<std::string> TimeSeriesToMdf4(std::span<const TimeSeriesRow> rows, const 
   std::vector<double> time_s;
   time_s.reserve(rows.size());
   for (const TimeSeriesRow& r : rows) time_s.push_back(r.time_s);
+  // Channel 0 of TimeSeriesValues() is time_s, the master; "-" (a count or a flag) has no unit.
+  const std::span<const TimeSeriesSignal> signals = TimeSeriesSignals();
   std::vector<mdf4::WriteChannel> channels;
-  for (const TimeSeriesColumn& c : TimeSeriesColumns()) {
-    if (c.name == "time_s") continue;
-    mdf4::WriteChannel ch{std::string(c.name), std::string(c.unit), "", {}};
-    ch.values.reserve(rows.size());
-    for (const TimeSeriesRow& r : rows) ch.values.push_back(c.value(r));
-    channels.push_back(std::move(ch));
+  for (std::size_t i = 1; i < kTimeSeriesNumericSignals; ++i) {
+    const TimeSeriesSignal& s = signals[i];
+    channels.push_back({std::string(s.name), s.unit == "-" ? "" : std::string(s.unit), "", {}});
+    channels.back().values.reserve(rows.size());
+  }
+  for (const TimeSeriesRow& r : rows) {
+    const auto values = TimeSeriesValues(r);
+    for (std::size_t i = 1; i < values.size(); ++i) channels[i - 1].values.push_back(values[i]);
   }
   mdf4::WriteChannel mode{"mode", "", "", {}};
   for (int m = 0; m <= static_cast<int>(StepMode::kBrake); ++m) {

@@ -1,6 +1,6 @@
 // A simulated run's time series as an ASAM MDF 4.10 file (server/mdf4/mdf4_writer.h), for
 // INCA, CANape and asammdf users: the time master (s) and one FLOAT64 channel per column
-// of the CSV form (server/codec/run_json.h TimeSeriesColumns(): the same names, their
+// of the CSV form (server/codec/run_json.h TimeSeriesSignals(): the same names, their
 // units as the channels' units), plus "mode" as a number (0 stop, 1 ev, 2 engine,
 // 3 assist, 4 charge, 5 regen, 6 brake; the channel comment lists them). The data is
 // transposition + deflate compressed (DZ blocks) unless options say otherwise.

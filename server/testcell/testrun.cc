@@ -21,7 +21,7 @@ Status NameChannel(const Status& s, const DecodedFile& d) {
   if (pointer.rfind(prefix, 0) != 0) return s;
   const std::string key = pointer.substr(prefix.size());
   for (const ChannelUse& u : d.used) {
-    if (u.key == key) return Status(s.code(), pointer + ": channel '" + u.channel + "' " + s.Reason());
+    if (u.key == key) return Status::FieldError(pointer, "channel '" + u.channel + "' " + s.Reason());
   }
   return s;
 }

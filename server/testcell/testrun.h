@@ -39,6 +39,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/composite_cycle.h"
 #include "core/measured_run.h"
 #include "core/run_comparison.h"
 #include "core/simulator.h"
@@ -49,8 +50,8 @@
 
 namespace hevcal::testcell {
 
-// The cycle the run drove: its trace and, for composites, the segments (core/sweep.h).
-using TestRunCycle = SweepCycle;
+// The cycle the run drove: its trace and, for composites, the segments (core/composite_cycle.h).
+using TestRunCycle = ReadyCycle;
 
 struct TestRunInputs {
   std::shared_ptr<const Vehicle> vehicle;
