@@ -109,7 +109,7 @@ hevcal_layer(service SOURCES
 
 hevcal_layer(jobs SOURCES
   jobs/dp_job.cc jobs/generate_job.cc jobs/job_fields.cc jobs/job_queue.cc jobs/optimize_job.cc
-  jobs/simulate_job.cc jobs/sweep_job.cc
+  jobs/simulate_job.cc jobs/sweep_job.cc jobs/testrun_job.cc
   LINKS hevcal_service)
 
 hevcal_layer(http SOURCES
@@ -119,7 +119,7 @@ hevcal_layer(http SOURCES
 
 hevcal_layer(api SOURCES
   api/calibration_diff.cc api/calibration_routes.cc api/cycle_routes.cc api/job_routes.cc api/map_routes.cc
-  api/openapi.cc api/route_util.cc api/routes.cc api/run_routes.cc api/system_routes.cc api/token_routes.cc
+  api/openapi.cc api/route_util.cc api/routes.cc api/run_routes.cc api/system_routes.cc api/testrun_routes.cc api/token_routes.cc
   api/vehicle_routes.cc api/versioned_routes.cc
   LINKS hevcal_http hevcal_jobs hevcal_config)
 

@@ -127,6 +127,18 @@ Json Operation(std::string_view operation_id, std::string_view summary, std::str
   return operation;
 }
 
+Json TimeSeriesResponse() {
+  return Json{{"description", "The time series"},
+              {"content",
+               {{"application/json", {{"schema", Ref("TimeSeries")}}},
+                {"text/csv", {{"schema", {{"type", "string"}}}}},
+                {"application/octet-stream", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}};
+}
+
+Json TimeSeriesFormatParameter() {
+  return QueryParameter("format", "json (default), csv or mf4", Json{{"enum", {"json", "csv", "mf4"}}});
+}
+
 Json QueryParameter(std::string_view name, std::string_view description, Json schema) {
   return Json{{"name", name}, {"in", "query"}, {"required", false}, {"description", description},
               {"schema", std::move(schema)}};

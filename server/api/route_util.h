@@ -58,6 +58,10 @@ Json ProblemResponse(std::string_view description);
 Json Operation(std::string_view operation_id, std::string_view summary, std::string_view description,
                std::initializer_list<std::pair<const char*, Json>> responses);
 Json QueryParameter(std::string_view name, std::string_view description, Json schema);
+// A time series' 200 answer (format=json: the TimeSeries schema; csv; mf4 as octet-stream)
+// and its ?format= parameter.
+Json TimeSeriesResponse();
+Json TimeSeriesFormatParameter();
 }  // namespace openapi
 
 }  // namespace hevcal::api

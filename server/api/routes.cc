@@ -16,6 +16,7 @@ constexpr RegisterFn kRouteTable[] = {
     RegisterJobRoutes,
     RegisterCalibrationRoutes,
     RegisterRunRoutes,
+    RegisterTestRunRoutes,
     RegisterStaticFiles,
 };
 

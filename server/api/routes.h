@@ -22,6 +22,7 @@ void RegisterTokenRoutes(http::Router& router, const ApiServices& services);    
 void RegisterJobRoutes(http::Router& router, const ApiServices& services);      // /api/v1/jobs
 void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services);  // /api/v1/calibrations
 void RegisterRunRoutes(http::Router& router, const ApiServices& services);      // /api/v1/runs
+void RegisterTestRunRoutes(http::Router& router, const ApiServices& services);  // /api/v1/testruns
 void RegisterStaticFiles(http::Router& router, const ApiServices& services);    // web/ (fallback)
 
 // All of the above, in the order of the table in routes.cc.

@@ -1,11 +1,12 @@
 // /api/v1/runs: the runs stored by simulate jobs: summary (the paper's Table 1 rows and
-// more), time series as CSV or column JSON, and an SVG of the speed, gear and SOC traces.
+// more), time series as CSV, column JSON or MDF4, and an SVG of the speed, gear and SOC traces.
 #include <optional>
 #include <cmath>
 #include <limits>
 
 #include "server/api/route_util.h"
 #include "server/api/routes.h"
+#include "server/codec/timeseries_mdf4.h"
 #include "server/export/svg_plots.h"
 #include "server/storage/run_repository.h"
 
@@ -97,32 +98,43 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
   Json timeseries = openapi::Operation(
       "getRunTimeSeries", "Get a run's time series",
       "format=json (default): {signals: [{name, unit}], data: [[...], ...]}, one column array per signal "
-      "(uPlot's layout). format=csv: a header of the signal names and one row per step.",
-      {{"200", {{"description", "The time series"},
-                {"content",
-                 {{"application/json", {{"schema", openapi::Ref("TimeSeries")}}},
-                  {"text/csv", {{"schema", {{"type", "string"}}}}}}}}},
+      "(uPlot's layout). format=csv: a header of the signal names and one row per step. format=mf4: an "
+      "ASAM MDF 4.10 file (INCA, CANape, asammdf) with the time master and one FLOAT64 channel per signal "
+      "(mode as its number 0 stop .. 6 brake), deflate-compressed.",
+      {{"200", openapi::TimeSeriesResponse()},
        {"400", openapi::ProblemResponse("Unknown format")},
        {"404", openapi::ProblemResponse("No such run")}});
-  timeseries["parameters"] =
-      Json::array({openapi::QueryParameter("format", "json or csv", Json{{"enum", {"json", "csv"}}})});
+  timeseries["parameters"] = Json::array({openapi::TimeSeriesFormatParameter()});
   router.Add({http::Verb::get, base + "/{id}/timeseries", auth::Access::kRead,
               [pool](const RequestContext& context) -> Result<Response> {
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t id, IdParam(context));
                 const std::string_view format = context.HasQuery("format") ? context.Query("format") : "json";
-                if (format != "json" && format != "csv") return Status::FieldError("format", "must be json or csv");
+                if (format != "json" && format != "csv" && format != "mf4") {
+                  return Status::FieldError("format", "must be json, csv or mf4");
+                }
                 const bool csv = format == "csv";
                 auto db = pool->Acquire();
-                HEVCAL_RETURN_IF_ERROR(storage::GetRun(*db, id).status());
+                HEVCAL_ASSIGN_OR_RETURN(const storage::RunRecord run, storage::GetRun(*db, id));
                 HEVCAL_ASSIGN_OR_RETURN(
                     std::string bytes,
                     storage::GetRunTimeSeries(*db, id, csv ? storage::TimeSeriesFormat::kCsv : storage::TimeSeriesFormat::kJson));
+                const std::string file = "run-" + std::to_string(id) + "-timeseries";
+                if (format == "mf4") {
+                  codec::TimeSeriesMdf4Options options;
+                  options.acquisition_name = "run " + std::to_string(id) + " time series";
+                  options.comment = "hevcal run " + std::to_string(id) + ": " + run.cycle + ", " +
+                                    run.calibration_name + " v" + std::to_string(run.calibration_version) + ", " +
+                                    run.vehicle_name + " v" + std::to_string(run.vehicle_version);
+                  HEVCAL_ASSIGN_OR_RETURN(std::string mf4,
+                                          codec::TimeSeriesColumnsToMdf4(Json::parse(bytes, nullptr, false), options));
+                  Response response = http::MakeResponse(http::HttpStatus::ok, std::move(mf4), "application/octet-stream");
+                  response.set(field::content_disposition, "attachment; filename=\"" + file + ".mf4\"");
+                  response.set(field::cache_control, "private, max-age=31536000, immutable");
+                  return response;
+                }
                 Response response = http::MakeResponse(http::HttpStatus::ok, std::move(bytes),
                                                        csv ? "text/csv; charset=utf-8" : "application/json");
-                if (csv) {
-                  response.set(field::content_disposition,
-                               "attachment; filename=\"run-" + std::to_string(id) + "-timeseries.csv\"");
-                }
+                if (csv) response.set(field::content_disposition, "attachment; filename=\"" + file + ".csv\"");
                 response.set(field::cache_control, "private, max-age=31536000, immutable");
                 return response;
               },

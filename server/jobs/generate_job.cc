@@ -139,6 +139,7 @@ std::vector<std::unique_ptr<JobRunner>> DefaultRunners() {
   runners.push_back(MakeSweepRunner());
   runners.push_back(MakeDpRunner());
   runners.push_back(MakeOptimizeRunner());
+  runners.push_back(MakeTestRunRunner());
   return runners;
 }
 

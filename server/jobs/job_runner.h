@@ -163,12 +163,13 @@ class TypedJobRunner : public JobRunner {
   virtual Result<ResultT> RunTyped(const JobContext& context, const Request& request, const Inputs& inputs) const = 0;
 };
 
-// generate, simulate, sweep, dp and optimize (server/jobs/*_job.cc).
+// generate, simulate, sweep, dp, optimize and testrun (server/jobs/*_job.cc).
 std::unique_ptr<JobRunner> MakeGenerateRunner();
 std::unique_ptr<JobRunner> MakeSimulateRunner();
 std::unique_ptr<JobRunner> MakeSweepRunner();
 std::unique_ptr<JobRunner> MakeDpRunner();
 std::unique_ptr<JobRunner> MakeOptimizeRunner();
+std::unique_ptr<JobRunner> MakeTestRunRunner();
 std::vector<std::unique_ptr<JobRunner>> DefaultRunners();
 
 }  // namespace hevcal::jobs

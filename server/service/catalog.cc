@@ -8,6 +8,7 @@
 #include "server/codec/json_parse.h"
 #include "server/codec/model_json.h"
 #include "server/storage/repositories.h"
+#include "server/util/sha256.h"
 
 namespace hevcal::service {
 namespace {
@@ -134,6 +135,7 @@ std::string_view DocumentKindName(DocumentKind kind) {
     case DocumentKind::kVehicle: return "vehicle";
     case DocumentKind::kCycle: return "cycle";
     case DocumentKind::kCalibration: return "calibration";
+    case DocumentKind::kTestRun: return "testrun";
   }
   return "?";
 }
@@ -172,7 +174,8 @@ Catalog::Catalog(CatalogOptions options)
       vehicles_(options.decoded_entries),
       cycles_(options.decoded_entries),
       calibrations_(options.decoded_entries),
-      ready_(options.decoded_entries) {}
+      ready_(options.decoded_entries),
+      testruns_(options.decoded_entries) {}
 
 Result<Json> Catalog::ParseStored(DocumentKind kind, const storage::VersionRecord& record) const {
   decodes_[static_cast<std::size_t>(kind)].fetch_add(1, std::memory_order_relaxed);
@@ -526,6 +529,131 @@ Status Catalog::CheckSocInWindow(storage::Database& db, const ResolvedVersion& v
                                  const std::string& pointer) {
   HEVCAL_ASSIGN_OR_RETURN(const auto decoded, Vehicle(db, vehicle.name, vehicle.version));
   return decoded->model->battery().CheckInWindow(units::PctToFraction(soc_pct), pointer);
+}
+
+// --- Test runs --------------------------------------------------------------------------
+
+namespace {
+
+// A testcell error: one with a location is about the meta's mapping or fields, one without
+// is about the file ("run.csv: line 12, channel 'VehSpd' (speed): ...").
+Status UploadError(const Status& status, const std::string& file_name) {
+  if (status.ok() || status.code() != StatusCode::kInvalidArgument) return status;
+  if (!status.issues().empty()) return status.Prefixed("/meta");
+  return Status::FieldError("/file", file_name + ": " + status.message());
+}
+
+Result<Json> FromContent(const Json& content, const char* key) {
+  const auto it = content.find(key);
+  if (it == content.end()) return Status::DataLoss(std::string("stored test run has no \"") + key + "\"");
+  return *it;
+}
+
+}  // namespace
+
+Result<storage::PutOutcome> Catalog::StoreTestRun(storage::Database& db, std::string_view name,
+                                                  const TestRunUpload& upload, std::string_view created_by) {
+  HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(name));
+  if (!upload.meta.is_object()) return Status::FieldError("/meta", "expected a JSON object");
+  if (upload.bytes.empty()) return Status::FieldError("/file", "is empty (" + upload.file_name + ")");
+  auto meta = testcell::TestRunMetaFromJson(upload.meta);
+  if (!meta.ok()) return meta.status().Prefixed("/meta");
+  if (meta->vehicle.is_null()) return Status::FieldError("/meta/vehicle", "is required (the vehicle the car is)");
+  if (meta->cycle.is_null()) return Status::FieldError("/meta/cycle", "is required (the cycle the car drove)");
+  if (meta->cycle.is_object() && !meta->cycle.contains("version") && meta->cycle.contains("time_s")) {
+    return Status::FieldError("/meta/cycle", "must name a stored cycle (\"udds\", {\"name\", \"version\"} or a "
+                                             "composite); store an inline cycle with POST /api/v1/cycles/{name} first");
+  }
+  return InWriteTransaction(db, [&]() -> Result<storage::PutOutcome> {
+    HEVCAL_ASSIGN_OR_RETURN(const VersionReference vehicle_ref,
+                            codec::VersionReferenceFromJson(meta->vehicle, "/meta/vehicle", false));
+    HEVCAL_ASSIGN_OR_RETURN(const ResolvedVersion vehicle, ResolveVehicle(db, vehicle_ref, "/meta/vehicle"));
+    std::optional<ResolvedVersion> calibration;
+    if (!meta->calibration.is_null()) {
+      HEVCAL_ASSIGN_OR_RETURN(const VersionReference cal_ref,
+                              codec::VersionReferenceFromJson(meta->calibration, "/meta/calibration", true));
+      HEVCAL_ASSIGN_OR_RETURN(calibration, ResolveCalibration(db, cal_ref, "/meta/calibration"));
+    }
+    HEVCAL_ASSIGN_OR_RETURN(const VersionReference cycle_ref,
+                            codec::VersionReferenceFromJson(meta->cycle, "/meta/cycle", false));
+    HEVCAL_ASSIGN_OR_RETURN(const ResolvedCycle cycle, ResolveCycle(db, cycle_ref, "/meta/cycle"));
+
+    HEVCAL_ASSIGN_OR_RETURN(const auto vehicle_version, Vehicle(db, vehicle.name, vehicle.version));
+    HEVCAL_ASSIGN_OR_RETURN(const auto ready, Ready(db, cycle));
+    testcell::TestRunInputs inputs;
+    inputs.vehicle = vehicle_version->model;
+    inputs.cycle = *ready;
+    inputs.meta = *meta;
+    auto report = testcell::EvaluateTestRun(upload.bytes, inputs);
+    if (!report.ok()) return UploadError(report.status(), upload.file_name);
+    Json evaluated = testcell::TestRunReportToJson(*report, inputs);
+
+    const std::string file_sha256 = util::Sha256Hex(upload.bytes);
+    Json content = Json::object();
+    content["name"] = std::string(name);
+    content["vehicle"] = codec::ResolvedVersionToJson(vehicle);
+    content["calibration"] = calibration ? codec::ResolvedVersionToJson(*calibration) : Json(nullptr);
+    content["cycle"] = codec::ResolvedCycleToJson(cycle);
+    content["file"] = {{"name", upload.file_name},
+                       {"format", report->decoded.format},
+                       {"sha256", file_sha256},
+                       {"bytes", upload.bytes.size()}};
+    content["channels"] = std::move(evaluated["channels"]);
+    content["meta"] = std::move(evaluated["meta"]);
+    content["measured"] = std::move(evaluated["measured"]);
+    HEVCAL_ASSIGN_OR_RETURN(storage::PutOutcome put, storage::TestRunRepository().Put(db, "", name, CanonicalBytes(content),
+                                                                                      created_by));
+    HEVCAL_RETURN_IF_ERROR(storage::RecordTestRunFile(db, name, put.info.version,
+                                                      {upload.file_name, file_sha256, upload.bytes}));
+    return put;
+  });
+}
+
+Result<std::shared_ptr<const TestRunVersion>> Catalog::TestRun(storage::Database& db, std::string_view name,
+                                                               std::int64_t version) {
+  return Cached(testruns_, db, Key("testrun", name, version), [&]() -> Result<std::shared_ptr<const TestRunVersion>> {
+    HEVCAL_ASSIGN_OR_RETURN(storage::VersionRecord record, storage::TestRunRepository().Get(db, "", name, version));
+    HEVCAL_ASSIGN_OR_RETURN(Json content, ParseStored(DocumentKind::kTestRun, record));
+    auto run = std::make_shared<TestRunVersion>();
+    const auto unreadable = [&](const Status& s) {
+      return Status::DataLoss("test run '" + std::string(name) + "' version " + std::to_string(version) +
+                              " is unreadable: " + s.message());
+    };
+    HEVCAL_ASSIGN_OR_RETURN(const Json vehicle, FromContent(content, "vehicle"));
+    auto vehicle_ref = codec::ResolvedVersionFromJson(vehicle, "/vehicle");
+    if (!vehicle_ref.ok()) return unreadable(vehicle_ref.status());
+    run->vehicle = std::move(vehicle_ref).value();
+    HEVCAL_ASSIGN_OR_RETURN(const Json calibration, FromContent(content, "calibration"));
+    if (!calibration.is_null()) {
+      auto cal_ref = codec::ResolvedVersionFromJson(calibration, "/calibration");
+      if (!cal_ref.ok()) return unreadable(cal_ref.status());
+      run->calibration = std::move(cal_ref).value();
+    }
+    HEVCAL_ASSIGN_OR_RETURN(const Json cycle, FromContent(content, "cycle"));
+    auto cycle_ref = codec::ResolvedCycleFromJson(cycle, "/cycle");
+    if (!cycle_ref.ok()) return unreadable(cycle_ref.status());
+    run->cycle = std::move(cycle_ref).value();
+    HEVCAL_ASSIGN_OR_RETURN(const Json meta, FromContent(content, "meta"));
+    auto decoded_meta = testcell::TestRunMetaFromJson(meta);
+    if (!decoded_meta.ok()) return unreadable(decoded_meta.status());
+    run->meta = std::move(decoded_meta).value();
+    HEVCAL_ASSIGN_OR_RETURN(storage::TestRunFile file, storage::GetTestRunFile(db, name, version));
+    run->file_name = std::move(file.file_name);
+    run->file = std::make_shared<const std::string>(std::move(file.bytes));
+    run->info = std::move(record.info);
+    run->content = std::make_shared<const Json>(std::move(content));
+    return std::shared_ptr<const TestRunVersion>(std::move(run));
+  });
+}
+
+Result<testcell::TestRunInputs> Catalog::TestRunInputsFor(storage::Database& db, const TestRunVersion& run) {
+  HEVCAL_ASSIGN_OR_RETURN(const auto vehicle, Vehicle(db, run.vehicle.name, run.vehicle.version));
+  HEVCAL_ASSIGN_OR_RETURN(const auto ready, Ready(db, run.cycle));
+  testcell::TestRunInputs inputs;
+  inputs.vehicle = vehicle->model;
+  inputs.cycle = *ready;
+  inputs.meta = run.meta;
+  return inputs;
 }
 
 }  // namespace hevcal::service

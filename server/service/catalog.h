@@ -45,12 +45,20 @@
 #include "server/storage/calibration_repository.h"
 #include "server/storage/database.h"
 #include "server/storage/versioned_repository.h"
+#include "server/testcell/testrun.h"
 
 namespace hevcal::service {
 
 struct CatalogOptions {
   std::size_t content_cache_bytes = 64u << 20;  // stored bytes kept for GET .../versions/{v}
   std::size_t decoded_entries = 1024;           // decoded versions kept per kind
+};
+
+// An uploaded test-run file with its meta JSON (an object).
+struct TestRunUpload {
+  std::string file_name;  // for messages and the stored record ("run.csv")
+  std::string bytes;
+  Json meta;
 };
 
 class Catalog {
@@ -71,6 +79,15 @@ class Catalog {
   // A cycle from its text: JSON, CSV (time_s,speed_mps|kph|mph) or EPA text.
   Result<storage::PutOutcome> StoreCycleText(storage::Database& db, std::string_view name, std::string_view text,
                                              std::string_view created_by);
+  // A measured test-cell run (issue 14) from its file and meta (testcell/testrun_meta.h):
+  // the meta's vehicle (required), calibration (optional) and cycle (required: a stored
+  // cycle or a composite) are resolved to stored versions, the file is decoded and its
+  // measured metrics computed; any error stores nothing. Errors: the meta's at
+  // "/meta/...", the file's at "/file" ("run.csv: line 12, channel 'VehSpd' (speed): ...").
+  // Content: {"name", "vehicle", "calibration", "cycle" (resolved), "file": {"name",
+  // "format", "sha256", "bytes"}, "channels", "meta", "measured"} (testcell/testrun.h).
+  Result<storage::PutOutcome> StoreTestRun(storage::Database& db, std::string_view name, const TestRunUpload& upload,
+                                           std::string_view created_by);
   // A calibration version (content: its canonical JSON document).
   Result<storage::CalibrationPut> StoreCalibration(storage::Database& db, const storage::NewCalibration& calibration);
 
@@ -84,6 +101,11 @@ class Catalog {
                                                     std::int64_t version);
   Result<std::shared_ptr<const CalibrationVersion>> Calibration(storage::Database& db, std::string_view name,
                                                                 std::int64_t version);
+  Result<std::shared_ptr<const TestRunVersion>> TestRun(storage::Database& db, std::string_view name,
+                                                        std::int64_t version);
+  // What testcell::EvaluateTestRun needs for a stored test run: its vehicle model, its
+  // cycle laid out and its meta (no calibration: set one to simulate).
+  Result<testcell::TestRunInputs> TestRunInputsFor(storage::Database& db, const TestRunVersion& run);
   // A resolved cycle ready to run (plain or composite, laid out once and cached).
   Result<std::shared_ptr<const ReadyCycle>> Ready(storage::Database& db, const codec::ResolvedCycle& cycle);
 
@@ -137,6 +159,7 @@ class Catalog {
   DecodedCache<CycleVersion> cycles_;
   DecodedCache<CalibrationVersion> calibrations_;
   DecodedCache<ReadyCycle> ready_;
+  DecodedCache<TestRunVersion> testruns_;
   mutable std::atomic<std::uint64_t> decodes_[std::size(kDocumentKinds)] = {};
 };
 

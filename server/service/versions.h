@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -22,18 +23,21 @@
 #include "core/vehicle.h"
 #include "server/codec/calibration_json.h"
 #include "server/codec/model_json.h"
+#include "server/codec/reference_json.h"
 #include "server/storage/versioned_repository.h"
+#include "server/testcell/testrun_meta.h"
 
 namespace hevcal::service {
 
 using Json = nlohmann::json;
 
 // The kinds of stored documents, for decode counting.
-enum class DocumentKind { kEngine, kMotor, kBattery, kVehicle, kCycle, kCalibration };
+enum class DocumentKind { kEngine, kMotor, kBattery, kVehicle, kCycle, kCalibration, kTestRun };
 inline constexpr DocumentKind kDocumentKinds[] = {DocumentKind::kEngine,  DocumentKind::kMotor,
                                                   DocumentKind::kBattery, DocumentKind::kVehicle,
-                                                  DocumentKind::kCycle,   DocumentKind::kCalibration};
-// "engine", "motor", "battery", "vehicle", "cycle", "calibration".
+                                                  DocumentKind::kCycle,   DocumentKind::kCalibration,
+                                                  DocumentKind::kTestRun};
+// "engine", "motor", "battery", "vehicle", "cycle", "calibration", "testrun".
 std::string_view DocumentKindName(DocumentKind kind);
 DocumentKind MapDocumentKind(codec::MapKind kind);
 
@@ -81,6 +85,20 @@ struct CalibrationVersion {
   std::string note;
   std::shared_ptr<const Json> content;
   codec::CalibrationDocument document;  // document.calibration.name is "name vN"
+};
+
+// A measured test-cell run's version (issue 14): what it was bound to at upload, its meta
+// and the uploaded file's bytes (decoded again for each evaluation; the stored content
+// holds the measured summary).
+struct TestRunVersion {
+  storage::VersionInfo info;
+  std::shared_ptr<const Json> content;
+  codec::ResolvedVersion vehicle;
+  std::optional<codec::ResolvedVersion> calibration;  // what the car ran, when given
+  codec::ResolvedCycle cycle;
+  testcell::TestRunMeta meta;
+  std::string file_name;
+  std::shared_ptr<const std::string> file;
 };
 
 }  // namespace hevcal::service

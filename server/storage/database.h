@@ -63,6 +63,8 @@ class Statement {
   Statement& Bind(int index, const char* text) { return Bind(index, std::string_view(text)); }
   Statement& Bind(int index, const std::string& text) { return Bind(index, std::string_view(text)); }
   Statement& BindNull(int index);
+  // Binary bytes (a BLOB column); read back with ColumnText().
+  Statement& BindBlob(int index, std::string_view bytes);
 
   // Binds all arguments in order from index 1.
   template <typename... Args>

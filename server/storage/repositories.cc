@@ -17,6 +17,31 @@ const VersionedRepository& CycleRepository() {
   return repository;
 }
 
+const VersionedRepository& TestRunRepository() {
+  static const VersionedRepository repository("testruns", /*has_kind=*/false);
+  return repository;
+}
+
+Status RecordTestRunFile(Database& db, std::string_view name, std::int64_t version, const TestRunFile& file) {
+  HEVCAL_ASSIGN_OR_RETURN(Statement insert,
+                          db.Prepare("INSERT OR IGNORE INTO testrun_files (name, version, file_name, sha256, bytes) "
+                                     "VALUES (?1, ?2, ?3, ?4, ?5)"));
+  insert.BindAll(name, version, file.file_name, file.sha256);
+  insert.BindBlob(5, file.bytes);
+  return insert.Run();
+}
+
+Result<TestRunFile> GetTestRunFile(Database& db, std::string_view name, std::int64_t version) {
+  HEVCAL_ASSIGN_OR_RETURN(Statement select,
+                          db.Prepare("SELECT file_name, sha256, bytes FROM testrun_files WHERE name = ?1 AND version = ?2"));
+  select.BindAll(name, version);
+  HEVCAL_ASSIGN_OR_RETURN(const bool row, select.Step());
+  if (!row) {
+    return Status::NotFound("test run '" + std::string(name) + "' version " + std::to_string(version) + " has no file");
+  }
+  return TestRunFile{select.ColumnString(0), select.ColumnString(1), select.ColumnString(2)};
+}
+
 bool IsMapKind(std::string_view kind) {
   for (const auto k : kMapKinds) {
     if (k == kind) return true;

@@ -23,6 +23,8 @@ const VersionedRepository& MapRepository();
 // Vehicles and cycles, keyed by name (pass an empty kind).
 const VersionedRepository& VehicleRepository();
 const VersionedRepository& CycleRepository();
+// Measured test-cell runs, keyed by name; the uploaded file of each version beside it.
+const VersionedRepository& TestRunRepository();
 
 // True for "engine", "motor", "battery".
 bool IsMapKind(std::string_view kind);
@@ -40,6 +42,17 @@ Status RecordVehicleMaps(Database& db, std::string_view vehicle_name,
                          std::int64_t vehicle_version, const std::vector<MapRef>& maps);
 Result<std::vector<MapRef>> VehicleMaps(Database& db, std::string_view vehicle_name,
                                         std::int64_t vehicle_version);
+
+// The file a test-run version was decoded from (inside its write transaction; a version
+// that already has its file keeps it).
+struct TestRunFile {
+  std::string file_name;
+  std::string sha256;
+  std::string bytes;
+};
+Status RecordTestRunFile(Database& db, std::string_view name, std::int64_t version, const TestRunFile& file);
+// kNotFound when the version has no file.
+Result<TestRunFile> GetTestRunFile(Database& db, std::string_view name, std::int64_t version);
 
 }  // namespace hevcal::storage
 

@@ -78,6 +78,8 @@ Result<TestRunReport> EvaluateTestRun(std::string_view file_bytes, const TestRun
   o.segments = inputs.cycle.segments;
   o.record_timeseries = true;
   o.metrics = inputs.params.metrics;
+  o.cancel = inputs.control.cancel;
+  o.progress = inputs.control.progress;
   HEVCAL_ASSIGN_OR_RETURN(SimulationResult simulated, sim.Run(inputs.cycle.cycle, o));
   HEVCAL_ASSIGN_OR_RETURN(SimulationComparison comparison,
                           CompareWithSimulation(report.measured, simulated, inputs.cycle.segments));
@@ -173,6 +175,101 @@ Json TestRunReportToJson(const TestRunReport& r, const TestRunInputs& inputs) {
     j["table"] = codec::SweepTableToJson(CompareMeasuredRuns(columns, 0));
   }
   return j;
+}
+
+Json MeasuredTraceColumnsJson(const MeasuredTrace& t) {
+  const auto column = [](const std::vector<double>& values, double scale) {
+    Json c = Json::array();
+    for (double v : values) c.push_back(Num(v * scale));
+    return c;
+  };
+  Json gear = Json::array();
+  for (int g : t.gear) gear.push_back(g > 0 ? Json(g) : Json(nullptr));
+  Json on = Json::array();
+  for (uint8_t e : t.engine_on) on.push_back(e != 0);
+  const bool has_app = std::any_of(t.app.begin(), t.app.end(), [](double v) { return std::isfinite(v); });
+  const bool has_gear = std::any_of(t.gear.begin(), t.gear.end(), [](int g) { return g > 0; });
+  Json signals = Json::array();
+  Json data = Json::array();
+  const auto add = [&](const char* name, const char* unit, Json values) {
+    signals.push_back({{"name", name}, {"unit", unit}});
+    data.push_back(std::move(values));
+  };
+  add("time_s", "s", column(t.time_s, 1.0));
+  add("target_speed_kph", "km/h", column(t.target_mps, 3.6));
+  add("speed_kph", "km/h", column(t.speed_mps, 3.6));
+  add("app_pct", "%", has_app ? column(t.app, 100.0) : Json(std::vector<std::nullptr_t>(t.time_s.size(), nullptr)));
+  add("gear", "-", has_gear ? std::move(gear) : Json(std::vector<std::nullptr_t>(t.time_s.size(), nullptr)));
+  add("engine_on", "-", std::move(on));
+  add("soc_pct", "%", column(t.soc, 100.0));
+  return Json{{"signals", std::move(signals)}, {"data", std::move(data)}};
+}
+
+std::string ColumnsJsonToCsv(const Json& series) {
+  const Json& signals = series.at("signals");
+  const Json& data = series.at("data");
+  std::string out;
+  for (std::size_t i = 0; i < signals.size(); ++i) {
+    if (i) out += ',';
+    out += signals[i].value("name", "");
+  }
+  out += '\n';
+  const std::size_t rows = data.empty() ? 0 : data[0].size();
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      if (i) out += ',';
+      const Json& v = r < data[i].size() ? data[i][r] : Json(nullptr);
+      if (v.is_boolean()) {
+        out += v.get<bool>() ? '1' : '0';
+      } else if (!v.is_null()) {
+        out += v.dump();
+      }
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+Result<std::string> MeasuredColumnsToCsv(const Json& columns) {
+  if (!columns.is_object() || columns.empty()) {
+    return Status::FieldError("/columns", "expected an object of columns ({\"time_s\": [...], \"speed [km/h]\": [...]})");
+  }
+  std::vector<std::pair<std::string, const Json*>> cols;
+  std::size_t rows = 0;
+  for (auto it = columns.begin(); it != columns.end(); ++it) {
+    const std::string pointer = "/columns/" + it.key();
+    if (!it->is_array()) return Status::FieldError(pointer, "expected an array of numbers");
+    if (it.key().find_first_of(",\"\r\n") != std::string::npos) {
+      return Status::FieldError(pointer, "a column name may not hold a comma, a quote or a line break");
+    }
+    if (!cols.empty() && it->size() != rows) {
+      return Status::FieldError(pointer, std::to_string(it->size()) + " values, but '" + cols.front().first + "' has " +
+                                             std::to_string(rows));
+    }
+    rows = it->size();
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const Json& v = (*it)[i];
+      if (!v.is_null() && !v.is_number()) {
+        return Status::FieldError(pointer + "/" + std::to_string(i), "expected a number or null");
+      }
+    }
+    cols.emplace_back(it.key(), &*it);
+  }
+  std::string out;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    if (c) out += ',';
+    out += cols[c].first;
+  }
+  out += '\n';
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (c) out += ',';
+      const Json& v = (*cols[c].second)[r];
+      if (!v.is_null()) out += v.dump();
+    }
+    out += '\n';
+  }
+  return out;
 }
 
 }  // namespace hevcal::testcell

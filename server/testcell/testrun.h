@@ -31,6 +31,8 @@
 #ifndef HEVCAL_SERVER_TESTCELL_TESTRUN_H_
 #define HEVCAL_SERVER_TESTCELL_TESTRUN_H_
 
+#include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +52,11 @@
 
 namespace hevcal::testcell {
 
+struct TestRunProgress {
+  const std::atomic<bool>* cancel = nullptr;  // stops the simulation (kCancelled)
+  std::function<void(double)> progress;       // fraction 0..1 of the simulation
+};
+
 // The cycle the run drove: its trace and, for composites, the segments (core/composite_cycle.h).
 using TestRunCycle = ReadyCycle;
 
@@ -60,6 +67,7 @@ struct TestRunInputs {
   TestRunMeta meta;
   std::optional<double> initial_soc;        // fraction; overrides the measured one for the simulation
   MeasuredMetricsParams params;
+  TestRunProgress control;
 };
 
 struct TestRunReport {
@@ -78,6 +86,19 @@ Result<TestRunReport> EvaluateTestRun(std::string_view file_bytes, const TestRun
 Json MeasuredSummaryToJson(const MeasuredMetrics& m, const TestRunCycle& cycle, const MetricsParams& metrics = {});
 Json ComparisonToJson(const SimulationComparison& c, const std::vector<std::string>& segment_names);
 Json TestRunReportToJson(const TestRunReport& r, const TestRunInputs& inputs);
+
+// The measurement on the cycle's points (MeasuredMetrics::trace) in the column layout of a
+// simulated run's time series (codec/run_json.h TimeSeriesColumnsJson()): {"signals":
+// [{"name","unit"}], "data": [[...]]} with time_s, target_speed_kph, speed_kph, app_pct,
+// gear, engine_on, soc_pct (null where a signal was not measured).
+Json MeasuredTraceColumnsJson(const MeasuredTrace& trace);
+// Column JSON as CSV: a header of the signal names, one row per sample, null as empty.
+std::string ColumnsJsonToCsv(const Json& series);
+
+// A measured run given as JSON columns ({"time_s": [...], "speed [km/h]": [...], ...}:
+// names as a CSV header would have them, numbers or null) as the CSV text the file
+// decoder reads. Errors at "/columns/NAME[/i]".
+Result<std::string> MeasuredColumnsToCsv(const Json& columns);
 
 }  // namespace hevcal::testcell
 

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "server/mdf4/mdf4_reader.h"
 #include "tests/api/job_helpers.h"
 #include "tests/api/server_fixture.h"
 
@@ -199,6 +200,29 @@ TEST_F(JobsApiTest, ThirtyConcurrentSimulateJobsAllSucceedAndStoreTheirRuns) {
   EXPECT_EQ(series["data"][0].size(), rows);
   EXPECT_EQ(series["data"].size(), series["signals"].size());
   EXPECT_EQ(server().Get(run_path + "/timeseries?format=xml").status, 400);
+  // MDF4: the reader finds every signal but time_s (the master) with the JSON's values.
+  const HttpResult mf4 = server().Get(run_path + "/timeseries?format=mf4");
+  ASSERT_EQ(mf4.status, 200);
+  EXPECT_EQ(mf4.Header("content-type"), "application/octet-stream");
+  EXPECT_NE(mf4.Header("content-disposition").find(".mf4"), std::string::npos);
+  const auto file = mdf4::ParseMdf4(mf4.body);
+  ASSERT_TRUE(file.ok()) << file.status().message();
+  ASSERT_EQ(file->groups.size(), 1u);
+  const mdf4::ChannelGroup& group = file->groups[0];
+  EXPECT_EQ(group.time_s.size(), rows);
+  ASSERT_EQ(group.channels.size() + 1, series["signals"].size());
+  for (std::size_t i = 1; i < series["signals"].size(); ++i) {
+    EXPECT_EQ(group.channels[i - 1].name, series["signals"][i]["name"]);
+  }
+  const auto soc = file->Find("soc_pct");
+  ASSERT_TRUE(soc.ok());
+  const Json& soc_json = series["data"][13];
+  ASSERT_EQ(series["signals"][13]["name"], "soc_pct");
+  EXPECT_NEAR(soc->channel->values.back(), soc_json.back().get<double>(), 1e-9);
+  EXPECT_EQ(soc->channel->unit, "%");
+  const auto mode = file->Find("mode");
+  ASSERT_TRUE(mode.ok());
+  EXPECT_NE(mode->channel->comment.find("1 ev"), std::string::npos);
   const HttpResult traces = server().Get(run_path + "/plots/traces.svg");
   ASSERT_EQ(traces.status, 200);
   EXPECT_EQ(traces.Header("content-type"), "image/svg+xml");

@@ -113,7 +113,20 @@ try {
   await expect('GET', '/api/v1/calibrations/{name}/versions/{version}/export', '/api/v1/calibrations/cal/versions/1/export?format=json', 200);
   await expect('GET', '/api/v1/runs/{id}', `/api/v1/runs/${simulated.result.run_id}`, 200);
   await expect('GET', '/api/v1/runs', '/api/v1/runs', 200);
-  await expect('GET', '/api/v1/runs/{id}/timeseries', `/api/v1/runs/${simulated.result.run_id}/timeseries`, 200);
+  const series = await expect('GET', '/api/v1/runs/{id}/timeseries', `/api/v1/runs/${simulated.result.run_id}/timeseries`, 200);
+  // The simulated run back as a measured test run (JSON columns), and its comparison job.
+  const columns = {};
+  series.signals.forEach((s, i) => { if (s.name !== 'mode') columns[s.name] = series.data[i].map((v) => (typeof v === 'boolean' ? Number(v) : v)); });
+  await expect('POST', '/api/v1/testruns/{name}', '/api/v1/testruns/cell', 201,
+    {body: {meta: {vehicle: 'p3-camaro-demo', cycle: 'udds', calibration: 'cal'}, columns}});
+  await expect('GET', '/api/v1/testruns', '/api/v1/testruns', 200);
+  await expect('GET', '/api/v1/testruns/{name}', '/api/v1/testruns/cell', 200);
+  await expect('GET', '/api/v1/testruns/{name}/versions/{version}', '/api/v1/testruns/cell/versions/1', 200);
+  await expect('GET', '/api/v1/testruns/{name}/versions/{version}/timeseries', '/api/v1/testruns/cell/versions/1/timeseries', 200);
+  const compare = await expect('POST', '/api/v1/jobs', '/api/v1/jobs', 202, {body: {type: 'testrun', testrun: 'cell'}});
+  const compared = await wait(compare.id);
+  check(compared.status === 'succeeded', `the testrun job succeeds: ${JSON.stringify(compared.error)}`);
+  await expect('GET', '/api/v1/jobs/{id}', `/api/v1/jobs/${compare.id}`, 200);
   await expect('POST', '/api/v1/tokens', '/api/v1/tokens', 201, {body: {role: 'viewer', name: 'schema-check'}});
   await expect('GET', '/api/v1/tokens', '/api/v1/tokens', 200);
   await expect('GET', '/api/v1/whoami', '/api/v1/whoami', 200, {token: server.tokens.vehicle});
