@@ -55,9 +55,9 @@ hevcal_layer(mdf4 SOURCES
 
 hevcal_layer(codec SOURCES
   codec/calibration_json.cc codec/csv.cc codec/cycle_text.cc codec/delimited_text.cc codec/dp_json.cc
-  codec/json_parse.cc codec/json_reader.cc codec/map_form.cc codec/model_json.cc codec/problem_json.cc
-  codec/reference_json.cc codec/run_json.cc codec/schedule_json.cc codec/schemas.cc codec/timeseries_mdf4.cc
-  codec/unit_text.cc
+  codec/json_parse.cc codec/json_reader.cc codec/label_profile.cc codec/label_profile_json.cc codec/map_form.cc
+  codec/model_json.cc codec/problem_json.cc codec/reference_json.cc codec/run_json.cc codec/schedule_json.cc
+  codec/schemas.cc codec/timeseries_mdf4.cc codec/unit_text.cc
   LINKS hevcal_util hevcal_mdf4 nlohmann_json::nlohmann_json)
 
 # server/testcell: measured test-cell runs (CSV/TSV and MDF4 files, their meta) against
@@ -86,14 +86,20 @@ hevcal_layer(storage SOURCES
 target_sources(hevcal_storage PRIVATE ${HEVCAL_EMBEDDED_MIGRATIONS})
 
 hevcal_layer(export SOURCES
-  export/c_header_writer.cc export/calibration_export.cc export/cdfx_writer.cc export/csv_writer.cc
-  export/dcm_writer.cc export/export_input.cc export/export_tables.cc export/matlab_writer.cc
+  export/a2l_writer.cc export/c_header_writer.cc export/calibration_export.cc export/cdfx_writer.cc
+  export/csv_sections_writer.cc export/csv_writer.cc export/dcm_writer.cc export/ecu_model.cc
+  export/export_input.cc export/export_tables.cc export/matlab_writer.cc
   export/svg_canvas.cc export/svg_schedule_plots.cc export/svg_traces.cc
   LINKS hevcal_codec)
 
 hevcal_layer(optimize SOURCES
   optimize/calibration_optimizer.cc optimize/optimize_json.cc
   LINKS hevcal_codec PkgConfig::NLOPT)
+
+# Ed25519 release manifests (OpenSSL EVP) and the key store beside the database.
+hevcal_layer(signing SOURCES
+  signing/ed25519.cc signing/key_store.cc signing/release_manifest.cc signing/release_signer.cc
+  LINKS hevcal_export OpenSSL::Crypto)
 
 hevcal_layer(auth SOURCES
   auth/authenticator.cc auth/roles.cc
@@ -104,8 +110,8 @@ hevcal_layer(config SOURCES
   LINKS hevcal_util nlohmann_json::nlohmann_json)
 
 hevcal_layer(service SOURCES
-  service/catalog.cc service/content_cache.cc service/export_cache.cc
-  LINKS hevcal_storage hevcal_export hevcal_optimize hevcal_testcell)
+  service/catalog.cc service/content_cache.cc service/export_cache.cc service/releases.cc
+  LINKS hevcal_storage hevcal_export hevcal_optimize hevcal_signing hevcal_testcell)
 
 hevcal_layer(jobs SOURCES
   jobs/dp_job.cc jobs/generate_job.cc jobs/job_fields.cc jobs/job_queue.cc jobs/optimize_job.cc
@@ -119,14 +125,14 @@ hevcal_layer(http SOURCES
 
 hevcal_layer(api SOURCES
   api/calibration_diff.cc api/calibration_routes.cc api/cycle_routes.cc api/job_routes.cc api/map_routes.cc
-  api/openapi.cc api/route_util.cc api/routes.cc api/run_routes.cc api/system_routes.cc api/testrun_routes.cc api/token_routes.cc
+  api/openapi.cc api/profile_routes.cc api/route_util.cc api/routes.cc api/run_routes.cc api/signing_routes.cc api/system_routes.cc api/testrun_routes.cc api/token_routes.cc
   api/vehicle_routes.cc api/versioned_routes.cc
   LINKS hevcal_http hevcal_jobs hevcal_config)
 
 hevcal_layer(cli SOURCES
   cli/args.cc cli/commands.cc cli/dp_command.cc cli/export_command.cc cli/generate_command.cc cli/import.cc
   cli/migrate.cc cli/optimize_command.cc cli/run_inputs.cc cli/seed.cc cli/seed_modal_cycles.cc
-  cli/seed_synthetic_demo.cc cli/serve.cc cli/simulate_command.cc cli/testrun_command.cc cli/token.cc
+  cli/seed_synthetic_demo.cc cli/serve.cc cli/simulate_command.cc cli/testrun_command.cc cli/token.cc cli/verify_command.cc
   LINKS hevcal_api)
 
 # Everything below main, for the tests and benchmarks (target_link_libraries(X hevcal_server)).

@@ -88,6 +88,10 @@ class Catalog {
   // "format", "sha256", "bytes"}, "channels", "meta", "measured"} (testcell/testrun.h).
   Result<storage::PutOutcome> StoreTestRun(storage::Database& db, std::string_view name, const TestRunUpload& upload,
                                            std::string_view created_by);
+  // A label profile (codec/label_profile_json.h); the name "default" is the built-in
+  // profile's and cannot be stored.
+  Result<storage::PutOutcome> StoreLabelProfile(storage::Database& db, std::string_view name, const Json& body,
+                                                std::string_view created_by);
   // A calibration version (content: its canonical JSON document).
   Result<storage::CalibrationPut> StoreCalibration(storage::Database& db, const storage::NewCalibration& calibration);
 
@@ -106,6 +110,9 @@ class Catalog {
   // What testcell::EvaluateTestRun needs for a stored test run: its vehicle model, its
   // cycle laid out and its meta (no calibration: set one to simulate).
   Result<testcell::TestRunInputs> TestRunInputsFor(storage::Database& db, const TestRunVersion& run);
+  // `version` 0: the latest (looked up, not cached under 0).
+  Result<std::shared_ptr<const ProfileVersion>> LabelProfile(storage::Database& db, std::string_view name,
+                                                             std::int64_t version);
   // A resolved cycle ready to run (plain or composite, laid out once and cached).
   Result<std::shared_ptr<const ReadyCycle>> Ready(storage::Database& db, const codec::ResolvedCycle& cycle);
 
@@ -158,6 +165,7 @@ class Catalog {
   DecodedCache<VehicleVersion> vehicles_;
   DecodedCache<CycleVersion> cycles_;
   DecodedCache<CalibrationVersion> calibrations_;
+  DecodedCache<ProfileVersion> profiles_;
   DecodedCache<ReadyCycle> ready_;
   DecodedCache<TestRunVersion> testruns_;
   mutable std::atomic<std::uint64_t> decodes_[std::size(kDocumentKinds)] = {};

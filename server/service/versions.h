@@ -22,6 +22,7 @@
 #include "core/motor.h"
 #include "core/vehicle.h"
 #include "server/codec/calibration_json.h"
+#include "server/codec/label_profile.h"
 #include "server/codec/model_json.h"
 #include "server/codec/reference_json.h"
 #include "server/storage/versioned_repository.h"
@@ -32,12 +33,12 @@ namespace hevcal::service {
 using Json = nlohmann::json;
 
 // The kinds of stored documents, for decode counting.
-enum class DocumentKind { kEngine, kMotor, kBattery, kVehicle, kCycle, kCalibration, kTestRun };
-inline constexpr DocumentKind kDocumentKinds[] = {DocumentKind::kEngine,  DocumentKind::kMotor,
-                                                  DocumentKind::kBattery, DocumentKind::kVehicle,
-                                                  DocumentKind::kCycle,   DocumentKind::kCalibration,
-                                                  DocumentKind::kTestRun};
-// "engine", "motor", "battery", "vehicle", "cycle", "calibration", "testrun".
+enum class DocumentKind { kEngine, kMotor, kBattery, kVehicle, kCycle, kCalibration, kLabelProfile, kTestRun };
+inline constexpr DocumentKind kDocumentKinds[] = {DocumentKind::kEngine,       DocumentKind::kMotor,
+                                                  DocumentKind::kBattery,      DocumentKind::kVehicle,
+                                                  DocumentKind::kCycle,        DocumentKind::kCalibration,
+                                                  DocumentKind::kLabelProfile, DocumentKind::kTestRun};
+// "engine", "motor", "battery", "vehicle", "cycle", "calibration", "label_profile", "testrun".
 std::string_view DocumentKindName(DocumentKind kind);
 DocumentKind MapDocumentKind(codec::MapKind kind);
 
@@ -99,6 +100,13 @@ struct TestRunVersion {
   testcell::TestRunMeta meta;
   std::string file_name;
   std::shared_ptr<const std::string> file;
+};
+
+// A label profile version (issue 15): how exports name, type and lay out the calibration.
+struct ProfileVersion {
+  storage::VersionInfo info;
+  std::shared_ptr<const Json> content;
+  codec::LabelProfile profile;  // validated; profile.name is the stored name
 };
 
 }  // namespace hevcal::service

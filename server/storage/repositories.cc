@@ -17,6 +17,12 @@ const VersionedRepository& CycleRepository() {
   return repository;
 }
 
+const VersionedRepository& LabelProfileRepository() {
+  static const VersionedRepository repository("label_profiles", /*has_kind=*/false);
+  return repository;
+}
+
+
 const VersionedRepository& TestRunRepository() {
   static const VersionedRepository repository("testruns", /*has_kind=*/false);
   return repository;

@@ -1,4 +1,4 @@
--- 0003_testruns: measured test-cell runs (issue 14) as versioned documents. `content` is the
+-- 0004_testruns: measured test-cell runs (issue 14) as versioned documents. `content` is the
 -- canonical JSON (the resolved vehicle, calibration and cycle versions, the meta, the
 -- channels used and the measured summary; its SHA-256 in `sha256`); the uploaded file's
 -- bytes are kept beside it in testrun_files, one row per version, never changed.
