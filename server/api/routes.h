@@ -24,6 +24,7 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services);      
 void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services);  // /api/v1/calibrations
 void RegisterSigningKeyRoutes(http::Router& router, const ApiServices& services);  // /api/v1/signing-keys
 void RegisterRunRoutes(http::Router& router, const ApiServices& services);      // /api/v1/runs
+void RegisterTestRunRoutes(http::Router& router, const ApiServices& services);  // /api/v1/testruns
 void RegisterStaticFiles(http::Router& router, const ApiServices& services);    // web/ (fallback)
 
 // All of the above, in the order of the table in routes.cc.

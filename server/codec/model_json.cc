@@ -369,51 +369,19 @@ Result<DriveCycle> CycleFromJson(const Json& j, std::string fallback_name) {
   // The other speed columns, if present, are accepted and ignored.
   r.Raw("speed_kph");
   r.Raw("speed_mph");
+  std::vector<double> grade = r.OptNumbers("grade_pct", Pct2Frac);
   HEVCAL_RETURN_IF_ERROR(r.Finish());
-  return DriveCycle::Create(std::move(name), std::move(t), std::move(v));
+  return DriveCycle::Create(std::move(name), std::move(t), std::move(v), std::move(grade));
 }
 
 Json CycleToJson(const DriveCycle& c) {
-  return Json{{"name", c.name()}, {"time_s", c.time_s()}, {"speed_mps", Rounded(c.speed_mps())}};
+  Json j{{"name", c.name()}, {"time_s", c.time_s()}, {"speed_mps", Rounded(c.speed_mps())}};
+  if (!c.grade().empty()) j["grade_pct"] = Rounded(c.grade(), ToPct);
+  return j;
 }
 
-Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name) {
-  const std::vector<TextLine> lines = ContentLines(text);
-  if (lines.empty()) return Status::InvalidArgument("line 1: empty file (expected a header time_s,speed_mps)");
-  const std::string at_header = "line " + std::to_string(lines[0].number);
-  const std::vector<std::string> header = SplitCsvLine(lines[0].text);
-  int t_col = -1;
-  int v_col = -1;
-  double scale = 1.0;
-  int v_rank = 99;
-  for (size_t c = 0; c < header.size(); ++c) {
-    const std::string h = AsciiLower(header[c]);
-    if (h == "time_s" || h == "time" || h == "t_s") t_col = static_cast<int>(c);
-    if (h == "speed_mps" && v_rank > 0) { v_col = static_cast<int>(c); scale = 1.0; v_rank = 0; }
-    if (h == "speed_kph" && v_rank > 1) { v_col = static_cast<int>(c); scale = 1.0 / 3.6; v_rank = 1; }
-    if (h == "speed_mph" && v_rank > 2) { v_col = static_cast<int>(c); scale = units::kMpsPerMph; v_rank = 2; }
-  }
-  if (t_col < 0) return Status::InvalidArgument(at_header + ": header has no time_s column");
-  if (v_col < 0) return Status::InvalidArgument(at_header + ": header has no speed_mps, speed_kph or speed_mph column");
-  const size_t tc = static_cast<size_t>(t_col);
-  const size_t vc = static_cast<size_t>(v_col);
-  std::vector<double> t;
-  std::vector<double> v;
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const std::string at = "line " + std::to_string(lines[i].number);
-    const std::vector<std::string> f = SplitCsvLine(lines[i].text);
-    if (f.size() < std::max(tc, vc) + 1) {
-      return Status::InvalidArgument(at + ": expected " + std::to_string(header.size()) + " columns, got " +
-                                     std::to_string(f.size()));
-    }
-    const auto tv = ParseNumber(f[tc]);
-    const auto vv = ParseNumber(f[vc]);
-    if (!tv) return Status::InvalidArgument(at + ", " + header[tc] + ": not a number ('" + f[tc] + "')");
-    if (!vv) return Status::InvalidArgument(at + ", " + header[vc] + ": not a number ('" + f[vc] + "')");
-    t.push_back(*tv);
-    v.push_back(*vv * scale);
-  }
-  return DriveCycle::Create(std::move(name), std::move(t), std::move(v));
+Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name, const CycleTextOptions& options) {
+  return CycleFromTable(text, std::move(name), options);
 }
 
 Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
@@ -448,7 +416,7 @@ Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
   return DriveCycle::Create(std::move(name), std::move(t), std::move(v));
 }
 
-Result<DriveCycle> CycleFromText(std::string_view text, std::string name) {
+Result<DriveCycle> CycleFromText(std::string_view text, std::string name, const CycleTextOptions& options) {
   const auto first = text.find_first_not_of(" \t\r\n\xef\xbb\xbf");
   if (first != std::string_view::npos && text[first] == '{') {
     Json j = Json::parse(text, nullptr, false);
@@ -458,7 +426,7 @@ Result<DriveCycle> CycleFromText(std::string_view text, std::string name) {
   if (AsciiLower(text.substr(0, std::min<size_t>(text.size(), 4096))).find("test time") != std::string::npos) {
     return CycleFromEpaText(text, std::move(name));
   }
-  return CycleFromCsv(text, std::move(name));
+  return CycleFromCsv(text, std::move(name), options);
 }
 
 }  // namespace hevcal::codec

@@ -28,8 +28,11 @@
 #ifndef HEVCAL_SERVER_CODEC_RUN_JSON_H_
 #define HEVCAL_SERVER_CODEC_RUN_JSON_H_
 
+#include <array>
+#include <cstddef>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -80,6 +83,11 @@ std::span<const TimeSeriesSignal> TimeSeriesSignals();
 std::span<const std::string_view> TimeSeriesCharts();
 // {"signals": [{"name", "unit", "label", "chart", "stepped"}, ...], "charts": [...]}
 Json TimeSeriesSignalsJson();
+
+// The numeric signals of a row (all of TimeSeriesSignals() but the last, "mode"), in their
+// order and units: the one conversion the CSV, JSON and MDF4 (timeseries_mdf4.h) forms read.
+inline constexpr std::size_t kTimeSeriesNumericSignals = 15;
+std::array<double, kTimeSeriesNumericSignals> TimeSeriesValues(const TimeSeriesRow& r);
 
 std::string TimeSeriesToCsv(std::span<const TimeSeriesRow> rows);
 // {name: [values...], ...}
