@@ -6,8 +6,12 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
+
+#include "core/limits.h"
+#include "core/parallel.h"
 
 namespace hevcal {
 namespace {
@@ -15,7 +19,6 @@ namespace {
 constexpr double kInfeasibleThresholdG = 1e20;
 constexpr double kGridSnap = 1e-9;
 constexpr int kPollSteps = 16;
-constexpr long long kMaxMemoryBytes = 2LL << 30;
 
 // One (sub-)step of the trace.
 struct StepInput {
@@ -60,6 +63,24 @@ std::vector<StepInput> BuildSteps(const DriveCycle& cycle, double max_step_s) {
     }
   }
   return steps;
+}
+
+// The SOC grid's extent: k_down points below the initial SOC and k_up above, soc_step apart,
+// within the window clipped to the battery's (whole numbers, as doubles so that a tiny step
+// cannot overflow an int before the size check).
+struct SocGridSpan {
+  double k_down = 0.0;
+  double k_up = 0.0;
+};
+
+SocGridSpan SocGrid(const DpParams& params, const BatteryModel& bat) {
+  const double s0 = params.initial_soc;
+  const double lo_limit = params.soc_window > 0 ? std::max(bat.soc_min(), s0 - params.soc_window) : bat.soc_min();
+  const double hi_limit = params.soc_window > 0 ? std::min(bat.soc_max(), s0 + params.soc_window) : bat.soc_max();
+  SocGridSpan span;
+  span.k_down = std::max(0.0, std::floor((s0 - lo_limit) / params.soc_step + 1e-9));
+  span.k_up = std::max(0.0, std::floor((hi_limit - s0) / params.soc_step + 1e-9));
+  return span;
 }
 
 // The motor torques tried in a step: the grid between the limits and 0 in traction (the
@@ -386,6 +407,8 @@ Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle) {
   const BatteryModel& bat = vehicle.battery();
   HEVCAL_RETURN_IF_ERROR(bat.CheckInWindow(p.initial_soc, "/initial_soc_pct"));
   if (!(p.soc_step > 0 && p.soc_step <= 0.05)) return Status::FieldError("/soc_step_pct", "must be > 0 and <= 5 %");
+  // Finer is never useful, and the grid's size is computed from it (dp_soc_points bounds it too).
+  if (p.soc_step < 1e-6) return Status::FieldError("/soc_step_pct", "must be at least 0.0001 %");
   if (!(p.soc_window >= 0 && p.soc_window <= 1)) return Status::FieldError("/soc_window_pct", "must be from 0 to 100 %");
   if (p.motor_torque_levels < 2 || p.motor_torque_levels > 401) {
     return Status::FieldError("/motor_torque_levels", "must be from 2 to 401");
@@ -399,7 +422,9 @@ Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle) {
     return Status::FieldError("/initial_gear", "must be from 1 to " + std::to_string(vehicle.gear_count()));
   }
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/max_step_s", p.max_step_s, 0, 3600, false, true));
-  if (p.threads < 0) return Status::FieldError("/threads", "must be >= 0");
+  if (p.threads < 0 || p.threads > ActiveLimits().job_threads) {
+    return ParameterOverLimit("/threads", "job_threads", 0, "(0 = all cores)");
+  }
   for (size_t k = 0; k < p.segments.size(); ++k) {
     const SegmentSpan& s = p.segments[k];
     if (s.segment < 0 || !(s.end_s > s.start_s) || (k > 0 && s.start_s < p.segments[k - 1].end_s)) {
@@ -409,22 +434,57 @@ Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle) {
   return Status::Ok();
 }
 
+DpEstimate EstimateDp(const Vehicle& vehicle, const DriveCycle& cycle, const DpParams& params) {
+  DpEstimate e;
+  const SocGridSpan span = SocGrid(params, vehicle.battery());
+  e.soc_points = span.k_down + span.k_up + 1;
+  const std::vector<double>& ts = cycle.time_s();
+  for (size_t i = 1; i < ts.size(); ++i) e.steps += std::max(1.0, std::ceil((ts[i] - ts[i - 1]) / params.max_step_s - 1e-9));
+  const double slots = 2.0 * vehicle.gear_count();
+  const double candidates_per_step = (vehicle.gear_count() + 1.0) * (params.motor_torque_levels + 2.0);
+  e.memory_bytes = (e.steps + 1) * slots * e.soc_points * sizeof(float) +       // value function
+                   (e.steps + 1) * slots * 2 * sizeof(double) +                   // boundaries
+                   e.steps * (candidates_per_step * 3 * sizeof(double) +          // candidates
+                              sizeof(StepCandidates) + sizeof(StepInput) + (slots + 1) * sizeof(int));
+  e.evaluations = e.steps * e.soc_points * candidates_per_step;
+  return e;
+}
+
+Status CheckDpSize(const Vehicle& vehicle, const DriveCycle& cycle, const DpParams& params) {
+  HEVCAL_RETURN_IF_ERROR(ValidateDpParams(params, vehicle));
+  const DpEstimate e = EstimateDp(vehicle, cycle, params);
+  const char* grid_field = params.soc_window > 0 ? "/soc_step_pct" : "/soc_window_pct";
+  if (e.soc_points < 2) return Status::FieldError("/soc_window_pct", "the SOC grid needs at least two points");
+  const std::string hint = "; coarsen soc_step_pct, narrow soc_window_pct, lower motor_torque_levels or raise max_step_s";
+  if (const Status s = CheckLimit(grid_field, &Limits::dp_soc_points, e.soc_points); !s.ok()) {
+    return Status(s.code(), s.message() + " (SOC grid points: soc_window_pct / soc_step_pct)");
+  }
+  if (const Status s = CheckLimit(grid_field, &Limits::dp_memory_mib, std::ceil(e.memory_bytes / (1 << 20))); !s.ok()) {
+    return Status(s.code(), s.message() + " (estimated memory of the DP" + hint + ")");
+  }
+  if (const Status s = CheckLimit(grid_field, &Limits::dp_evaluations_millions, std::ceil(e.evaluations / 1e6));
+      !s.ok()) {
+    return Status(s.code(), s.message() + " (estimated evaluations of the DP" + hint + ")");
+  }
+  return Status::Ok();
+}
+
 Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const DpParams& params) {
   const Vehicle& veh = pt.vehicle();
   const BatteryModel& bat = veh.battery();
-  HEVCAL_RETURN_IF_ERROR(ValidateDpParams(params, veh));
+  // The size is checked before anything is allocated (the steps included: a cycle's
+  // intervals divided by max_step_s).
+  HEVCAL_RETURN_IF_ERROR(CheckDpSize(veh, cycle, params));
   const int gears = veh.gear_count();
   const int slots = 2 * gears;  // slot (g, e) = 2·(g − 1) + e
 
   // SOC grid anchored at the initial SOC.
   const double s0 = params.initial_soc;
   const double step = params.soc_step;
-  const double lo_limit = params.soc_window > 0 ? std::max(bat.soc_min(), s0 - params.soc_window) : bat.soc_min();
-  const double hi_limit = params.soc_window > 0 ? std::min(bat.soc_max(), s0 + params.soc_window) : bat.soc_max();
-  const int k_down = static_cast<int>(std::floor((s0 - lo_limit) / step + 1e-9));
-  const int k_up = static_cast<int>(std::floor((hi_limit - s0) / step + 1e-9));
+  const SocGridSpan span = SocGrid(params, bat);
+  const int k_down = static_cast<int>(span.k_down);
+  const int k_up = static_cast<int>(span.k_up);
   const int n = k_down + k_up + 1;
-  if (n < 2) return Status::FieldError("/soc_window_pct", "the SOC grid needs at least two points");
   std::vector<double> soc_grid(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) soc_grid[static_cast<size_t>(i)] = s0 + static_cast<double>(i - k_down) * step;
   const double soc_lo = soc_grid.front();
@@ -434,11 +494,6 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
   const size_t nsteps = steps.size();
   const size_t layer = static_cast<size_t>(slots) * static_cast<size_t>(n);
   const long long value_bytes = static_cast<long long>((nsteps + 1) * layer * sizeof(float));
-  if (value_bytes > kMaxMemoryBytes) {
-    return Status::ResourceExhausted("the DP value function would need " + std::to_string(value_bytes >> 20) +
-                                     " MiB (limit " + std::to_string(kMaxMemoryBytes >> 20) +
-                                     " MiB); coarsen soc_step_pct or narrow soc_window_pct");
-  }
 
   DpResult res;
   res.final_soc_min = params.final_soc_min.value_or(s0);
@@ -468,19 +523,21 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
 
   std::vector<StepCandidates> cands(nsteps);
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const int threads = std::max(1, std::min(params.threads > 0 ? params.threads : static_cast<int>(hw), n / 8));
-  res.threads = threads;
+  const int requested_threads =
+      std::max(1, std::min(params.threads > 0 ? params.threads : static_cast<int>(hw), n / 8));
   std::atomic<bool> stop{false};
   auto report = [&](double f) {
     if (params.progress) params.progress(f);
   };
   auto cancelled = [&] { return params.cancel != nullptr && params.cancel->load(std::memory_order_relaxed); };
-  auto run_on_threads = [&](const std::function<void(int)>& fn) {
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<size_t>(threads - 1));
-    for (int w = 1; w < threads; ++w) pool.emplace_back(fn, w);
-    fn(0);
-    for (std::thread& th : pool) th.join();
+  // The team may be smaller than asked when the OS refuses threads (core/parallel.h);
+  // phase 2 splits the grid by the size of its own team.
+  int threads = 1;
+  auto run_on_threads = [&](const std::function<void(int)>& fn, const std::function<void(int)>& ready) {
+    RunOnThreads(requested_threads, [&](int workers) {
+      threads = workers;
+      if (ready) ready(workers);
+    }, fn);
   };
 
   // Phase 1: the candidates of every step, steps handed out one at a time.
@@ -502,7 +559,7 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
         report(0.1 * static_cast<double>(t) / static_cast<double>(nsteps));
       }
     }
-  });
+  }, {});
   if (stop.load()) return Status::Cancelled("dynamic programming cancelled");
   if (const size_t t = bad_step.load(); t < nsteps) {
     const StepInput& s = steps[t];
@@ -515,7 +572,7 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
   // per step. Worker 0 also computes step t's boundaries (from V_{t+1}, complete since the
   // last barrier); the others read them only in step t−1, after the next barrier.
   std::atomic<long long> evaluations{0};
-  std::barrier sync(threads);
+  std::optional<std::barrier<>> sync;
   run_on_threads([&](int w) {
     const int i0 = n * w / threads;
     const int i1 = n * (w + 1) / threads;
@@ -601,10 +658,11 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
         if (cancelled()) stop = true;
         report(0.1 + 0.85 * static_cast<double>(nsteps - tt) / static_cast<double>(nsteps));
       }
-      sync.arrive_and_wait();
+      sync->arrive_and_wait();
     }
     evaluations += local_evals;
-  });
+  }, [&](int workers) { sync.emplace(workers); });
+  res.threads = threads;
   if (stop.load()) return Status::Cancelled("dynamic programming cancelled");
   res.evaluations = evaluations.load();
   long long candidates = 0;

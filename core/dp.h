@@ -74,10 +74,13 @@
 // Memory: the value function of every step is kept for the forward pass, as float:
 // (steps + 1) · 2K · soc_points · 4 bytes (eec, 301 points, 8 gears: 36 MB), plus the
 // candidates (24 bytes each, ≈ 50 per step) and the boundaries (16 bytes per step and
-// state). More than 2 GiB is refused (kResourceExhausted).
+// state). Before anything is allocated, EstimateDp bounds the run from the params, the
+// vehicle and the cycle's times (upper bounds: every gear's full torque grid counted), and
+// CheckDpSize refuses it (kResourceExhausted naming the limit, core/limits.h) over
+// dp_soc_points, dp_memory_mib or dp_evaluations_millions; `threads` is 0..job_threads.
 //
 // SolveDp is thread-safe (it only reads its arguments); it starts and joins its own
-// threads.
+// threads (core/parallel.h: when the OS refuses some, it runs on those it got).
 #ifndef HEVCAL_CORE_DP_H_
 #define HEVCAL_CORE_DP_H_
 
@@ -109,7 +112,7 @@ struct DpParams {
                                          // initial SOC [final_soc_min_pct]
   int initial_gear = 1;                  // [initial_gear]
   double max_step_s = 1.0;               // longer cycle steps are sub-stepped [max_step_s]
-  int threads = 0;                       // backward-pass threads; 0 = all cores
+  int threads = 0;                       // threads, 0..job_threads (core/limits.h); 0 = all cores
   MetricsParams metrics;
   std::vector<SegmentSpan> segments;     // composites, as SimulationOptions::segments
   const std::atomic<bool>* cancel = nullptr;
@@ -118,6 +121,21 @@ struct DpParams {
 
 // Field errors use the JSON names above ("/soc_step_pct: must be > 0").
 Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle);
+
+// The size of a DP run, known before it allocates: SOC grid points, (sub-)steps, memory
+// and backward-pass evaluations (upper bounds). Doubles, so that absurd params cannot
+// overflow. Expects params that pass ValidateDpParams.
+struct DpEstimate {
+  double soc_points = 0.0;
+  double steps = 0.0;
+  double memory_bytes = 0.0;
+  double evaluations = 0.0;
+};
+DpEstimate EstimateDp(const Vehicle& vehicle, const DriveCycle& cycle, const DpParams& params);
+// ValidateDpParams, then the estimate against the limits dp_soc_points, dp_memory_mib and
+// dp_evaluations_millions (kResourceExhausted at /soc_step_pct, or /soc_window_pct when
+// the window is the battery's). SolveDp runs it first; job requests run it at submit.
+Status CheckDpSize(const Vehicle& vehicle, const DriveCycle& cycle, const DpParams& params);
 
 // One step of the optimal trajectory as a vote for the DP-derived shift map.
 struct GearVote {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/limits.h"
+
 namespace hevcal {
 namespace {
 
@@ -175,6 +177,7 @@ Status ValidateDpScheduleParams(const DpScheduleParams& p) {
     HEVCAL_RETURN_IF_ERROR(Axis::Create("/soc_pct", p.soc_layers).status());
     HEVCAL_RETURN_IF_ERROR(CheckRange("/soc_pct", p.soc_layers, 0, 1, false, false));
   }
+  HEVCAL_RETURN_IF_ERROR(CheckScheduleSize(std::max<std::size_t>(1, p.soc_layers.size()), p.app.size(), p.speed_mps.size()));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/soc_target_pct", p.soc_target, 0, 1, false, false));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/hysteresis_kph", p.hysteresis_mps, 0, 100));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/neighbour_weight", p.neighbour_weight, 0, 1));

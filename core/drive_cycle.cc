@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/limits.h"
+
 namespace hevcal {
 
 Result<DriveCycle> DriveCycle::Create(std::string name, std::vector<double> time_s,
                                       std::vector<double> speed_mps) {
   if (time_s.size() < 2) return Status::FieldError("/time_s", "needs at least 2 points");
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/time_s", &Limits::cycle_points, static_cast<double>(time_s.size())));
   if (speed_mps.size() != time_s.size()) {
     return Status::FieldError("/speed_mps", "has " + std::to_string(speed_mps.size()) +
                                                 " values, time_s has " + std::to_string(time_s.size()));
@@ -25,6 +28,7 @@ Result<DriveCycle> DriveCycle::Create(std::string name, std::vector<double> time
       return Status::FieldError("/speed_mps/" + std::to_string(i), "above 150 m/s (check the unit)");
     }
   }
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/time_s", &Limits::cycle_duration_s, time_s.back() - time_s.front()));
   DriveCycle c;
   c.name_ = std::move(name);
   c.time_s_ = std::move(time_s);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "core/limits.h"
 #include "core/table.h"
 #include "core/units.h"
 
@@ -255,6 +256,8 @@ Status ValidateGenerationParams(const GenerationParams& p) {
   }
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/hysteresis_kph", p.hysteresis_mps, 0, 100));
   HEVCAL_RETURN_IF_ERROR(CheckGrid("/soc_pct", p.soc_layers, 0.0, 1.0, true));
+  HEVCAL_RETURN_IF_ERROR(CheckScheduleSize(1, p.app.size(), p.speed_mps.size()));
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/soc_pct", &Limits::soc_layers, static_cast<double>(p.soc_layers.size())));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/soc_target_pct", p.soc_target, 0, 1, false, false));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/current_saturation_a", p.current_saturation_a, 0, 1e4));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/soc_sigma_pct", p.soc_sigma, 0, 1, false, true));
@@ -299,9 +302,14 @@ Result<std::vector<std::vector<int>>> SearchGearMap(const Vehicle& vehicle, cons
   return map;
 }
 
+Status CheckGenerationSize(const GenerationParams& params, bool soc_dependent) {
+  HEVCAL_RETURN_IF_ERROR(ValidateGenerationParams(params));
+  return CheckScheduleSize(soc_dependent ? params.soc_layers.size() : 1, params.app.size(), params.speed_mps.size());
+}
+
 Result<ShiftSchedule> GenerateSchedule(const Vehicle& vehicle, const GenerationParams& params,
                                        bool soc_dependent, const GenerationControl& control) {
-  HEVCAL_RETURN_IF_ERROR(ValidateGenerationParams(params));
+  HEVCAL_RETURN_IF_ERROR(CheckGenerationSize(params, soc_dependent));
   Search search(vehicle, params);
   ShiftSchedule s;
   s.soc_dependent = soc_dependent;

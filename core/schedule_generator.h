@@ -106,8 +106,13 @@ struct GenerationParams {
   double soc_sigma = 0.025;              // σ of the sigmoid, fraction, > 0 [soc_sigma_pct], 2.5 %
 };
 
-// Checks every field; messages name the params JSON field ("/app_pct: ...").
+// Checks every field; messages name the params JSON field ("/app_pct: ..."). The limits
+// (core/limits.h) per axis, on the SOC layers and on the cells of one layer are part of it.
 Status ValidateGenerationParams(const GenerationParams& p);
+// ValidateGenerationParams plus the limit on the cells of the schedule it would generate
+// (layers × APP × speed: one layer when not soc_dependent). GenerateSchedule runs it; job
+// requests run it at submit.
+Status CheckGenerationSize(const GenerationParams& params, bool soc_dependent);
 
 // Progress and cancellation for long runs (the HTTP job queue). Either member may be
 // empty. `progress` receives the fraction done, 0..1, from the calling thread, at most

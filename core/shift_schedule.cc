@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/limits.h"
+
 namespace hevcal {
 namespace {
 
@@ -41,6 +43,8 @@ Status ValidateLines(std::string_view name, const std::vector<std::vector<std::v
 
 Status ValidateShiftSchedule(const ShiftSchedule& s) {
   if (s.gears < 1) return Status::FieldError("/gears", "must be >= 1");
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/gears", &Limits::gears, s.gears));
+  HEVCAL_RETURN_IF_ERROR(CheckScheduleSize(s.soc.size(), s.app.size(), s.speed_mps.size()));
   HEVCAL_ASSIGN_OR_RETURN(Axis app, Axis::Create("/app_pct", s.app));
   HEVCAL_RETURN_IF_ERROR(CheckRange("/app_pct", s.app, 0, 1));
   HEVCAL_ASSIGN_OR_RETURN(Axis speed, Axis::Create("/speed_kph", s.speed_mps));

@@ -8,6 +8,9 @@
 #include <sstream>
 #include <thread>
 
+#include "core/limits.h"
+#include "core/parallel.h"
+
 namespace hevcal {
 
 std::string SweepColumn::Label() const {
@@ -56,6 +59,7 @@ Result<SweepTable> RunSweep(const std::shared_ptr<const Vehicle>& vehicle, const
     }
   }
   const size_t total = spec.calibrations.size() * spec.cycles.size() * spec.initial_socs.size();
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/", &Limits::sweep_columns, static_cast<double>(total)));
   if (spec.reference_column < 0 || static_cast<size_t>(spec.reference_column) >= total) {
     return Status::FieldError("/reference_column", "must be from 0 to " + std::to_string(total - 1));
   }
@@ -121,10 +125,7 @@ Result<SweepTable> RunSweep(const std::shared_ptr<const Vehicle>& vehicle, const
   };
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const size_t threads = std::min(total, static_cast<size_t>(spec.threads > 0 ? static_cast<unsigned>(spec.threads) : hw));
-  std::vector<std::thread> pool;
-  for (size_t i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  RunOnThreads(static_cast<int>(threads), {}, [&](int) { worker(); });
   if (!first_error.ok()) return first_error;
   BuildSweepRows(&table);
   return table;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/limits.h"
+
 namespace hevcal {
 namespace {
 
@@ -49,6 +51,7 @@ Status CheckRows(std::string_view pointer, const std::vector<std::vector<double>
 
 Result<Axis> Axis::Create(std::string_view pointer, std::vector<double> points) {
   if (points.empty()) return Status::FieldError(pointer, "needs at least one breakpoint");
+  HEVCAL_RETURN_IF_ERROR(CheckLimit(pointer, &Limits::axis_points, static_cast<double>(points.size())));
   HEVCAL_RETURN_IF_ERROR(CheckFinite(pointer, points));
   for (size_t i = 1; i < points.size(); ++i) {
     if (!(points[i] > points[i - 1])) {
@@ -109,6 +112,8 @@ double Table1D::Max() const { return *std::max_element(values_.begin(), values_.
 
 Result<Table2D> Table2D::Create(std::string_view pointer, Axis x, Axis y,
                                 const std::vector<std::vector<double>>& rows) {
+  HEVCAL_RETURN_IF_ERROR(
+      CheckLimit(pointer, &Limits::table_cells, static_cast<double>(x.size()) * static_cast<double>(y.size())));
   HEVCAL_RETURN_IF_ERROR(CheckRows(pointer, rows, x, y));
   Table2D t;
   t.ny_ = static_cast<size_t>(y.size());

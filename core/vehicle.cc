@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/limits.h"
 #include "core/units.h"
 
 namespace hevcal {
@@ -32,6 +33,7 @@ Result<Vehicle> Vehicle::Create(VehicleSpec spec) {
   HEVCAL_RETURN_IF_ERROR(CheckPositive("/wheel_radius_m", spec.wheel_radius_m));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/aux_power_w", spec.aux_power_w, 0, 1e6));
   if (spec.gear_ratios.empty()) return Status::FieldError("/gear_ratios", "needs at least one gear");
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/gear_ratios", &Limits::gears, static_cast<double>(spec.gear_ratios.size())));
   HEVCAL_RETURN_IF_ERROR(CheckRange("/gear_ratios", spec.gear_ratios, 0, 1e3, false, true));
   for (size_t k = 1; k < spec.gear_ratios.size(); ++k) {
     if (!(spec.gear_ratios[k] < spec.gear_ratios[k - 1])) {

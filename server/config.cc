@@ -6,6 +6,7 @@
 #include <sstream>
 #include <thread>
 
+#include "server/codec/json_parse.h"
 #include "server/util/log.h"
 
 namespace hevcal {
@@ -78,7 +79,12 @@ Status ApplyConfigJson(const Json& file, Config* c) {
     else if (key == "log_level") s = ReadString(value, key, &c->log_level);
     else if (key == "workers") s = ReadInteger(value, key, &c->workers);
     else if (key == "io_threads") s = ReadInteger(value, key, &c->io_threads);
+    else if (key == "large_body_bytes") s = ReadInteger(value, key, &c->large_body_bytes);
+    else if (key == "large_body_workers") s = ReadInteger(value, key, &c->large_body_workers);
     else if (key == "max_connections") s = ReadInteger(value, key, &c->max_connections);
+    else if (key == "max_connections_per_client") s = ReadInteger(value, key, &c->max_connections_per_client);
+    else if (key == "header_timeout_ms") s = ReadInteger(value, key, &c->header_timeout_ms);
+    else if (key == "limits") s = ApplyLimitsJson(value, &c->limits);
     else if (key == "header_limit_bytes") s = ReadInteger(value, key, &c->header_limit_bytes);
     else if (key == "body_limit_bytes") s = ReadInteger(value, key, &c->body_limit_bytes);
     else if (key == "read_timeout_ms") s = ReadInteger(value, key, &c->read_timeout_ms);
@@ -101,8 +107,7 @@ Status LoadConfigFile(const std::string& path, Config* config) {
   if (!in) return Status::InvalidArgument("cannot open");
   std::ostringstream text;
   text << in.rdbuf();
-  const Json file = Json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
-  if (file.is_discarded()) return Status::InvalidArgument("not valid JSON");
+  HEVCAL_ASSIGN_OR_RETURN(const Json file, codec::ParseJson(text.str()));
   return ApplyConfigJson(file, config);
 }
 
@@ -115,7 +120,11 @@ Status ValidateConfig(const Config& c) {
   if (c.db_path.empty()) return Status::FieldError("/db_path", "must not be empty");
   const std::pair<const char*, long long> positive[] = {
       {"/io_threads", c.io_threads},
+      {"/large_body_bytes", static_cast<long long>(c.large_body_bytes)},
+      {"/large_body_workers", c.large_body_workers},
       {"/max_connections", c.max_connections},
+      {"/max_connections_per_client", c.max_connections_per_client},
+      {"/header_timeout_ms", c.header_timeout_ms},
       {"/header_limit_bytes", c.header_limit_bytes},
       {"/body_limit_bytes", static_cast<long long>(c.body_limit_bytes)},
       {"/read_timeout_ms", c.read_timeout_ms},
@@ -131,7 +140,7 @@ Status ValidateConfig(const Config& c) {
   if (c.workers < 0) return Status::FieldError("/workers", "must be >= 0 (0 = number of cores)");
   if (c.job_workers < 0) return Status::FieldError("/job_workers", "must be >= 0 (0 = number of cores)");
   if (c.token_cache_ms < 0) return Status::FieldError("/token_cache_ms", "must be >= 0");
-  return Status::Ok();
+  return ValidateLimits(c.limits);
 }
 
 Json ConfigToJson(const Config& c) {
@@ -140,7 +149,11 @@ Json ConfigToJson(const Config& c) {
               {"web_dir", c.web_dir},
               {"workers", c.workers},
               {"io_threads", c.io_threads},
+              {"large_body_bytes", c.large_body_bytes},
+              {"large_body_workers", c.large_body_workers},
               {"max_connections", c.max_connections},
+              {"max_connections_per_client", c.max_connections_per_client},
+              {"header_timeout_ms", c.header_timeout_ms},
               {"header_limit_bytes", c.header_limit_bytes},
               {"body_limit_bytes", c.body_limit_bytes},
               {"read_timeout_ms", c.read_timeout_ms},
@@ -152,7 +165,25 @@ Json ConfigToJson(const Config& c) {
               {"token_cache_ms", c.token_cache_ms},
               {"job_workers", c.job_workers},
               {"job_queue_limit", c.job_queue_limit},
-              {"log_level", c.log_level}};
+              {"log_level", c.log_level},
+              {"limits", LimitsToJson(c.limits)}};
+}
+
+Status ApplyLimitsJson(const Json& object, Limits* limits) {
+  if (!object.is_object()) return Status::FieldError("/limits", "expected an object {name: value}");
+  for (const auto& [key, value] : object.items()) {
+    if (key.starts_with('_')) continue;
+    const LimitInfo* info = FindLimit(key);
+    if (info == nullptr) return Status::FieldError("/limits/" + key, "unknown limit");
+    HEVCAL_RETURN_IF_ERROR(ReadInteger(value, "limits/" + key, &(limits->*(info->field))));
+  }
+  return Status::Ok();
+}
+
+Json LimitsToJson(const Limits& limits) {
+  Json j = Json::object();
+  for (const LimitInfo& info : LimitTable()) j[std::string(info.name)] = limits.*(info.field);
+  return j;
 }
 
 }  // namespace hevcal

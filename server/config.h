@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/limits.h"
 #include "core/status.h"
 
 namespace hevcal {
@@ -21,10 +22,14 @@ struct Config {
   std::string db_path = "var/hevcal.db";  // SQLite database file
   std::string web_dir = "web";            // static files of the web UI
   int workers = 0;                        // handler threads; 0 = number of cores
+  std::uint64_t large_body_bytes = 1u << 20;  // requests with this much body or more run on
+  int large_body_workers = 1;                 // ... this many threads of their own
   int io_threads = 1;                     // Asio I/O threads
   int max_connections = 1024;             // further connections get 503
+  int max_connections_per_client = 128;   // from one client address; further ones get 503
   std::uint32_t header_limit_bytes = 16 * 1024;
   std::uint64_t body_limit_bytes = 16ull << 20;  // 16 MiB
+  int header_timeout_ms = 10'000;  // a request head: a new connection's first, any once begun
   int read_timeout_ms = 30'000;   // reading one request body
   int write_timeout_ms = 30'000;  // writing one response
   int idle_timeout_ms = 60'000;   // keep-alive wait for the next request
@@ -35,6 +40,7 @@ struct Config {
   int job_workers = 0;            // job worker threads (separate from handlers); 0 = number of cores
   int job_queue_limit = 1000;     // jobs waiting at most; a submit beyond answers 429
   std::string log_level = "info";  // debug | info | warning | error | off
+  Limits limits;                   // "limits": {name: value} overrides core/limits.h's defaults
 
   // The host and port parts of `listen`.
   Result<std::pair<std::string, std::uint16_t>> ListenEndpoint() const;
@@ -53,6 +59,11 @@ Status LoadConfigFile(const std::string& path, Config* config);
 Status ValidateConfig(const Config& config);
 // The configuration as JSON (the format of the config file).
 nlohmann::json ConfigToJson(const Config& config);
+
+// The config file's "limits" object ({"cycle_points": 50000, ...}: names of core/limits.h,
+// integers) on top of `limits`; an unknown name is an error ("/limits/foo: unknown limit").
+Status ApplyLimitsJson(const nlohmann::json& object, Limits* limits);
+nlohmann::json LimitsToJson(const Limits& limits);
 
 }  // namespace hevcal
 

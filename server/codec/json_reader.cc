@@ -1,6 +1,8 @@
 #include "server/codec/json_reader.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace hevcal::codec {
 
@@ -89,6 +91,14 @@ std::optional<int> ObjectReader::OptInteger(const std::string& key) {
   if (!j) return std::nullopt;
   if (!j->is_number_integer()) {
     Fail(key, "expected an integer, got " + JsonTypeName(*j));
+    return std::nullopt;
+  }
+  const bool fits = j->is_number_unsigned()
+                        ? j->get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+                        : j->get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                              j->get<std::int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits) {
+    Fail(key, "integer out of range");
     return std::nullopt;
   }
   return j->get<int>();

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <sstream>
+#include <cstdlib>
 
+#include "core/limits.h"
 #include "core/units.h"
+#include "server/codec/json_parse.h"
 #include "server/codec/json_reader.h"
 
 namespace hevcal::codec {
@@ -35,8 +37,16 @@ void CheckKind(ObjectReader& r, std::string_view expected) {
   if (r.ok() && kind != expected) r.Fail("kind", "expected \"" + std::string(expected) + "\", got \"" + kind + "\"");
 }
 
+// Required: every fuel figure (mass, energy, mpgge, CO2) depends on it, and a default would
+// silently price a gasoline map as another fuel.
 void ReadFuel(ObjectReader& r, FuelProperties& fuel) {
-  r.Object("fuel", false, [&](ObjectReader& f) {
+  if (r.ok() && !r.Has("fuel")) {
+    r.Fail("fuel",
+           "missing: give the fuel's name, lhv_j_per_g, density_g_per_l and carbon_mass_fraction (E85: 28260, "
+           "781, 0.57; gasoline: 42600, 749, 0.866)");
+    return;
+  }
+  r.Object("fuel", true, [&](ObjectReader& f) {
     fuel.name = f.StringOr("name", "fuel");
     fuel.lhv_j_per_g = f.Number("lhv_j_per_g");
     fuel.density_g_per_l = f.Number("density_g_per_l");
@@ -169,6 +179,17 @@ std::string Lower(std::string_view s) {
 
 bool Blank(std::string_view line) { return line.find_first_not_of(" \t\r") == std::string_view::npos; }
 
+// The data lines from `first` on (not blank, not '#' comments when `comments`) against the
+// cycle_points limit, before any is parsed: a body of a million lines is refused in
+// milliseconds.
+Status CheckCycleLines(const std::vector<std::string_view>& lines, size_t first, bool comments) {
+  double count = 0;
+  for (size_t i = first; i < lines.size(); ++i) {
+    if (!Blank(lines[i]) && !(comments && lines[i].front() == '#')) ++count;
+  }
+  return CheckLimit("/time_s", &Limits::cycle_points, count);
+}
+
 }  // namespace
 
 std::optional<MapKind> ParseMapKind(std::string_view name) {
@@ -189,10 +210,13 @@ std::string_view MapKindName(MapKind kind) {
 
 double RoundSignificant(double x, int digits) {
   if (x == 0 || !std::isfinite(x)) return x;
-  std::ostringstream os;
-  os.precision(digits);
-  os << x;
-  return std::strtod(os.str().c_str(), nullptr);
+  // %.<digits>g and back, both correctly rounded (what an ostream with precision(digits)
+  // writes, without its cost: canonical forms round every value of a map).
+  char buffer[64];
+  const auto written = std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::general, digits);
+  double rounded = x;
+  std::from_chars(buffer, written.ptr, rounded);
+  return rounded;
 }
 
 Result<EngineSpec> EngineFromJson(const Json& j) { return ReadTop<EngineSpec>(j, ReadEngine); }
@@ -328,7 +352,7 @@ Result<VehicleSpec> VehicleFromJson(const Json& j, const MapResolver& resolver) 
       std::optional<int> version;
       if (m->contains("version")) {
         const Json& v = (*m)["version"];
-        if (!v.is_number_integer() || v.get<int>() < 1) {
+        if (!v.is_number_integer() || v.get<std::int64_t>() < 1 || v.get<std::int64_t>() > 1'000'000'000) {
           r.FailStatus(Status::FieldError("/" + key + "/version", "expected a version number >= 1"));
           return;
         }
@@ -439,6 +463,7 @@ Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name) {
     return Status::InvalidArgument("line " + std::to_string(i + 1) +
                                    ": header has no speed_mps, speed_kph or speed_mph column");
   }
+  HEVCAL_RETURN_IF_ERROR(CheckCycleLines(lines, i + 1, true));
   std::vector<double> t;
   std::vector<double> v;
   for (++i; i < lines.size(); ++i) {
@@ -474,6 +499,7 @@ Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
   } else if (header.find("mph") == std::string::npos) {
     return Status::InvalidArgument("line " + std::to_string(i + 1) + ": header names no speed unit (mph or km/h)");
   }
+  HEVCAL_RETURN_IF_ERROR(CheckCycleLines(lines, i + 1, false));
   std::vector<double> t;
   std::vector<double> v;
   for (++i; i < lines.size(); ++i) {
@@ -492,8 +518,7 @@ Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
 Result<DriveCycle> CycleFromText(std::string_view text, std::string name) {
   const auto first = text.find_first_not_of(" \t\r\n\xef\xbb\xbf");
   if (first != std::string_view::npos && text[first] == '{') {
-    Json j = Json::parse(text, nullptr, false);
-    if (j.is_discarded()) return Status::InvalidArgument("not valid JSON");
+    HEVCAL_ASSIGN_OR_RETURN(const Json j, ParseJson(text));
     return CycleFromJson(j, std::move(name));
   }
   if (Lower(text.substr(0, std::min<size_t>(text.size(), 4096))).find("test time") != std::string::npos) {

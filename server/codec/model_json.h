@@ -10,9 +10,9 @@
 // the number the user wrote.
 //
 // Optional fields and their defaults (documented in README "Data formats"):
-//   engine: description "", idle_rpm = min_rpm, fuel = E85 {28260 J/g, 781 g/L, 0.57}
-//           (when "fuel" is given, lhv_j_per_g, density_g_per_l and carbon_mass_fraction
-//           are all required; name defaults to "fuel"); fuel_gps or efficiency
+//   engine: description "", idle_rpm = min_rpm; "fuel" is required (lhv_j_per_g,
+//           density_g_per_l and carbon_mass_fraction; name defaults to "fuel"): every fuel
+//           figure depends on it, so no fuel is guessed; fuel_gps or efficiency
 //   motor:  min_torque_nm = −max_torque_nm, max_rpm = the last speed_rpm breakpoint
 //   vehicle: rotating_mass_kg = 3 % of mass_kg, gear_efficiency = all 1,
 //           final_drive_efficiency 1, motor_ratio 1, motor_ratio_efficiency 1,

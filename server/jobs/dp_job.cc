@@ -96,12 +96,17 @@ class DpRunner final : public JobRunner {
     HEVCAL_ASSIGN_OR_RETURN(inputs["cycle"], ResolveCycleRef(db, request["cycle"], "/cycle"));
     // The params are checked against the resolved vehicle now, so that a bad one is a 400.
     HEVCAL_ASSIGN_OR_RETURN(const LoadedVehicle vehicle, LoadVehicle(db, inputs["vehicle"]));
+    codec::DpOptions options;
     if (const auto it = request.find("params"); it != request.end() && !it->is_null()) {
-      HEVCAL_RETURN_IF_ERROR(codec::DpOptionsFromJson(*it, *vehicle.vehicle, "/params").status());
+      HEVCAL_ASSIGN_OR_RETURN(options, codec::DpOptionsFromJson(*it, *vehicle.vehicle, "/params"));
     }
     DpParams check;
     check.initial_soc = units::PctToFraction(soc_pct);
     HEVCAL_RETURN_IF_ERROR(ValidateDpParams(check, *vehicle.vehicle));
+    // The run's size (SOC grid, memory, work; core/limits.h) too, before it is queued.
+    options.dp.initial_soc = check.initial_soc;
+    HEVCAL_ASSIGN_OR_RETURN(const SweepCycle cycle, LoadCycle(db, inputs["cycle"]));
+    HEVCAL_RETURN_IF_ERROR(CheckDpSize(*vehicle.vehicle, cycle.cycle, options.dp).Prefixed("/params"));
     return inputs;
   }
 

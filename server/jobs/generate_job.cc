@@ -45,6 +45,7 @@ Result<GenerateRequest> ParseRequest(const Json& request) {
     if (!params.ok()) return params.status().Prefixed("/params");
     parsed.params = std::move(params).value();
   }
+  HEVCAL_RETURN_IF_ERROR(CheckGenerationSize(parsed.params, parsed.soc_dependent).Prefixed("/params"));
   if (const auto it = request.find("torque_split"); it != request.end() && !it->is_null()) {
     HEVCAL_ASSIGN_OR_RETURN(parsed.calibration.torque_split, codec::TorqueSplitParamsFromJson(*it, "/torque_split"));
   }

@@ -121,7 +121,16 @@ Result<SubmittedJob> JobQueue::Submit(storage::Database& db, const Json& request
     for (const std::string& name : types()) known += (known.empty() ? "" : ", ") + name;
     return Status::FieldError("/type", "must be one of " + known);
   }
-  HEVCAL_ASSIGN_OR_RETURN(const Json inputs, runner->Prepare(db, request));
+  Result<Json> prepared = runner->Prepare(db, request);
+  if (!prepared.ok()) {
+    // A request over a limit (core/limits.h) is a bad request here: 429 (kResourceExhausted
+    // below) means a full queue, which trying again fixes.
+    if (prepared.status().code() == StatusCode::kResourceExhausted) {
+      return Status(StatusCode::kInvalidArgument, prepared.status().message());
+    }
+    return prepared.status();
+  }
+  const Json inputs = std::move(prepared).value();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stopping_) return Status::Unavailable("the service is shutting down");
@@ -239,10 +248,10 @@ void JobQueue::RunOne(storage::Database& db, std::int64_t id, const std::shared_
       return;
     }
     status = "cancelled";
-    error_json = http::ProblemJson(result.status()).dump();
+    error_json = http::ProblemJson(result.status()).dump(-1, ' ', false, Json::error_handler_t::replace);
   } else {
     status = "failed";
-    error_json = http::ProblemJson(result.status()).dump();
+    error_json = http::ProblemJson(result.status()).dump(-1, ' ', false, Json::error_handler_t::replace);
     util::LogInfo(Id(id) + " (" + record->type + ") failed: " + result.status().ToString());
   }
   const Status finished = WithRetries([&] { return storage::FinishJob(db, id, status, result_json, error_json); });

@@ -7,6 +7,7 @@
 //           vehicle), "calibrations": [REF, ...], "cycles": [CYCLE, ...],
 //           "initial_soc_pct": [30, 35, 40] (or one number; default [35]), "reference": 0}
 // Result:  {"table": {sweep table JSON, server/codec/run_json.h}, "csv": "..."}
+#include "core/limits.h"
 #include "core/sweep.h"
 #include "core/units.h"
 #include "server/codec/run_json.h"
@@ -16,8 +17,6 @@
 
 namespace hevcal::jobs {
 namespace {
-
-constexpr std::size_t kMaxColumns = 20000;
 
 Result<const Json*> NonEmptyArray(const Json& request, const char* key) {
   const auto it = request.find(key);
@@ -59,10 +58,7 @@ class SweepRunner final : public JobRunner {
       cycles.push_back(std::move(resolved));
     }
     const std::size_t columns = calibrations.size() * cycles.size() * socs.size();
-    if (columns > kMaxColumns) {
-      return Status::InvalidArgument("a sweep has at most " + std::to_string(kMaxColumns) + " columns, this one " +
-                                     std::to_string(columns));
-    }
+    HEVCAL_RETURN_IF_ERROR(CheckLimit("/", &Limits::sweep_columns, static_cast<double>(columns)));
     int reference = 0;
     if (const auto it = request.find("reference"); it != request.end() && !it->is_null()) {
       if (!it->is_number_integer() || it->get<std::int64_t>() < 0 ||

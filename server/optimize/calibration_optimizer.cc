@@ -12,6 +12,8 @@
 #include <nlopt.hpp>
 
 #include "core/dp.h"
+#include "core/limits.h"
+#include "core/parallel.h"
 #include "core/table.h"
 
 namespace hevcal::optimize {
@@ -352,15 +354,18 @@ Status ValidateOptimizeSpec(const OptimizeSpec& spec) {
   }
   const int start_k = std::get<CostFunctionParams>(spec.start.torque_split.strategy).cs_k_exp;
   const int searches = spec.k_exp_values.empty() ? (start_k > 5 ? 4 : 3) : static_cast<int>(spec.k_exp_values.size());
-  if (spec.max_evaluations < 1 + searches || spec.max_evaluations > 100000) {
-    return Status::FieldError("/max_evaluations", "must be from " + std::to_string(1 + searches) + " (the start and one per K_exp value) to 100000");
+  if (spec.max_evaluations < 1 + searches || spec.max_evaluations > ActiveLimits().optimizer_evaluations) {
+    return ParameterOverLimit("/max_evaluations", "optimizer_evaluations", 1 + searches,
+                              "(the start and one per K_exp value at least)");
   }
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/max_abs_soc_change_pct", spec.max_abs_soc_change, 0, 1));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/soc_penalty_g_per_pct", spec.soc_penalty_g_per_pct, 0, 1e9));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/miss_penalty_g_per_s", spec.miss_penalty_g_per_s, 0, 1e9));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/initial_step", spec.initial_step, 0, 1, false, true));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/xtol_rel", spec.xtol_rel, 0, 1));
-  if (spec.threads < 0) return Status::FieldError("/threads", "must be >= 0");
+  if (spec.threads < 0 || spec.threads > ActiveLimits().job_threads) {
+    return ParameterOverLimit("/threads", "job_threads", 0, "(0 = all cores)");
+  }
   return Status::Ok();
 }
 
@@ -452,10 +457,7 @@ Result<OptimizeResult> OptimizeCalibration(const OptimizeSpec& spec_in) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < concurrent; ++i) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  RunOnThreads(concurrent, {}, [&](int) { worker(); });
   if (!shared.first_error.ok()) return shared.first_error;
   if (spec.cancel != nullptr && spec.cancel->load()) return Status::Cancelled("optimization cancelled");
 

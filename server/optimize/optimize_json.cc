@@ -42,7 +42,7 @@ Status OptimizeOptionsFromJson(const Json& j, OptimizeSpec* spec, const std::str
     } else {
       spec->k_exp_values.clear();
       for (size_t i = 0; i < k->size(); ++i) {
-        if (!(*k)[i].is_number_integer()) {
+        if (!(*k)[i].is_number_integer() || (*k)[i].get<std::int64_t>() < -1000 || (*k)[i].get<std::int64_t>() > 1000) {
           r.Fail("k_exp_values", "/" + std::to_string(i) + " is not an integer");
           break;
         }

@@ -1,5 +1,6 @@
 #include "server/storage/calibration_repository.h"
 
+#include "core/limits.h"
 #include "server/storage/versioned_repository.h"
 #include "server/util/sha256.h"
 #include "server/util/time.h"
@@ -87,6 +88,8 @@ Result<CalibrationPut> PutInTransaction(Database& db, const NewCalibration& c) {
 }  // namespace
 
 Result<CalibrationPut> PutCalibration(Database& db, const NewCalibration& calibration) {
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/", &Limits::document_bytes,
+                                    static_cast<double>(calibration.content.size() + calibration.source.size())));
   if (db.InTransaction()) return PutInTransaction(db, calibration);
   HEVCAL_ASSIGN_OR_RETURN(Transaction transaction, Transaction::Begin(db));
   HEVCAL_ASSIGN_OR_RETURN(CalibrationPut put, PutInTransaction(db, calibration));

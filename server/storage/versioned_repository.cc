@@ -1,5 +1,6 @@
 #include "server/storage/versioned_repository.h"
 
+#include "core/limits.h"
 #include "server/util/sha256.h"
 #include "server/util/time.h"
 
@@ -79,6 +80,7 @@ Result<PutOutcome> VersionedRepository::Put(Database& db, std::string_view kind,
     return Status::Internal("VersionedRepository::Put needs a write transaction");
   }
   HEVCAL_RETURN_IF_ERROR(ValidateResourceName(name));
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/", &Limits::document_bytes, static_cast<double>(content.size())));
   PutOutcome outcome;
   outcome.info.kind = has_kind_ ? std::string(kind) : std::string();
   outcome.info.name = std::string(name);
