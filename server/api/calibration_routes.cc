@@ -15,6 +15,7 @@
 #include "server/export/calibration_export.h"
 #include "server/export/export_input.h"
 #include "server/export/svg_plots.h"
+#include "server/http/problem.h"
 #include "server/storage/calibration_repository.h"
 
 namespace hevcal::api {
@@ -47,10 +48,12 @@ bool IsVehicle(const RequestContext& context) {
   return context.principal() != nullptr && context.principal()->role == auth::Role::kVehicle;
 }
 
+// A draft does not exist for a vehicle token: the same 404 as a version that is not there,
+// so that a vehicle cannot learn which drafts exist.
 Status VehicleMayRead(const RequestContext& context, bool released, std::string_view name, std::int64_t version) {
   if (released || !IsVehicle(context)) return Status::Ok();
-  return Status::PermissionDenied("vehicle tokens read released calibration versions only; '" + std::string(name) +
-                                  "' version " + std::to_string(version) + " is a draft");
+  return Status::NotFound("calibration '" + std::string(name) + "' version " + std::to_string(version) +
+                          " not found");
 }
 
 Result<exports::ExportFormat> FormatParam(const RequestContext& context) {
@@ -367,11 +370,14 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
 
   Json release = openapi::Operation(
       "Release a version",
-      "draft -> released, once, with a note saying why. The version's content never changes.",
+      "draft -> released, once, with a note saying why. The version's content never changes. With "
+      "If-Match, only when it lists the version's ETag, \"<sha256>\" (its sha256 field; also the ETag of "
+      "its json export), or *: otherwise 412 and nothing changes.",
       {{"200", openapi::JsonResponse("The released version's metadata")},
        {"400", openapi::ProblemResponse("The note is missing")},
        {"404", openapi::ProblemResponse("No such calibration or version")},
-       {"409", openapi::ProblemResponse("Released already")}});
+       {"409", openapi::ProblemResponse("Released already")},
+       {"412", openapi::ProblemResponse("If-Match does not list the version's ETag")}});
   release["requestBody"] = {
       {"required", true},
       {"content",
@@ -388,6 +394,19 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                   return Status::FieldError("/note", "a release needs a note saying why (a non-empty string)");
                 }
                 auto db = pool->Acquire();
+                // If-Match (RFC 9110 section 13.1.1): release only the content the caller saw.
+                const std::string_view if_match = http::HeaderValue(context.request(), field::if_match);
+                if (!if_match.empty()) {
+                  HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationInfo current,
+                                          storage::GetCalibrationInfo(*db, name, version));
+                  const std::string etag = "\"" + current.sha256 + "\"";
+                  if (!http::EtagListMatches(if_match, etag, http::EtagComparison::kStrong)) {
+                    return http::ProblemResponse(
+                        Status::FailedPrecondition("If-Match " + std::string(if_match) + " does not match version " +
+                                                   std::to_string(version) + ", whose ETag is " + etag),
+                        http::HttpStatus::precondition_failed, "precondition-failed");
+                  }
+                }
                 HEVCAL_ASSIGN_OR_RETURN(
                     const storage::CalibrationInfo info,
                     storage::ReleaseCalibration(*db, name, version, context.CallerName(), note->get<std::string>()));

@@ -3,6 +3,7 @@
 #include <optional>
 #include <vector>
 
+#include "server/codec/json_parse.h"
 #include "server/codec/model_json.h"
 #include "server/storage/repositories.h"
 
@@ -174,8 +175,7 @@ Result<storage::PutOutcome> StoreCycleText(storage::Database& db, std::string_vi
   HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(name));
   const auto first = text.find_first_not_of(" \t\r\n\xef\xbb\xbf");
   if (first != std::string_view::npos && text[first] == '{') {
-    Json body = Json::parse(text, nullptr, /*allow_exceptions=*/false);
-    if (body.is_discarded()) return Status::InvalidArgument("body is not valid JSON");
+    HEVCAL_ASSIGN_OR_RETURN(const Json body, codec::ParseJson(text));
     return StoreCycle(db, name, body, created_by);
   }
   HEVCAL_ASSIGN_OR_RETURN(const DriveCycle cycle, codec::CycleFromText(text, std::string(name)));

@@ -2,6 +2,7 @@
 
 #include <mutex>
 
+#include "server/http/message.h"
 #include "server/util/gzip.h"
 #include "server/util/log.h"
 #include "server/util/sha256.h"
@@ -77,17 +78,7 @@ std::string QuotedSha256(std::string_view bytes) {
 }
 
 bool IfNoneMatchMatches(std::string_view header, std::string_view etag) {
-  while (!header.empty()) {
-    const std::size_t comma = header.find(',');
-    std::string_view candidate = header.substr(0, comma);
-    while (!candidate.empty() && (candidate.front() == ' ' || candidate.front() == '\t')) candidate.remove_prefix(1);
-    while (!candidate.empty() && (candidate.back() == ' ' || candidate.back() == '\t')) candidate.remove_suffix(1);
-    if (candidate.starts_with("W/")) candidate.remove_prefix(2);
-    if (candidate == "*" || candidate == etag) return true;
-    if (comma == std::string_view::npos) break;
-    header.remove_prefix(comma + 1);
-  }
-  return false;
+  return http::EtagListMatches(header, etag, http::EtagComparison::kWeak);
 }
 
 }  // namespace hevcal::api

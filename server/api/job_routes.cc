@@ -212,6 +212,15 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
                 if (queue == nullptr) return Status::Unavailable("this server runs no job queue");
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t id, JobIdParam(context));
                 auto db = pool->Acquire();
+                // Engineers cancel their own jobs; releasers and admins (who run the queue) any.
+                HEVCAL_ASSIGN_OR_RETURN(const storage::JobRecord job, storage::GetJob(*db, id));
+                const auth::Principal* caller = context.principal();
+                const bool any = caller != nullptr &&
+                                 (caller->role == auth::Role::kReleaser || caller->role == auth::Role::kAdmin);
+                if (!any && job.created_by != context.CallerName()) {
+                  return Status::PermissionDenied("job " + std::to_string(id) + " was submitted by '" + job.created_by +
+                                                  "'; engineers cancel their own jobs (releasers and admins any)");
+                }
                 HEVCAL_ASSIGN_OR_RETURN(const jobs::CancelOutcome outcome, queue->Cancel(*db, id));
                 return http::JsonResponse(
                     outcome.changed ? http::HttpStatus::accepted : http::HttpStatus::ok,
@@ -221,9 +230,11 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
                   "Cancel a job",
                   "A queued job is cancelled at once (202, status cancelled); a running one has its cancel "
                   "flag set and ends cancelled within a second (202, status running, cancel_requested); a "
-                  "finished job is left as it is (200 with its status).",
+                  "finished job is left as it is (200 with its status). Engineers cancel the jobs they "
+                  "submitted; releasers and admins any job (403 otherwise).",
                   {{"202", openapi::JsonResponse("Cancelled or cancelling: {id, status, cancel_requested}")},
                    {"200", openapi::JsonResponse("Already finished: {id, status}")},
+                   {"403", openapi::ProblemResponse("An engineer cancelling another's job")},
                    {"404", openapi::ProblemResponse("No such job")}})});
 }
 

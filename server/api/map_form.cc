@@ -7,6 +7,9 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <set>
+
+#include "server/util/utf8.h"
 
 namespace hevcal::api {
 namespace {
@@ -382,8 +385,16 @@ Result<Json> MapJsonFromForm(std::string_view kind, std::string_view name,
   map["kind"] = std::string(kind);
   map["name"] = std::string(name);
   std::map<std::string, std::string> fields;
+  std::set<std::string> files;
   for (const http::FormPart& part : parts) {
-    if (part.is_file()) continue;
+    // Names and values end up in the JSON document, which holds UTF-8 only.
+    if (!util::IsValidUtf8(part.name)) return Status::InvalidArgument("a form part's name is not valid UTF-8");
+    if (part.is_file()) {
+      // Like a scalar field, a table may be given once (no silent "last one wins").
+      if (!files.insert(part.name).second) return Status::FieldError("/" + part.name, "file part given twice");
+      continue;
+    }
+    if (!util::IsValidUtf8(part.body)) return Status::FieldError("/" + part.name, "not valid UTF-8");
     if (!fields.emplace(part.name, part.body).second) {
       return Status::FieldError("/" + part.name, "given twice");
     }

@@ -3,17 +3,14 @@
 #include <charconv>
 
 #include "server/api/catalog.h"
+#include "server/codec/json_parse.h"
 
 namespace hevcal::api {
 
 Result<Json> ParseJsonBody(const http::RequestContext& context) {
   const std::string& body = context.request().body();
   if (body.empty()) return Status::InvalidArgument("empty body (expected JSON)");
-  try {
-    return Json::parse(body);
-  } catch (const Json::parse_error& e) {
-    return Status::InvalidArgument("body is not valid JSON (at byte " + std::to_string(e.byte) + ")");
-  }
+  return codec::ParseJson(body);
 }
 
 Result<std::int64_t> VersionParam(const http::RequestContext& context) {

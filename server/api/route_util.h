@@ -21,7 +21,7 @@ namespace hevcal::api {
 
 using Json = nlohmann::json;
 
-// The request body as JSON; kInvalidArgument naming the byte offset when malformed.
+// The request body as JSON (codec::ParseJson: strict, errors carry the JSON pointer).
 Result<Json> ParseJsonBody(const http::RequestContext& context);
 // The {version} path parameter: a positive integer, else kNotFound.
 Result<std::int64_t> VersionParam(const http::RequestContext& context);

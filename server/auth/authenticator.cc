@@ -1,17 +1,26 @@
 #include "server/auth/authenticator.h"
 
+#include <algorithm>
+#include <cctype>
+
 #include "server/storage/token_repository.h"
 #include "server/util/sha256.h"
 
 namespace hevcal::auth {
 
 Result<Principal> Authenticator::Authenticate(std::string_view header) {
-  constexpr std::string_view kScheme = "Bearer ";
   if (header.empty()) return Status::Unauthenticated("missing Authorization: Bearer token");
-  if (header.size() <= kScheme.size() || header.substr(0, kScheme.size()) != kScheme) {
-    return Status::Unauthenticated("Authorization must be 'Bearer TOKEN'");
-  }
-  std::string_view token = header.substr(kScheme.size());
+  // RFC 9110 section 11.1: the scheme is case-insensitive; one or more spaces follow it.
+  const std::size_t space = header.find(' ');
+  const std::string_view scheme = header.substr(0, space);
+  constexpr std::string_view kScheme = "bearer";
+  const bool bearer = space != std::string_view::npos && scheme.size() == kScheme.size() &&
+                      std::equal(scheme.begin(), scheme.end(), kScheme.begin(), [](char a, char b) {
+                        return std::tolower(static_cast<unsigned char>(a)) == b;
+                      });
+  if (!bearer) return Status::Unauthenticated("Authorization must be 'Bearer TOKEN'");
+  std::string_view token = header.substr(space);
+  while (!token.empty() && token.front() == ' ') token.remove_prefix(1);
   while (!token.empty() && token.back() == ' ') token.remove_suffix(1);
   if (token.empty() || token.size() > 256) return Status::Unauthenticated("malformed token");
   const std::string digest = util::Sha256Hex(token);

@@ -26,6 +26,7 @@
 #include "server/api/map_form.h"
 #include "server/cli/args.h"
 #include "server/cli/command.h"
+#include "server/codec/json_parse.h"
 
 namespace hevcal::cli {
 namespace {
@@ -43,9 +44,7 @@ Result<std::string> ReadFile(const fs::path& path) {
 
 Result<Json> ReadJsonFile(const fs::path& path) {
   HEVCAL_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
-  Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) return Status::InvalidArgument("not valid JSON");
-  return j;
+  return codec::ParseJson(text);
 }
 
 std::vector<fs::path> SortedEntries(const fs::path& dir, bool directories, std::string_view extension = "") {

@@ -1,6 +1,10 @@
-// hevcal serve: config (defaults < --config FILE < flags), migrate, build the router, serve.
+// hevcal serve: config (defaults < --config FILE < flags), the instance lock (one server per
+// database), migrate, build the router, serve.
+#include <sys/resource.h>
+
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "server/api/routes.h"
@@ -14,11 +18,30 @@
 #include "server/http/server.h"
 #include "server/http/static_files.h"
 #include "server/jobs/job_queue.h"
+#include "server/storage/instance_lock.h"
 #include "server/util/log.h"
 
 namespace hevcal::cli {
 
 namespace {
+
+// Every connection takes a descriptor: raise the soft RLIMIT_NOFILE to the hard limit (a
+// soft 1024 is common), and say so when max_connections cannot fit.
+void RaiseOpenFileLimit(int max_connections) {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_NOFILE, &limit) != 0) return;
+  if (limit.rlim_cur < limit.rlim_max) {
+    rlimit raised = limit;
+    raised.rlim_cur = limit.rlim_max;
+    if (setrlimit(RLIMIT_NOFILE, &raised) == 0) limit = raised;
+  }
+  // Connections, database files, the web files read at start, some slack.
+  const rlim_t needed = static_cast<rlim_t>(max_connections) + 256;
+  if (limit.rlim_cur != RLIM_INFINITY && limit.rlim_cur < needed) {
+    util::LogWarning("open-file limit " + std::to_string(limit.rlim_cur) + " is below max_connections + 256 (" +
+                     std::to_string(needed) + "); accepts pause when descriptors run out");
+  }
+}
 
 Status ApplyFlags(const Args& args, Config* config) {
   if (auto v = args.Get("listen")) config->listen = *v;
@@ -57,6 +80,18 @@ int RunServe(const std::vector<std::string>& argv) {
   util::LogLevel level = util::LogLevel::kInfo;
   util::ParseLogLevel(config.log_level, &level);
   util::SetLogLevel(level);
+  SetActiveLimits(config.limits);  // before any thread starts (core/limits.h)
+  RaiseOpenFileLimit(config.max_connections);
+
+  // One server per database, decided before anything touches the job state (a second one
+  // would take over the first one's running jobs); the OS releases the lock on any exit.
+  const std::filesystem::path db_parent = std::filesystem::path(config.db_path).parent_path();
+  if (!db_parent.empty()) {
+    std::error_code ignored;
+    std::filesystem::create_directories(db_parent, ignored);
+  }
+  auto instance_lock = storage::InstanceLock::Acquire(config.db_path);
+  if (!instance_lock.ok()) return ReportError(instance_lock.status(), config.db_path);
 
   auto migrated = OpenMigratedDatabase(config.db_path);
   if (!migrated.ok()) return ReportError(migrated.status(), config.db_path);
@@ -100,7 +135,11 @@ int RunServe(const std::vector<std::string>& argv) {
   options.port = endpoint->second;
   options.io_threads = config.io_threads;
   options.handler_threads = workers;
+  options.large_body_bytes = config.large_body_bytes;
+  options.large_body_threads = config.large_body_workers;
   options.max_connections = config.max_connections;
+  options.max_connections_per_client = config.max_connections_per_client;
+  options.header_timeout = std::chrono::milliseconds(config.header_timeout_ms);
   options.header_limit_bytes = config.header_limit_bytes;
   options.body_limit_bytes = config.body_limit_bytes;
   options.read_timeout = std::chrono::milliseconds(config.read_timeout_ms);

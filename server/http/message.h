@@ -95,6 +95,12 @@ Response RawJsonResponse(HttpStatus status, std::string json_bytes);
 // identity only.
 double AcceptEncodingQuality(std::string_view header, std::string_view coding);
 
+// Whether an If-Match / If-None-Match header value ("\"a\", W/\"b\"" or "*") lists
+// `etag` (a quoted strong tag). RFC 9110 section 8.8.3.2: If-None-Match compares weakly
+// (W/"x" matches "x"), If-Match strongly (a weak tag never matches).
+enum class EtagComparison { kWeak, kStrong };
+bool EtagListMatches(std::string_view header, std::string_view etag, EtagComparison comparison);
+
 // The value of header `name`, or empty.
 std::string_view HeaderValue(const Request& request, beast_http::field name);
 // The media type of Content-Type without parameters, lower-cased ("multipart/form-data").

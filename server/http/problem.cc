@@ -45,12 +45,12 @@ std::string Title(std::string_view code_name) {
 
 namespace {
 
-nlohmann::json ProblemJsonWithStatus(const Status& status, HttpStatus http_status) {
+nlohmann::json ProblemJsonWithStatus(const Status& status, HttpStatus http_status, std::string_view type = {}) {
   const std::string_view code_name = StatusCodeName(status.code());
   nlohmann::json errors = nlohmann::json::array();
   const std::string pointer = status.Pointer();
   if (!pointer.empty()) errors.push_back({{"pointer", pointer}, {"detail", status.Reason()}});
-  return {{"type", "urn:hevcal:problem:" + Slug(code_name)},
+  return {{"type", "urn:hevcal:problem:" + (type.empty() ? Slug(code_name) : std::string(type))},
           {"title", Title(code_name)},
           {"status", static_cast<int>(http_status)},
           {"detail", status.message()},
@@ -64,12 +64,16 @@ nlohmann::json ProblemJson(const Status& status) {
 }
 
 Response ProblemResponse(const Status& status) {
-  return ProblemResponse(status, HttpStatusFor(status.code()));
+  return ProblemResponse(status, HttpStatusFor(status.code()), {});
 }
 
-Response ProblemResponse(const Status& status, HttpStatus http_status) {
-  Response response = MakeResponse(http_status, ProblemJsonWithStatus(status, http_status).dump(),
-                                   "application/problem+json");
+Response ProblemResponse(const Status& status, HttpStatus http_status, std::string_view type) {
+  // Messages may quote input (a path, a header): bytes that are not UTF-8 become U+FFFD
+  // instead of making the serializer throw.
+  Response response = MakeResponse(
+      http_status,
+      ProblemJsonWithStatus(status, http_status, type).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+      "application/problem+json");
   if (status.code() == StatusCode::kUnauthenticated) {
     response.set(beast_http::field::www_authenticate, "Bearer");
   }

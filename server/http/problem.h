@@ -24,8 +24,11 @@ nlohmann::json ProblemJson(const Status& status);
 // WWW-Authenticate: Bearer).
 Response ProblemResponse(const Status& status);
 // The same with an explicit HTTP status, for the few answers the table cannot tell apart
-// (405 Method Not Allowed, 431 Request Header Fields Too Large).
-Response ProblemResponse(const Status& status, HttpStatus http_status);
+// (405 Method Not Allowed, 412 Precondition Failed, 429, 431 Request Header Fields Too
+// Large), and optionally its own problem type ("method-not-allowed" gives
+// urn:hevcal:problem:method-not-allowed; empty: the Status code's). Bytes of the message
+// that are not UTF-8 are replaced (U+FFFD).
+Response ProblemResponse(const Status& status, HttpStatus http_status, std::string_view type = {});
 
 }  // namespace hevcal::http
 

@@ -1,10 +1,12 @@
 #include "server/http/router.h"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 
 #include "server/http/problem.h"
 #include "server/util/log.h"
+#include "server/util/utf8.h"
 
 namespace hevcal::http {
 namespace {
@@ -29,7 +31,41 @@ std::vector<std::string_view> SplitPath(std::string_view path) {
   return segments;
 }
 
+// "GET", "POST", ...: the methods Beast knows by name; any other token is "OTHER", so that a
+// client cannot grow the metrics or the logs with made-up method names.
+std::string MethodLabel(const Request& request) {
+  if (request.method() == Verb::unknown) return "OTHER";
+  return std::string(beast_http::to_string(request.method()));
+}
+
+// The Allow header of a 405: the route's methods, HEAD wherever GET is (Handle serves it),
+// each once, in a fixed order.
+std::string AllowHeader(std::vector<Verb> methods) {
+  if (std::find(methods.begin(), methods.end(), Verb::get) != methods.end()) methods.push_back(Verb::head);
+  std::sort(methods.begin(), methods.end());
+  methods.erase(std::unique(methods.begin(), methods.end()), methods.end());
+  std::string allow;
+  for (const Verb method : methods) {
+    if (!allow.empty()) allow += ", ";
+    allow += std::string(beast_http::to_string(method));
+  }
+  return allow;
+}
+
 }  // namespace
+
+void SetSecurityHeaders(Response& response) {
+  // The page loads its scripts, styles and plotting libraries from web/ only; Plotly adds
+  // <style> rules at run time (style-src 'unsafe-inline'); images are SVG from the API or
+  // data: URLs; nothing may frame it.
+  response.set("Content-Security-Policy",
+               "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
+               "img-src 'self' data: blob:; font-src 'self' data:; connect-src 'self'; object-src 'none'; "
+               "base-uri 'none'; form-action 'self'; frame-ancestors 'none'");
+  response.set("X-Content-Type-Options", "nosniff");
+  response.set("X-Frame-Options", "DENY");
+  response.set("Referrer-Policy", "no-referrer");
+}
 
 std::string PercentDecode(std::string_view text, bool plus_is_space) {
   std::string out;
@@ -134,13 +170,12 @@ Response Router::Dispatch(const Request& request, std::string* route_label) cons
   const Verb method = request.method() == Verb::head ? Verb::get : request.method();
   const std::vector<std::string_view> segments = SplitPath(path);
   std::vector<std::pair<std::string, std::string>> params;
-  std::string allowed;
+  std::vector<Verb> allowed;
   const Route* found = nullptr;
   for (std::size_t i = 0; i < routes_.size(); ++i) {
     if (!Match(compiled_[i], segments, &params)) continue;
     if (routes_[i].method != method) {
-      if (!allowed.empty()) allowed += ", ";
-      allowed += std::string(beast_http::to_string(routes_[i].method));
+      allowed.push_back(routes_[i].method);
       continue;
     }
     found = &routes_[i];
@@ -151,10 +186,9 @@ Response Router::Dispatch(const Request& request, std::string* route_label) cons
     if (!allowed.empty()) {
       *route_label = "(method-not-allowed)";
       Response response = ProblemResponse(
-          Status::InvalidArgument(std::string(request.method_string()) + " is not allowed on " +
-                                  std::string(path)),
-          HttpStatus::method_not_allowed);
-      response.set(beast_http::field::allow, allowed);
+          Status::InvalidArgument(MethodLabel(request) + " is not allowed on " + std::string(path)),
+          HttpStatus::method_not_allowed, "method-not-allowed");
+      response.set(beast_http::field::allow, AllowHeader(allowed));
       return response;
     }
     const bool api = path.starts_with("/api/");
@@ -182,6 +216,17 @@ Response Router::Dispatch(const Request& request, std::string* route_label) cons
     }
     context.principal_ = &principal;
   }
+  // Handlers see only valid UTF-8 (names and query values end up in JSON).
+  for (const auto& [name, value] : context.params_) {
+    if (!util::IsValidUtf8(value)) {
+      return ProblemResponse(Status::InvalidArgument("path parameter {" + name + "} is not valid UTF-8"));
+    }
+  }
+  for (const auto& [name, value] : context.query_) {
+    if (!util::IsValidUtf8(name) || !util::IsValidUtf8(value)) {
+      return ProblemResponse(Status::InvalidArgument("a query parameter is not valid UTF-8"));
+    }
+  }
   Result<Response> response = found->handler(context);
   return response.ok() ? std::move(response).value() : ProblemResponse(response.status());
 }
@@ -199,7 +244,7 @@ Response Router::Handle(const Request& request) const {
   response.version(request.version());
   response.keep_alive(request.keep_alive());
   response.set(beast_http::field::server, "hevcal");
-  response.set("X-Content-Type-Options", "nosniff");
+  SetSecurityHeaders(response);
   if (request.method() == Verb::head) {
     const auto length = response.body().size();
     response.body().clear();
@@ -208,7 +253,7 @@ Response Router::Handle(const Request& request) const {
   if (metrics_ != nullptr) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    metrics_->Record(request.method_string(), route_label, response.result_int(), seconds);
+    metrics_->Record(MethodLabel(request), route_label, response.result_int(), seconds);
   }
   return response;
 }

@@ -5,8 +5,11 @@
 // with {param} segments, the Access it needs (checked here against the caller's token),
 // the handler, and its OpenAPI operation object, from which GET /api/v1/openapi.json is
 // built. Handle() authenticates, dispatches, turns a handler's error Status (and any
-// exception) into problem+json, answers 404/405, serves HEAD from GET routes, and records
-// metrics under the route template.
+// exception) into problem+json, answers 404/405 (405: problem type
+// urn:hevcal:problem:method-not-allowed, Allow lists the route's methods and HEAD with
+// GET), serves HEAD from GET routes, refuses path parameters and query values that are not
+// valid UTF-8 (400), sets the security headers (SetSecurityHeaders) and records metrics
+// under the route template and the method (unknown method tokens as "OTHER").
 //
 // Add() and SetFallback() are for start-up (thread-compatible); afterwards the Router is
 // immutable and Handle() is safe to call from many threads at once.
@@ -30,6 +33,12 @@ namespace hevcal::http {
 
 // "%41b+c" -> "Ab c" when `plus_is_space`; malformed escapes are kept as they are.
 std::string PercentDecode(std::string_view text, bool plus_is_space);
+
+// The headers every response carries (Handle sets them; the server's own early answers
+// too): Content-Security-Policy (scripts, styles, images, connections from this origin
+// only, frame-ancestors 'none'), X-Content-Type-Options: nosniff, X-Frame-Options: DENY,
+// Referrer-Policy: no-referrer.
+void SetSecurityHeaders(Response& response);
 
 // What a handler sees of a request.
 class RequestContext {

@@ -1,9 +1,11 @@
 #include "server/http/server.h"
 
 #include <array>
+#include <cerrno>
 #include <csignal>
 #include <deque>
 #include <optional>
+#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include <boost/beast/http.hpp>
 
 #include "server/http/problem.h"
+#include "server/http/router.h"
 #include "server/util/log.h"
 
 namespace hevcal::http {
@@ -24,11 +27,14 @@ using tcp = asio::ip::tcp;
 // One connection. All members are used on the session's strand only.
 class HttpServer::Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(HttpServer* server, tcp::socket socket) : server_(server), stream_(std::move(socket)) {
+  // `client` was counted by AddClient().
+  Session(HttpServer* server, tcp::socket socket, asio::ip::address client)
+      : server_(server), stream_(std::move(socket)), client_(std::move(client)) {
     server_->open_connections_.fetch_add(1);
   }
   ~Session() {
     server_->Unregister(this);
+    server_->RemoveClient(client_);
     server_->open_connections_.fetch_sub(1);
   }
 
@@ -72,12 +78,30 @@ class HttpServer::Session : public std::enable_shared_from_this<Session> {
     parser_.emplace();
     parser_->header_limit(server_->options_.header_limit_bytes);
     parser_->body_limit(server_->options_.body_limit_bytes);
-    // While a request is handled, its response's write sets the deadline.
     if (busy_) {
+      // Read ahead while a request is handled: its response's write sets the deadline
+      // (OnWrite sets this read's afterwards).
       stream_.expires_never();
-    } else {
-      stream_.expires_after(server_->options_.idle_timeout);
+      return ReadHead();
     }
+    if (buffer_.size() > 0) {
+      // The head has begun (pipelined bytes): the rest within header_timeout.
+      stream_.expires_after(server_->options_.header_timeout);
+      return ReadHead();
+    }
+    // Wait for the first byte: a new connection has header_timeout for its whole first
+    // head, a keep-alive one idle_timeout of silence, then header_timeout for the head.
+    stream_.expires_after(first_request_ ? server_->options_.header_timeout : server_->options_.idle_timeout);
+    stream_.async_read_some(buffer_.prepare(4096), [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+      if (self->closing_) return;
+      self->buffer_.commit(n);
+      if (ec) return self->EndOfInput(ec);
+      if (!self->first_request_) self->stream_.expires_after(self->server_->options_.header_timeout);
+      self->ReadHead();
+    });
+  }
+
+  void ReadHead() {
     beast_http::async_read_header(
         stream_, buffer_, *parser_,
         [self = shared_from_this()](beast::error_code ec, std::size_t) { self->OnHeader(ec); });
@@ -85,6 +109,7 @@ class HttpServer::Session : public std::enable_shared_from_this<Session> {
 
   void OnHeader(beast::error_code ec) {
     if (closing_) return;
+    first_request_ = false;
     if (ec == beast_http::error::header_limit) {
       return Fail(ProblemResponse(
           Status::ResourceExhausted("request header larger than " +
@@ -173,7 +198,11 @@ class HttpServer::Session : public std::enable_shared_from_this<Session> {
     queue_.pop_front();
     if (next.error) return Write(std::move(*next.error));
     auto request = std::make_shared<Request>(std::move(*next.request));
-    asio::post(server_->handler_pool_, [self = shared_from_this(), request] {
+    // A large body (an upload of thousands of table cells) takes a handler for a long
+    // parse: it runs on its own pool, so that small requests never wait behind it.
+    auto& pool = request->body().size() >= server_->options_.large_body_bytes ? server_->large_body_pool_
+                                                                              : server_->handler_pool_;
+    asio::post(pool, [self = shared_from_this(), request] {
       auto response = std::make_shared<Response>(self->server_->handler_(*request));
       response->keep_alive(request->keep_alive());
       asio::post(self->stream_.get_executor(), [self, response] { self->Write(std::move(*response)); });
@@ -205,7 +234,10 @@ class HttpServer::Session : public std::enable_shared_from_this<Session> {
       return Close();
     }
     HandleNext();
-    if (reading_ && !busy_) stream_.expires_after(server_->options_.idle_timeout);
+    // A head read that began while busy: its deadline from now (begun: header_timeout).
+    if (reading_ && !busy_) {
+      stream_.expires_after(buffer_.size() > 0 ? server_->options_.header_timeout : server_->options_.idle_timeout);
+    }
     ReadHeader();
     MaybeFinish();
   }
@@ -239,6 +271,7 @@ class HttpServer::Session : public std::enable_shared_from_this<Session> {
 
   HttpServer* server_;
   beast::tcp_stream stream_;
+  const asio::ip::address client_;
   beast::flat_buffer buffer_;
   std::optional<beast_http::request_parser<beast_http::string_body>> parser_;
   std::deque<Pending> queue_;
@@ -249,6 +282,7 @@ class HttpServer::Session : public std::enable_shared_from_this<Session> {
   bool draining_ = false;
   bool closing_ = false;
   bool linger_ = false;  // an error answer ends the connection: drain the input first
+  bool first_request_ = true;  // no request head has been read yet
 };
 
 HttpServer::HttpServer(const ServerOptions& options, RequestHandler handler)
@@ -259,10 +293,13 @@ HttpServer::HttpServer(const ServerOptions& options, RequestHandler handler)
       acceptor_(io_context_),
       signals_(io_context_),
       drain_timer_(io_context_),
-      handler_pool_(static_cast<std::size_t>(std::max(options.handler_threads, 1))) {}
+      accept_retry_timer_(io_context_),
+      handler_pool_(static_cast<std::size_t>(std::max(options.handler_threads, 1))),
+      large_body_pool_(static_cast<std::size_t>(std::max(options.large_body_threads, 1))) {}
 
 HttpServer::~HttpServer() {
   handler_pool_.join();
+  large_body_pool_.join();
 }
 
 Result<std::unique_ptr<HttpServer>> HttpServer::Create(const ServerOptions& options,
@@ -302,26 +339,73 @@ void HttpServer::Unregister(Session* session) {
   }
 }
 
+bool HttpServer::AddClient(const asio::ip::address& client) {
+  std::lock_guard<std::mutex> lock(clients_mutex_);
+  int& open = clients_[client];
+  if (open >= options_.max_connections_per_client) {
+    if (open == 0) clients_.erase(client);
+    return false;
+  }
+  ++open;
+  return true;
+}
+
+void HttpServer::RemoveClient(const asio::ip::address& client) {
+  std::lock_guard<std::mutex> lock(clients_mutex_);
+  const auto it = clients_.find(client);
+  if (it != clients_.end() && --it->second <= 0) clients_.erase(it);
+}
+
+void HttpServer::RefuseConnection(tcp::socket& socket, std::string_view detail) {
+  Response response = ProblemResponse(Status::Unavailable(std::string(detail)));
+  response.keep_alive(false);
+  SetSecurityHeaders(response);
+  response.prepare_payload();
+  std::ostringstream text;
+  text << response;
+  const std::string bytes = text.str();
+  // One non-blocking write: the answer fits a fresh socket's send buffer, and a client
+  // that does not read it loses nothing but the explanation.
+  beast::error_code ignored;
+  socket.non_blocking(true, ignored);
+  socket.write_some(asio::buffer(bytes), ignored);
+  socket.shutdown(tcp::socket::shutdown_send, ignored);
+  socket.close(ignored);
+}
+
 void HttpServer::Accept() {
   acceptor_.async_accept(asio::make_strand(io_context_), [this](beast::error_code ec,
                                                                 tcp::socket socket) {
     if (ec) {
-      if (ec != asio::error::operation_aborted) util::LogWarning("accept: " + ec.message());
-      if (!shutting_down_.load() && acceptor_.is_open()) Accept();
+      if (ec == asio::error::operation_aborted || shutting_down_.load() || !acceptor_.is_open()) return;
+      // Out of descriptors (or buffers): retrying at once would spin; try again shortly,
+      // when connections have closed.
+      const bool exhausted = ec == asio::error::no_descriptors || ec.value() == ENFILE ||
+                             ec == asio::error::no_buffer_space || ec == asio::error::no_memory;
+      if (!exhausted) {
+        util::LogWarning("accept: " + ec.message());
+        return Accept();
+      }
+      if (!accept_paused_) util::LogWarning("accept: " + ec.message() + "; pausing accepts for 50 ms at a time");
+      accept_paused_ = true;
+      accept_retry_timer_.expires_after(std::chrono::milliseconds(50));
+      accept_retry_timer_.async_wait([this](beast::error_code timer_ec) {
+        if (!timer_ec && !shutting_down_.load() && acceptor_.is_open()) Accept();
+      });
       return;
     }
-    if (open_connections_.load() >= options_.max_connections) {
-      static constexpr std::string_view kBusy =
-          "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/problem+json\r\n"
-          "Connection: close\r\nContent-Length: 115\r\n\r\n"
-          "{\"type\":\"urn:hevcal:problem:unavailable\",\"title\":\"Unavailable\",\"status\":503,"
-          "\"detail\":\"too many connections\"}";
+    accept_paused_ = false;
+    beast::error_code peer_error;
+    const tcp::endpoint peer = socket.remote_endpoint(peer_error);
+    if (peer_error) {
       beast::error_code ignored;
-      socket.non_blocking(true, ignored);
-      socket.write_some(asio::buffer(kBusy), ignored);
-      socket.close(ignored);
+      socket.close(ignored);  // gone already
+    } else if (open_connections_.load() >= options_.max_connections) {
+      RefuseConnection(socket, "too many connections");
+    } else if (!AddClient(peer.address())) {
+      RefuseConnection(socket, "too many connections from this address");
     } else {
-      std::make_shared<Session>(this, std::move(socket))->Start();
+      std::make_shared<Session>(this, std::move(socket), peer.address())->Start();
     }
     Accept();
   });
@@ -343,6 +427,7 @@ void HttpServer::Run() {
   io_context_.run();
   for (auto& thread : threads) thread.join();
   handler_pool_.join();
+  large_body_pool_.join();
 }
 
 void HttpServer::ReleaseWork() {
@@ -357,6 +442,7 @@ void HttpServer::BeginShutdown() {
   if (shutting_down_.exchange(true)) return;
   beast::error_code ignored;
   acceptor_.close(ignored);
+  accept_retry_timer_.cancel();
   signals_.cancel(ignored);
   std::vector<std::shared_ptr<Session>> sessions;
   {

@@ -1,6 +1,8 @@
 #include "server/storage/database.h"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <utility>
@@ -147,7 +149,15 @@ Result<std::unique_ptr<Database>> Database::Open(const std::string& path,
                                                  const DatabaseOptions& options) {
   sqlite3* handle = nullptr;
   int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX;
-  if (!options.must_exist) flags |= SQLITE_OPEN_CREATE;
+  if (!options.must_exist) {
+    flags |= SQLITE_OPEN_CREATE;
+    // A new database is readable by its owner only (SQLite would create it 0644); its -wal
+    // and -shm files take the database file's mode.
+    if (!path.empty() && path != ":memory:" && !path.starts_with("file:")) {
+      const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+      if (fd >= 0) ::close(fd);
+    }
+  }
   const int rc = sqlite3_open_v2(path.c_str(), &handle, flags, nullptr);
   if (rc != SQLITE_OK) {
     std::string message = handle != nullptr ? sqlite3_errmsg(handle) : "out of memory";

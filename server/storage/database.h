@@ -3,7 +3,8 @@
 // when not committed) and DatabasePool (a fixed set of connections for the handler pool).
 //
 // Every connection is opened with WAL journaling, synchronous=FULL, foreign_keys=ON,
-// a busy timeout and extended result codes. SqliteStatus() is the one place where SQLite
+// a busy timeout and extended result codes; a database file it creates is mode 0600 (and
+// so are its -wal and -shm files, which SQLite creates with the database file's mode). SqliteStatus() is the one place where SQLite
 // result codes become a Status: a UNIQUE or PRIMARY KEY violation is kAlreadyExists, a
 // foreign-key violation kFailedPrecondition, SQLITE_BUSY/LOCKED kUnavailable, corruption
 // kDataLoss. Values always go through Bind(); SQL text is never built from input.

@@ -33,6 +33,14 @@ Result<std::int64_t> InsertRun(Database& db, const RunRecord& run, std::string_v
   HEVCAL_ASSIGN_OR_RETURN(Transaction transaction, Transaction::Begin(db));
   std::int64_t id = 0;
   {
+    // One run per job (migration 0003's unique index): a job run again after a crash finds
+    // the run its first attempt stored, and that is its run.
+    HEVCAL_ASSIGN_OR_RETURN(Statement existing, db.Prepare("SELECT id FROM runs WHERE job_id = ?1"));
+    existing.Bind(1, run.job_id);
+    HEVCAL_ASSIGN_OR_RETURN(const bool found, existing.Step());
+    if (found) return existing.ColumnInt(0);  // the transaction rolls back: nothing written
+  }
+  {
     HEVCAL_ASSIGN_OR_RETURN(
         Statement insert,
         db.Prepare("INSERT INTO runs (job_id, vehicle_name, vehicle_version, calibration_name, calibration_version, "

@@ -1,7 +1,7 @@
 // Stored simulation runs (tables `runs` and `run_timeseries`, migrations/0002): what was
 // simulated, with every input's version, the summary JSON, and the time series as CSV and
 // as the column JSON of GET /api/v1/runs/{id}/timeseries. Runs are written once, by the
-// simulate job that made them, and never change.
+// simulate job that made them (one per job, migration 0003), and never change.
 //
 // Free functions over a Database; thread-compatible.
 #ifndef HEVCAL_SERVER_STORAGE_RUN_REPOSITORY_H_
@@ -32,7 +32,9 @@ struct RunRecord {
   std::string created_at;  // set by InsertRun
 };
 
-// Stores the run and its time series in one write transaction; returns the run id.
+// Stores the run and its time series in one write transaction; returns the run id. A job
+// has one run: when `run.job_id` has one stored already (its earlier attempt stored it
+// before a crash), nothing is written and that run's id is returned.
 Result<std::int64_t> InsertRun(Database& db, const RunRecord& run, std::string_view timeseries_csv,
                                std::string_view timeseries_json);
 // kNotFound when absent.

@@ -57,10 +57,11 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   EXPECT_EQ(meta["calibration"]["kind"], "calibration");
   EXPECT_EQ(meta["calibration"]["schedule"]["soc_pct"].size(), 7u);
 
-  // A draft is not the vehicle's.
+  // A draft is not the vehicle's: for a vehicle token it does not exist (404, not a 403
+  // that would tell it a draft is there).
   EXPECT_EQ(server().Get(std::string("/api/v1/calibrations/") + kCal + "/released", "vehicle").status, 404);
-  EXPECT_EQ(server().Get(Base(1), "vehicle").status, 403);
-  EXPECT_EQ(server().Get(Base(1) + "/export?format=dcm", "vehicle").status, 403);
+  EXPECT_EQ(server().Get(Base(1), "vehicle").status, 404);
+  EXPECT_EQ(server().Get(Base(1) + "/export?format=dcm", "vehicle").status, 404);
 
   // Releasing takes a releaser and a note; it happens once.
   EXPECT_EQ(server().Post(Base(1) + "/release", R"({"note":"x"})", "application/json", "engineer").status, 403);
@@ -257,10 +258,21 @@ TEST_F(CalibrationApiTest, VehicleTokensCannotUploadOrReadDrafts) {
     EXPECT_TRUE(r.IsProblem()) << target;
   }
   EXPECT_EQ(server().Post(Base(1) + "/release", R"({"note":"n"})", "application/json", "vehicle").status, 403);
-  for (const std::string& target :
-       {Base(1), Base(1) + "/export?format=json", Base(1) + "/export?format=dcm", std::string("/api/v1/calibrations"),
-        std::string("/api/v1/calibrations/") + kCal, Base(1) + "/plots/shift-lines.svg", std::string("/api/v1/jobs")}) {
+  for (const std::string& target : {std::string("/api/v1/calibrations"), std::string("/api/v1/calibrations/") + kCal,
+                                     Base(1) + "/plots/shift-lines.svg", std::string("/api/v1/jobs")}) {
     EXPECT_EQ(server().Get(target, "vehicle").status, 403) << target;
+  }
+  // A draft answers a vehicle exactly like a version that does not exist.
+  for (const std::string& suffix : {std::string(), std::string("/export?format=json"), std::string("/export?format=dcm")}) {
+    const HttpResult draft = server().Get(Base(1) + suffix, "vehicle");
+    const HttpResult missing = server().Get(Base(1) + "0" + suffix, "vehicle");
+    EXPECT_EQ(draft.status, 404) << suffix;
+    EXPECT_EQ(missing.status, 404) << suffix;
+    EXPECT_EQ(draft.Json()["type"], missing.Json()["type"]) << suffix;
+    EXPECT_EQ(draft.Json()["detail"].get<std::string>().find("draft"), std::string::npos) << draft.body;
+    std::string expected = missing.Json()["detail"].get<std::string>();
+    expected.replace(expected.find("version 10"), 10, "version 1");
+    EXPECT_EQ(draft.Json()["detail"], expected) << suffix;
   }
   // After the release the same version is the vehicle's to read.
   ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"ok"})", "application/json", "releaser").status, 200);

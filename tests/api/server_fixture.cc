@@ -84,6 +84,7 @@ HttpResult SendHttp(std::uint16_t port, const HttpRequestSpec& spec) {
     stream.expires_after(std::chrono::seconds(60));
     stream.connect(asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
     bhttp::request<bhttp::string_body> request(bhttp::string_to_verb(spec.method), spec.target, 11);
+    if (request.method() == bhttp::verb::unknown) request.method_string(spec.method);  // any token
     request.set(bhttp::field::host, "127.0.0.1:" + std::to_string(port));
     request.set(bhttp::field::connection, "close");
     for (const auto& [name, value] : spec.headers) request.set(name, value);
@@ -139,6 +140,7 @@ TestServer::TestServer(Options options) : options_(std::move(options)) {
 
 TestServer::~TestServer() {
   if (running()) Stop();
+  ExpectNoSanitizerReport();
   if (std::getenv("HEVCAL_KEEP_TEST_DIRS") == nullptr) {
     std::error_code ec;
     fs::remove_all(dir_, ec);
@@ -148,6 +150,15 @@ TestServer::~TestServer() {
 std::string TestServer::web_dir() const { return options_.web_dir.empty() ? dir_ + "/web" : options_.web_dir; }
 
 std::string TestServer::Log() const { return ReadWholeFile(dir_ + "/server.log"); }
+
+void TestServer::ExpectNoSanitizerReport() const {
+  const std::string log = Log();
+  for (const char* marker : {"ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:",
+                             "WARNING: ThreadSanitizer"}) {
+    const std::size_t at = log.find(marker);
+    if (at != std::string::npos) ADD_FAILURE() << "the server's log holds a sanitizer report:\n" << log.substr(at, 4000);
+  }
+}
 
 const std::string& TestServer::Token(std::string_view role) const {
   const auto it = tokens_.find(role);
@@ -247,7 +258,7 @@ HttpResult TestServer::Delete(const std::string& target, std::string_view role) 
   return WithToken("DELETE", target, "", "", role);
 }
 
-CliResult TestServer::RunCli(const std::vector<std::string>& args) const {
+CliResult TestServer::RunCli(const std::vector<std::string>& args, std::chrono::milliseconds timeout) const {
   static int counter = 0;
   const std::string stem = dir_ + "/cli-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
   const int out_fd = open((stem + ".out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -256,7 +267,19 @@ CliResult TestServer::RunCli(const std::vector<std::string>& args) const {
   close(out_fd);
   close(err_fd);
   int status = 0;
-  waitpid(pid, &status, 0);
+  if (timeout.count() > 0) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (waitpid(pid, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  } else {
+    waitpid(pid, &status, 0);
+  }
   CliResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.out = ReadWholeFile(stem + ".out");

@@ -29,7 +29,7 @@
 //  - Stop() sends SIGTERM and waits; Kill9() sends SIGKILL; the destructor stops the server
 //    and deletes dir() (unless HEVCAL_KEEP_TEST_DIRS is set).
 //  - RunCli({"import", dir, "--db", db_path()}) runs the binary and returns its exit code,
-//    stdout and stderr.
+//    stdout and stderr (optionally killed after a timeout).
 //
 // Thread-compatible.
 #ifndef HEVCAL_TESTS_API_SERVER_FIXTURE_H_
@@ -37,6 +37,7 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -104,6 +105,9 @@ class TestServer {
   std::string db_path() const { return dir_ + "/hevcal.db"; }
   std::string web_dir() const;
   std::string Log() const;
+  // A test failure when the server's log holds a sanitizer report (sanitizer builds; the
+  // destructor checks too).
+  void ExpectNoSanitizerReport() const;
   const std::string& Token(std::string_view role) const;
 
   HttpResult Get(const std::string& target, std::string_view role = "viewer") const;
@@ -114,7 +118,9 @@ class TestServer {
   HttpResult Delete(const std::string& target, std::string_view role = "engineer") const;
   HttpResult Request(const HttpRequestSpec& spec) const { return SendHttp(port_, spec); }
 
-  CliResult RunCli(const std::vector<std::string>& args) const;
+  // `timeout` > 0: the command is killed (SIGKILL) after it and exit_code is -1.
+  CliResult RunCli(const std::vector<std::string>& args,
+                   std::chrono::milliseconds timeout = std::chrono::milliseconds(0)) const;
   static std::string BinaryPath();
 
  private:

@@ -144,5 +144,25 @@ TEST(ParseJson, NamesTheFieldWhereTheTextBreaks) {
   EXPECT_EQ((*ok)["a"][1], 2);
 }
 
+TEST(ParseJson, IsStrictAboutKeysNumbersAndDepth) {
+  const auto twice = ParseJson(R"({"engine": {"name": "a", "speed_rpm": [1], "name": "b"}})");
+  EXPECT_EQ(twice.status().Pointer(), "/engine/name");
+  EXPECT_NE(twice.status().Reason().find("duplicate key \"name\""), std::string::npos) << twice.status().message();
+  // Pointers stay right inside nested arrays and objects.
+  EXPECT_EQ(ParseJson(R"({"a": [[1], [2, {"b": 1e309}]]})").status().Pointer(), "/a/1/1/b");
+  EXPECT_EQ(ParseJson(R"({"x": )" + std::string(400, '9') + "}").status().Pointer(), "/x");
+  EXPECT_EQ(ParseJson("[" + std::string(400, '9') + "]").status().Pointer(), "/0");
+  EXPECT_EQ(ParseJson(R"({"a": {"b": 1}, "c": [tru]})").status().Pointer(), "/c/0");
+  const std::string deep = std::string(kMaxJsonDepth + 1, '[') + std::string(kMaxJsonDepth + 1, ']');
+  EXPECT_NE(ParseJson(deep).status().message().find("nested deeper"), std::string::npos);
+  const std::string allowed = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_TRUE(ParseJson(allowed).ok());
+  // Keys may repeat in different objects.
+  const auto fine = ParseJson(R"([{"a": 1}, {"a": 2, "b": {"a": 3}}])");
+  ASSERT_TRUE(fine.ok());
+  EXPECT_EQ((*fine)[1]["b"]["a"], 3);
+  EXPECT_FALSE(ParseJson("{\"a\": \"\xff\"}").ok());
+}
+
 }  // namespace
 }  // namespace hevcal::codec

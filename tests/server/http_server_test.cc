@@ -120,9 +120,12 @@ TEST(HttpServer, AnswersExpectContinue) {
   EXPECT_NE(answer.find("HTTP/1.1 200 OK"), std::string::npos);
 }
 
-TEST(HttpServer, IdleConnectionsTimeOut) {
+TEST(HttpServer, SilentConnectionsTimeOut) {
+  // A new connection that sends nothing has the head deadline (the idle timeout is for
+  // keep-alive connections between requests).
   ServerOptions options;
-  options.idle_timeout = std::chrono::milliseconds(200);
+  options.header_timeout = std::chrono::milliseconds(200);
+  options.idle_timeout = std::chrono::seconds(30);
   ServerHarness harness(options);
   const auto start = std::chrono::steady_clock::now();
   const std::string answer = Exchange(harness.port(), "", std::chrono::seconds(5));
@@ -144,6 +147,38 @@ TEST(HttpServer, RefusesConnectionsBeyondTheCap) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_NE(Exchange(harness.port(), "GET / HTTP/1.1\r\nHost: x\r\n\r\n").find("HTTP/1.1 503"), std::string::npos);
+}
+
+TEST(HttpServer, LargeBodiesRunOffTheHandlerPool) {
+  ServerOptions options;
+  options.host = "127.0.0.1";
+  options.port = 0;
+  options.handle_signals = false;
+  options.handler_threads = 1;
+  options.large_body_bytes = 1000;
+  std::atomic<int> large_started{0};
+  auto created = HttpServer::Create(options, [&](const Request& request) {
+    if (request.body().size() >= 1000) {
+      large_started.fetch_add(1);
+      std::this_thread::sleep_for(std::chrono::seconds(2));  // a long parse
+    }
+    return MakeResponse(HttpStatus::ok, "done", "text/plain");
+  });
+  ASSERT_TRUE(created.ok());
+  std::unique_ptr<HttpServer> server = std::move(created).value();
+  std::thread run([&] { server->Run(); });
+  const std::string upload = "POST /maps HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Length: 5000\r\n\r\n" +
+                             std::string(5000, '1');
+  std::thread uploader([&] { Exchange(server->port(), upload); });
+  while (large_started.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // The one handler thread is free while the upload is handled.
+  const auto start = std::chrono::steady_clock::now();
+  const std::string small = Exchange(server->port(), "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_NE(small.find("HTTP/1.1 200"), std::string::npos) << small;
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+  uploader.join();
+  server->Shutdown();
+  run.join();
 }
 
 TEST(HttpServer, ShutdownFinishesTheRequestInFlight) {

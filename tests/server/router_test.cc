@@ -88,7 +88,8 @@ TEST_F(RouterTest, UnknownPathsMethodsAndExceptions) {
             HttpStatus::not_found);
   const Response wrong = router_.Handle(MakeRequest(Verb::delete_, "/api/v1/things/a/b"));
   EXPECT_EQ(wrong.result(), HttpStatus::method_not_allowed);
-  EXPECT_EQ(wrong[beast_http::field::allow], "GET, POST");
+  EXPECT_EQ(wrong[beast_http::field::allow], "GET, HEAD, POST");  // HEAD is served wherever GET is
+  EXPECT_EQ(Json::parse(wrong.body().view())["type"], "urn:hevcal:problem:method-not-allowed");
   EXPECT_EQ(router_.Handle(MakeRequest(Verb::get, "/boom")).result(), HttpStatus::internal_server_error);
   EXPECT_EQ(router_.Handle(MakeRequest(Verb::get, "/index.html")).result(), HttpStatus::ok);
   EXPECT_EQ(router_.Handle(MakeRequest(Verb::get, "/other.html")).result(), HttpStatus::not_found);
@@ -114,6 +115,52 @@ TEST_F(RouterTest, RecordsMetricsByRouteTemplate) {
   EXPECT_NE(text.find("route=\"(static)\",status=\"404\"} 1"), std::string::npos) << text;
   EXPECT_NE(text.find(R"(hevcal_http_request_duration_seconds_count{route="/api/v1/things/{kind}/{name}"} 2)"),
             std::string::npos);
+}
+
+TEST_F(RouterTest, ParametersAndQueriesMustBeUtf8) {
+  for (const char* target : {"/api/v1/things/%ff/b", "/api/v1/things/a/%c3", "/api/v1/things/a/b?q=%ed%a0%80",
+                             "/api/v1/things/a/b?%fe=1"}) {
+    const Response response = router_.Handle(MakeRequest(Verb::get, target, "Bearer viewer"));
+    EXPECT_EQ(response.result(), HttpStatus::bad_request) << target;
+    EXPECT_NO_THROW(Json::parse(response.body().view())) << target;
+  }
+  EXPECT_EQ(router_.Handle(MakeRequest(Verb::get, "/api/v1/things/%c3%a9/b", "Bearer viewer")).result(), HttpStatus::ok);
+  // Authentication comes first: no token, no detail.
+  EXPECT_EQ(router_.Handle(MakeRequest(Verb::get, "/api/v1/things/%ff/b")).result(), HttpStatus::unauthorized);
+  // A message quoting bytes that are not UTF-8 still serializes.
+  const Response quoted = ProblemResponse(Status::NotFound("no file '\xff\xfe'"));
+  EXPECT_NE(Json::parse(quoted.body().view())["detail"].get<std::string>().find("\xef\xbf\xbd"), std::string::npos);
+}
+
+TEST_F(RouterTest, UnknownMethodsShareOneMetricsLabel) {
+  for (int i = 0; i < 50; ++i) {
+    Request request(Verb::unknown, "/api/v1/things/a/b", 11);
+    request.method_string("X" + std::to_string(i));
+    EXPECT_EQ(router_.Handle(request).result(), HttpStatus::method_not_allowed);
+  }
+  const std::string text = metrics_.PrometheusText();
+  EXPECT_EQ(text.find("X17"), std::string::npos);
+  EXPECT_NE(text.find(R"x(method="OTHER",route="(method-not-allowed)",status="405"} 50)x"), std::string::npos) << text;
+}
+
+TEST_F(RouterTest, EveryAnswerCarriesTheSecurityHeaders) {
+  for (const Response& response : {router_.Handle(MakeRequest(Verb::get, "/index.html")),
+                                   router_.Handle(MakeRequest(Verb::get, "/api/v1/things/a/b")),
+                                   router_.Handle(MakeRequest(Verb::get, "/boom"))}) {
+    EXPECT_NE(response["Content-Security-Policy"].find("frame-ancestors 'none'"), std::string::npos);
+    EXPECT_EQ(response["X-Content-Type-Options"], "nosniff");
+    EXPECT_EQ(response["X-Frame-Options"], "DENY");
+    EXPECT_EQ(response["Referrer-Policy"], "no-referrer");
+  }
+}
+
+TEST(EtagListMatches, WeakForIfNoneMatchStrongForIfMatch) {
+  EXPECT_TRUE(EtagListMatches(R"("a", "b")", R"("b")", EtagComparison::kStrong));
+  EXPECT_TRUE(EtagListMatches("*", R"("b")", EtagComparison::kStrong));
+  EXPECT_TRUE(EtagListMatches(R"(W/"b")", R"("b")", EtagComparison::kWeak));
+  EXPECT_FALSE(EtagListMatches(R"(W/"b")", R"("b")", EtagComparison::kStrong));
+  EXPECT_FALSE(EtagListMatches(R"("bb")", R"("b")", EtagComparison::kWeak));
+  EXPECT_FALSE(EtagListMatches("", R"("b")", EtagComparison::kWeak));
 }
 
 TEST(Problem, OneTableFromStatusToHttp) {

@@ -122,6 +122,13 @@ async function main() {
     consoleErrors.push(`[${currentStep}] ${text} ${msg.location() ? msg.location().url : ''}`);
   });
   page.on('pageerror', (err) => consoleErrors.push(`[${currentStep}] page error: ${err.message}`));
+  // The page runs under the server's Content-Security-Policy: every violation is recorded
+  // (it is also a console error).
+  await page.addInitScript(() => {
+    window.hevcalCspViolations = [];
+    document.addEventListener('securitypolicyviolation',
+      (e) => window.hevcalCspViolations.push(`${e.violatedDirective} ${e.blockedURI}`));
+  });
 
   const base = server.base;
   let ok = true;
@@ -466,6 +473,15 @@ async function main() {
       await screenshot(page, 'vehicle-role');
     });
   }
+
+  await run('the page works under its Content-Security-Policy', async () => {
+    const response = await page.request.get(`${base}/`);
+    const csp = response.headers()['content-security-policy'] || '';
+    check(csp.includes("script-src 'self'") && csp.includes("frame-ancestors 'none'"), `CSP header: ${csp}`);
+    check(response.headers()['x-frame-options'] === 'DENY', 'X-Frame-Options');
+    const violations = await page.evaluate(() => window.hevcalCspViolations || []);
+    check(violations.length === 0, `CSP violations: ${violations.join(', ')}`);
+  });
 
   await run('no console errors', async () => {
     check(consoleErrors.length === 0, `console errors:\n  ${consoleErrors.join('\n  ')}`);
