@@ -15,6 +15,9 @@ PACKAGES=(
   octave libpugixml-dev  # export tests: GNU Octave runs the .m export, pugixml reads CDFX and SVG
   # tools
   sqlite3 jq  # jq: the README tour reads job results with it
+  # sanitizers and fuzzing (deploy/test-sanitizers.sh, deploy/fuzz.sh): clang with its
+  # runtime libraries (ASan, UBSan, libFuzzer)
+  clang libclang-rt-14-dev
   # web page: npm installs its libraries from package-lock.json; the browser test drives chromium
   nodejs npm chromium
 )

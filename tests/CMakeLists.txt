@@ -1,5 +1,6 @@
 # Test suites mirror the source tree: tests/core, tests/server (unit), tests/api (a real
-# server on 127.0.0.1), tests/web (browser), tests/bench (Google Benchmark, not run by ctest).
+# server on 127.0.0.1), tests/web (browser), tests/bench (Google Benchmark, not run by ctest),
+# tests/fuzz (libFuzzer targets; their corpora replayed as tests).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -19,10 +20,11 @@ function(hevcal_add_test_suite name dir)
     HEVCAL_SHARED_DIR="${HEVCAL_SHARED_DIR}"
     HEVCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HEVCAL_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Labelled by suite, so that a run can pick suites: ctest -L 'hevcal_(core|api)_tests'.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${name})
 endfunction()
 
-foreach(sub IN ITEMS core codec cli sim server export api web bench)
+foreach(sub IN ITEMS core codec cli sim server export api web bench fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

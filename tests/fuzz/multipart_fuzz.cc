@@ -1,0 +1,36 @@
+// multipart/form-data map uploads: the body split into parts (http::ParseMultipart), then
+// the grid CSVs and form fields made into a map (api::MapJsonFromForm) and validated like a
+// JSON upload. The first line of the input is the Content-Type header; the rest the body.
+#include "server/api/catalog.h"
+#include "server/api/map_form.h"
+#include "server/http/multipart.h"
+#include "tests/fuzz/fuzz_check.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text = hevcal::fuzz::Text(data, size);
+  const std::size_t eol = text.find('\n');
+  const std::string_view content_type =
+      eol == std::string_view::npos ? "multipart/form-data; boundary=b" : text.substr(0, eol);
+  const std::string_view body = eol == std::string_view::npos ? text : text.substr(eol + 1);
+  const auto parts = hevcal::http::ParseMultipart(content_type, body);
+  if (!parts.ok()) {
+    hevcal::fuzz::CheckError(parts.status());
+    return 0;
+  }
+  for (const auto& part : *parts) FUZZ_CHECK(!part.name.empty());
+  for (const char* kind : {"engine", "motor", "battery"}) {
+    const auto map = hevcal::api::MapJsonFromForm(kind, "fuzz", *parts);
+    if (!map.ok()) {
+      hevcal::fuzz::CheckError(map.status());
+      continue;
+    }
+    hevcal::fuzz::CheckDocument(*map);
+    const auto canonical = hevcal::api::CanonicalMap(kind, "fuzz", *map);
+    if (canonical.ok()) {
+      hevcal::fuzz::CheckDocument(*canonical);
+    } else {
+      hevcal::fuzz::CheckError(canonical.status());
+    }
+  }
+  return 0;
+}
