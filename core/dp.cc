@@ -456,17 +456,12 @@ Status CheckDpSize(const Vehicle& vehicle, const DriveCycle& cycle, const DpPara
   const char* grid_field = params.soc_window > 0 ? "/soc_step_pct" : "/soc_window_pct";
   if (e.soc_points < 2) return Status::FieldError("/soc_window_pct", "the SOC grid needs at least two points");
   const std::string hint = "; coarsen soc_step_pct, narrow soc_window_pct, lower motor_torque_levels or raise max_step_s";
-  if (const Status s = CheckLimit(grid_field, &Limits::dp_soc_points, e.soc_points); !s.ok()) {
-    return Status(s.code(), s.message() + " (SOC grid points: soc_window_pct / soc_step_pct)");
-  }
-  if (const Status s = CheckLimit(grid_field, &Limits::dp_memory_mib, std::ceil(e.memory_bytes / (1 << 20))); !s.ok()) {
-    return Status(s.code(), s.message() + " (estimated memory of the DP" + hint + ")");
-  }
-  if (const Status s = CheckLimit(grid_field, &Limits::dp_evaluations_millions, std::ceil(e.evaluations / 1e6));
-      !s.ok()) {
-    return Status(s.code(), s.message() + " (estimated evaluations of the DP" + hint + ")");
-  }
-  return Status::Ok();
+  HEVCAL_RETURN_IF_ERROR(
+      CheckLimit(grid_field, &Limits::dp_soc_points, e.soc_points, "SOC grid points: soc_window_pct / soc_step_pct"));
+  HEVCAL_RETURN_IF_ERROR(CheckLimit(grid_field, &Limits::dp_memory_mib, std::ceil(e.memory_bytes / (1 << 20)),
+                                    "estimated memory of the DP" + hint));
+  return CheckLimit(grid_field, &Limits::dp_evaluations_millions, std::ceil(e.evaluations / 1e6),
+                    "estimated evaluations of the DP" + hint);
 }
 
 Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const DpParams& params) {

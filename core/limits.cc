@@ -78,18 +78,22 @@ std::string LimitsMarkdownTable() {
   return out;
 }
 
-Status OverLimit(std::string_view pointer, std::string_view limit_name, double value) {
+Status OverLimit(std::string_view pointer, std::string_view limit_name, double value, std::string_view note) {
   const LimitInfo* info = FindLimit(limit_name);
   const std::string_view unit = info != nullptr ? info->unit : std::string_view();
   const double limit = info != nullptr ? static_cast<double>(ActiveLimits().*(info->field)) : 0.0;
-  std::string message(pointer.empty() ? "/" : pointer);
-  message += ": ";
-  message += WithUnit(value, unit);
-  message += " is over the limit ";
-  message += limit_name;
-  message += " = ";
-  message += Format(limit);
-  return Status::ResourceExhausted(std::move(message));
+  std::string reason = WithUnit(value, unit);
+  reason += " is over the limit ";
+  reason += limit_name;
+  reason += " = ";
+  reason += Format(limit);
+  if (!note.empty()) {
+    reason += " (";
+    reason += note;
+    reason += ')';
+  }
+  return Status::FieldErrors({FieldIssue{std::string(pointer.empty() ? "/" : pointer), std::move(reason)}},
+                             StatusCode::kResourceExhausted);
 }
 
 Status ParameterOverLimit(std::string_view pointer, std::string_view limit_name, std::int64_t lo,
@@ -107,18 +111,15 @@ Status ParameterOverLimit(std::string_view pointer, std::string_view limit_name,
   return Status::FieldError(pointer, reason);
 }
 
-Status CheckLimit(std::string_view pointer, std::int64_t Limits::*field, double value) {
+Status CheckLimit(std::string_view pointer, std::int64_t Limits::*field, double value, std::string_view note) {
   if (value <= static_cast<double>(ActiveLimits().*field)) return Status::Ok();
-  return OverLimit(pointer, NameOf(field), value);
+  return OverLimit(pointer, NameOf(field), value, note);
 }
 
 Status CheckScheduleSize(std::size_t soc_layers, std::size_t app_points, std::size_t speed_points) {
   HEVCAL_RETURN_IF_ERROR(CheckLimit("/soc_pct", &Limits::soc_layers, static_cast<double>(soc_layers)));
   const double cells = static_cast<double>(soc_layers) * static_cast<double>(app_points) * static_cast<double>(speed_points);
-  if (const Status s = CheckLimit("/soc_pct", &Limits::schedule_cells, cells); !s.ok()) {
-    return Status(s.code(), s.message() + " (SOC layers × app_pct points × speed_kph points)");
-  }
-  return Status::Ok();
+  return CheckLimit("/soc_pct", &Limits::schedule_cells, cells, "SOC layers × app_pct points × speed_kph points");
 }
 
 }  // namespace hevcal

@@ -75,15 +75,16 @@ Status ValidateLimits(const Limits& limits);
 // The README table: | limit | default | unit | meaning |, one row per limit.
 std::string LimitsMarkdownTable();
 
-// The refusal of a size over a limit: kResourceExhausted at `pointer`,
-// "<pointer>: <value> <unit> is over the limit <name> = <limit>".
-Status OverLimit(std::string_view pointer, std::string_view limit_name, double value);
+// The refusal of a size over a limit: kResourceExhausted with the field issue at `pointer`,
+// "<pointer>: <value> <unit> is over the limit <name> = <limit>", then " (<note>)" when a
+// note says what was counted.
+Status OverLimit(std::string_view pointer, std::string_view limit_name, double value, std::string_view note = {});
 // The refusal of a parameter over a limit: kInvalidArgument at `pointer`, "<pointer>:
 // <what> must be from <lo> to <limit> (the limit <name>)".
 Status ParameterOverLimit(std::string_view pointer, std::string_view limit_name, std::int64_t lo,
                           std::string_view what = "");
 // OK when value ≤ the limit's active value; else OverLimit().
-Status CheckLimit(std::string_view pointer, std::int64_t Limits::*field, double value);
+Status CheckLimit(std::string_view pointer, std::int64_t Limits::*field, double value, std::string_view note = {});
 
 // The SOC layers and gear-map cells of a schedule against soc_layers and schedule_cells
 // (at /soc_pct).

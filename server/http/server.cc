@@ -320,14 +320,14 @@ Result<std::unique_ptr<HttpServer>> HttpServer::Create(const ServerOptions& opti
 }
 
 void HttpServer::Register(Session* session, std::weak_ptr<Session> weak) {
-  std::lock_guard<std::mutex> lock(sessions_mutex_);
+  MutexLock lock(&sessions_mutex_);
   sessions_.emplace(session, std::move(weak));
 }
 
 void HttpServer::Unregister(Session* session) {
   bool last = false;
   {
-    std::lock_guard<std::mutex> lock(sessions_mutex_);
+    MutexLock lock(&sessions_mutex_);
     sessions_.erase(session);
     last = sessions_.empty();
   }
@@ -340,7 +340,7 @@ void HttpServer::Unregister(Session* session) {
 }
 
 bool HttpServer::AddClient(const asio::ip::address& client) {
-  std::lock_guard<std::mutex> lock(clients_mutex_);
+  MutexLock lock(&clients_mutex_);
   int& open = clients_[client];
   if (open >= options_.max_connections_per_client) {
     if (open == 0) clients_.erase(client);
@@ -351,7 +351,7 @@ bool HttpServer::AddClient(const asio::ip::address& client) {
 }
 
 void HttpServer::RemoveClient(const asio::ip::address& client) {
-  std::lock_guard<std::mutex> lock(clients_mutex_);
+  MutexLock lock(&clients_mutex_);
   const auto it = clients_.find(client);
   if (it != clients_.end() && --it->second <= 0) clients_.erase(it);
 }
@@ -446,7 +446,7 @@ void HttpServer::BeginShutdown() {
   signals_.cancel(ignored);
   std::vector<std::shared_ptr<Session>> sessions;
   {
-    std::lock_guard<std::mutex> lock(sessions_mutex_);
+    MutexLock lock(&sessions_mutex_);
     for (auto& [raw, weak] : sessions_) {
       if (auto session = weak.lock()) sessions.push_back(std::move(session));
     }
@@ -462,7 +462,7 @@ void HttpServer::BeginShutdown() {
     util::LogWarning("drain timeout: closing the remaining connections");
     std::vector<std::shared_ptr<Session>> sessions;
     {
-      std::lock_guard<std::mutex> lock(sessions_mutex_);
+      MutexLock lock(&sessions_mutex_);
       for (auto& [raw, weak] : sessions_) {
         if (auto session = weak.lock()) sessions.push_back(std::move(session));
       }

@@ -23,7 +23,6 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <map>
 #include <string>
 #include <string_view>
@@ -35,6 +34,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/thread_pool.hpp>
 
+#include "core/mutex.h"
 #include "core/status.h"
 #include "server/http/message.h"
 
@@ -110,10 +110,10 @@ class HttpServer {
   std::atomic<bool> shutting_down_{false};
   std::atomic<bool> work_released_{false};
 
-  std::mutex sessions_mutex_;
-  std::unordered_map<Session*, std::weak_ptr<Session>> sessions_;  // GUARDED_BY(sessions_mutex_)
-  std::mutex clients_mutex_;
-  std::map<boost::asio::ip::address, int> clients_;  // open connections per address; GUARDED_BY(clients_mutex_)
+  Mutex sessions_mutex_;
+  std::unordered_map<Session*, std::weak_ptr<Session>> sessions_ GUARDED_BY(sessions_mutex_);
+  Mutex clients_mutex_;
+  std::map<boost::asio::ip::address, int> clients_ GUARDED_BY(clients_mutex_);  // open connections per address
 };
 
 }  // namespace hevcal::http

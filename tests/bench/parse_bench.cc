@@ -9,7 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/limits.h"
-#include "server/api/catalog.h"
+#include "server/service/catalog.h"
 #include "server/codec/json_parse.h"
 #include "server/codec/model_json.h"
 #include "tests/testing/shared_data.h"
@@ -88,12 +88,12 @@ void CanonicalMapOrDie(benchmark::State& state, const std::string& text) {
   for (auto _ : state) {
     auto parsed = codec::ParseJson(text);
     if (!parsed.ok()) state.SkipWithError(parsed.status().ToString().c_str());
-    auto canonical = api::CanonicalMap("engine", "", *parsed);
+    auto canonical = service::CanonicalMap("engine", "", *parsed);
     if (!canonical.ok()) {
       state.SkipWithError(canonical.status().ToString().c_str());
       break;
     }
-    benchmark::DoNotOptimize(api::CanonicalBytes(*canonical));
+    benchmark::DoNotOptimize(service::CanonicalBytes(*canonical));
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
 }
@@ -105,7 +105,7 @@ void CanonicalCycleOrDie(benchmark::State& state, const std::string& text) {
       state.SkipWithError(cycle.status().ToString().c_str());
       break;
     }
-    benchmark::DoNotOptimize(api::CanonicalBytes(codec::CycleToJson(*cycle)));
+    benchmark::DoNotOptimize(service::CanonicalBytes(codec::CycleToJson(*cycle)));
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
 }

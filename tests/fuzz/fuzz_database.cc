@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "core/schedule_generator.h"
-#include "server/api/catalog.h"
 #include "server/codec/calibration_json.h"
 #include "server/codec/model_json.h"
 #include "server/storage/calibration_repository.h"
@@ -37,6 +36,11 @@ std::string FuzzDatabasePath() {
   return FuzzDir() + "/fuzz.db";
 }
 
+service::Catalog& FuzzCatalog() {
+  static service::Catalog* catalog = new service::Catalog();
+  return *catalog;
+}
+
 storage::Database& FuzzDatabase() {
   static storage::Database* db = [] {
     auto opened = storage::Database::Open(FuzzDir() + "/fuzz.db");
@@ -44,8 +48,8 @@ storage::Database& FuzzDatabase() {
     storage::Database* d = opened->release();
     Require(storage::Migrate(*d).status());
     const VehicleSpec toy = testing::ToyVehicleSpec();
-    Require(api::StoreVehicle(*d, "toy", codec::VehicleToJson(toy), "fuzz").status());
-    Require(api::StoreCycleText(*d, "short", "time_s,speed_mps\n0,0\n1,1\n2,2\n3,0\n", "fuzz").status());
+    Require(FuzzCatalog().StoreVehicle(*d, "toy", codec::VehicleToJson(toy), "fuzz").status());
+    Require(FuzzCatalog().StoreCycleText(*d, "short", "time_s,speed_mps\n0,0\n1,1\n2,2\n3,0\n", "fuzz").status());
     auto vehicle = Vehicle::Create(toy);
     Require(vehicle.status());
     GenerationParams params;
@@ -62,7 +66,7 @@ storage::Database& FuzzDatabase() {
     stored.content = codec::CalibrationToJson(calibration, source).dump();
     stored.source = source.dump();
     stored.created_by = "fuzz";
-    Require(storage::PutCalibration(*d, stored).status());
+    Require(FuzzCatalog().StoreCalibration(*d, stored).status());
     return d;
   }();
   return *db;

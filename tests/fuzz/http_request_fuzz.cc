@@ -67,6 +67,7 @@ Server& Get() {
     services.static_files = s->static_files.get();
     services.config = &s->config;
     services.jobs = nullptr;  // job submits answer 503; their readers have their own target
+    services.catalog = &hevcal::fuzz::FuzzCatalog();
     s->router = std::make_unique<hevcal::http::Router>(
         [a = s->authenticator.get()](std::string_view header) { return a->Authenticate(header); }, &s->metrics);
     hevcal::api::RegisterAllRoutes(*s->router, services);

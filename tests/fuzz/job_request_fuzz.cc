@@ -1,8 +1,9 @@
 // Job requests as POST /api/v1/jobs takes them: the strict parse, then the runner of the
-// request's "type" validates and resolves it (JobRunner::Prepare: every params codec —
-// generation, torque split, DP, optimizer options — the references, the limits) against a
-// database holding a toy vehicle, a short cycle and a calibration. Whatever Prepare accepts
-// must serialize (it is stored as the job's inputs).
+// request's "type" reads it (JobRunner::ReadRequest: the typed request, every params codec —
+// generation, torque split, DP, optimizer options) and resolves it (Prepare: the references,
+// the limits) against a database holding a toy vehicle, a short cycle and a calibration.
+// Whatever is accepted must serialize (the canonical request and the inputs are stored
+// with the job) and read back.
 #include <memory>
 
 #include "server/codec/json_parse.h"
@@ -19,13 +20,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (type == parsed->end() || !type->is_string()) return 0;
   for (const auto& runner : runners) {
     if (runner->type() != type->get<std::string>()) continue;
-    const auto inputs = runner->Prepare(db, *parsed);
+    const auto request = runner->ReadRequest(*parsed);
+    if (!request.ok()) {
+      hevcal::fuzz::CheckError(request.status());
+      continue;
+    }
+    const nlohmann::json canonical = runner->RequestJson(**request);
+    hevcal::fuzz::CheckDocument(canonical);
+    FUZZ_CHECK(runner->ReadRequest(canonical).ok());
+    const auto inputs = runner->Prepare(hevcal::fuzz::FuzzCatalog(), db, **request);
     if (!inputs.ok()) {
       hevcal::fuzz::CheckError(inputs.status());
-    } else {
-      hevcal::fuzz::CheckDocument(*inputs);
-      (void)parsed->dump();  // the request is stored as given
+      continue;
     }
+    const nlohmann::json stored = runner->InputsJson(**inputs);
+    hevcal::fuzz::CheckDocument(stored);
+    FUZZ_CHECK(runner->ReadInputs(stored).ok());
   }
   return 0;
 }

@@ -1,9 +1,9 @@
 // multipart/form-data map uploads: the body split into parts (http::ParseMultipart), then
-// the grid CSVs and form fields made into a map (api::MapJsonFromForm) and validated like a
+// the grid CSVs and form fields made into a map (codec::MapJsonFromForm) and validated like a
 // JSON upload. The first line of the input is the Content-Type header; the rest the body.
-#include "server/api/catalog.h"
-#include "server/api/map_form.h"
+#include "server/codec/map_form.h"
 #include "server/http/multipart.h"
+#include "server/service/catalog.h"
 #include "tests/fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -19,13 +19,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   for (const auto& part : *parts) FUZZ_CHECK(!part.name.empty());
   for (const char* kind : {"engine", "motor", "battery"}) {
-    const auto map = hevcal::api::MapJsonFromForm(kind, "fuzz", *parts);
+    const auto map = hevcal::codec::MapJsonFromForm(kind, "fuzz", *parts);
     if (!map.ok()) {
       hevcal::fuzz::CheckError(map.status());
       continue;
     }
     hevcal::fuzz::CheckDocument(*map);
-    const auto canonical = hevcal::api::CanonicalMap(kind, "fuzz", *map);
+    const auto canonical = hevcal::service::CanonicalMap(kind, "fuzz", *map);
     if (canonical.ok()) {
       hevcal::fuzz::CheckDocument(*canonical);
     } else {

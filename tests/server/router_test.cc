@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "server/http/problem.h"
+#include "server/util/etag.h"
 
 namespace hevcal::http {
 namespace {
@@ -155,6 +156,8 @@ TEST_F(RouterTest, EveryAnswerCarriesTheSecurityHeaders) {
 }
 
 TEST(EtagListMatches, WeakForIfNoneMatchStrongForIfMatch) {
+  using util::EtagComparison;
+  using util::EtagListMatches;
   EXPECT_TRUE(EtagListMatches(R"("a", "b")", R"("b")", EtagComparison::kStrong));
   EXPECT_TRUE(EtagListMatches("*", R"("b")", EtagComparison::kStrong));
   EXPECT_TRUE(EtagListMatches(R"(W/"b")", R"("b")", EtagComparison::kWeak));
