@@ -75,7 +75,8 @@ TEST(ObjectReader, CollectsEveryErrorOfADocument) {
   EXPECT_EQ(s.message(), "/speed_rpm/1: expected a number, got a string");  // the first stays primary
   std::vector<std::string> pointers;
   for (const FieldIssue& issue : s.issues()) pointers.push_back(issue.pointer);
-  EXPECT_EQ(pointers, (std::vector<std::string>{"/speed_rpm/1", "/min_rpm", "/fuel_gsp"}));
+  // "/fuel": an engine map names its fuel (no E85 default).
+  EXPECT_EQ(pointers, (std::vector<std::string>{"/speed_rpm/1", "/min_rpm", "/fuel", "/fuel_gsp"}));
 }
 
 }  // namespace
