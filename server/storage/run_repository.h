@@ -1,7 +1,7 @@
 // Stored simulation runs (tables `runs` and `run_timeseries`, migrations/0002): what was
 // simulated, with every input's version, the summary JSON, and the time series as CSV and
 // as the column JSON of GET /api/v1/runs/{id}/timeseries. Runs are written once, by the
-// simulate job that made them (one per job, migration 0003), and never change.
+// simulate job that made them (one per job, migration 0004), and never change.
 //
 // Free functions over a Database; thread-compatible.
 #ifndef HEVCAL_SERVER_STORAGE_RUN_REPOSITORY_H_

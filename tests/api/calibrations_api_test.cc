@@ -88,10 +88,16 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   EXPECT_EQ(json.Header("etag"), "\"" + meta["sha256"].get<std::string>() + "\"");
   auto input = ex::CalibrationExportFromJson(Json::parse(json.body), kCal, 1);
   ASSERT_TRUE(input.ok()) << input.status().ToString();
+  // The exports carry the version's state and history (the CDFX's SW-CS-HISTORY, the csv's
+  // state row), as `hevcal export` reads them from the version body.
+  const Json body = newest.Json();
+  const auto text = [&](const char* key) { return body[key].is_string() ? body[key].get<std::string>() : ""; };
+  input->release = {text("state"),       text("created_by"),  text("created_at"), text("note"),
+                    text("released_by"), text("released_at"), text("release_note")};
   const ex::CalibrationExport& c = *input;
 
   std::map<std::string, std::string> bodies;
-  for (const char* format : {"json", "csv", "m", "h", "dcm", "cdfx"}) {
+  for (const char* format : {"json", "csv", "csv-sections", "m", "h", "c", "dcm", "cdfx", "a2l"}) {
     SCOPED_TRACE(format);
     const HttpResult r = server().Get(released_export + format, "vehicle");
     ASSERT_EQ(r.status, 200) << r.body;
@@ -125,7 +131,7 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   ex::testing::CheckCdfx(bodies["cdfx"], c);
   // The .h compiled by the C compiler; the values it prints equal the JSON's.
   if (ex::testing::HaveTool("cc")) {
-    ex::testing::CheckCHeaderOutput(ex::testing::CompileAndRunCHeader(bodies["h"], c, "api_h"), c);
+    ex::testing::CheckCHeaderOutput(ex::testing::CompileAndRunC(bodies["h"], bodies["c"], c, "api_h"), c);
   } else {
     ADD_FAILURE() << "no C compiler (cc); deploy/install-deps.sh installs one";
   }

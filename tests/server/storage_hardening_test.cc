@@ -1,4 +1,4 @@
-// Storage guarantees the service's robustness rests on: one run per job (migration 0003
+// Storage guarantees the service's robustness rests on: one run per job (migration 0004
 // and InsertRun), database files readable by their owner only, one server per database
 // (InstanceLock), and the stored-document size limit.
 #include <sys/stat.h>
@@ -88,11 +88,11 @@ TEST(RunStorage, AJobRunAgainAfterACrashKeepsItsOneRun) {
             StatusCode::kAlreadyExists);
 }
 
-TEST(RunStorage, Migration3KeepsTheNewestOfDuplicatedRuns) {
+TEST(RunStorage, Migration4KeepsTheNewestOfDuplicatedRuns) {
   TempDir dir;
   auto db = Database::Open(dir.File("r.db"));
   ASSERT_TRUE(db.ok());
-  ASSERT_GE(EmbeddedMigrations().size(), 3u);
+  ASSERT_GE(EmbeddedMigrations().size(), 4u);
   ASSERT_TRUE(Migrate(**db, EmbeddedMigrations().first(2)).ok());
   const std::int64_t job = JobWithCalibration(**db);
   const std::int64_t single = JobWithCalibration(**db);

@@ -1,4 +1,4 @@
--- 0003_runs_one_per_job: a simulate job stores one run, however often it runs. A job that a
+-- 0004_runs_one_per_job: a simulate job stores one run, however often it runs. A job that a
 -- crash cut short after its run was stored runs again after the restart; before this
 -- migration that stored a second run. Duplicates stored so are removed here, keeping each
 -- job's newest run (the one its result names: the attempt that finished), and a unique
