@@ -44,7 +44,7 @@ function(hevcal_layer name)
 endfunction()
 
 hevcal_layer(util SOURCES
-  util/clock.cc util/gzip.cc util/log.cc util/random.cc util/sha256.cc util/time.cc
+  util/clock.cc util/gzip.cc util/log.cc util/random.cc util/etag.cc util/sha256.cc util/time.cc util/utf8.cc
   LINKS hevcal_core OpenSSL::Crypto ZLIB::ZLIB Threads::Threads)
 
 # server/mdf4: the ASAM MDF 4.x reader and writer, below codec; it links only hevcal_core
@@ -80,8 +80,8 @@ add_custom_command(
   COMMENT "Embedding migrations/*.sql"
   VERBATIM)
 hevcal_layer(storage SOURCES
-  storage/calibration_repository.cc storage/database.cc storage/job_repository.cc storage/migrator.cc
-  storage/repositories.cc storage/run_repository.cc storage/token_repository.cc storage/versioned_repository.cc
+  storage/calibration_repository.cc storage/database.cc storage/instance_lock.cc storage/job_repository.cc
+  storage/migrator.cc storage/repositories.cc storage/run_repository.cc storage/token_repository.cc storage/versioned_repository.cc
   LINKS hevcal_codec SQLite::SQLite3)
 target_sources(hevcal_storage PRIVATE ${HEVCAL_EMBEDDED_MIGRATIONS})
 
@@ -107,7 +107,7 @@ hevcal_layer(auth SOURCES
 
 hevcal_layer(config SOURCES
   config.cc
-  LINKS hevcal_util nlohmann_json::nlohmann_json)
+  LINKS hevcal_codec)
 
 hevcal_layer(service SOURCES
   service/catalog.cc service/content_cache.cc service/export_cache.cc service/releases.cc

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <limits>
 
+#include "server/codec/json_parse.h"
 #include "server/service/catalog.h"
 
 namespace hevcal::api {
@@ -12,11 +13,7 @@ namespace hevcal::api {
 Result<Json> ParseJsonBody(const http::RequestContext& context) {
   const std::string& body = context.request().body();
   if (body.empty()) return Status::InvalidArgument("empty body (expected JSON)");
-  try {
-    return Json::parse(body);
-  } catch (const Json::parse_error& e) {
-    return Status::InvalidArgument("body is not valid JSON (at byte " + std::to_string(e.byte) + ")");
-  }
+  return codec::ParseJson(body);
 }
 
 namespace {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/limits.h"
+
 #include "server/codec/delimited_text.h"
 #include "server/codec/unit_text.h"
 
@@ -45,6 +47,12 @@ std::optional<double> StepFromComments(const std::vector<std::string>& comments)
 }  // namespace
 
 Result<DriveCycle> CycleFromTable(std::string_view text, std::string name, const CycleTextOptions& options) {
+  // The lines against the cycle_points limit before any is parsed, so that a body of a million
+  // lines is refused in milliseconds; the header and a units row are allowed for, and
+  // DriveCycle::Create checks the exact count.
+  constexpr double kHeaderLines = 2;
+  const auto lines = static_cast<double>(std::count(text.begin(), text.end(), '\n'));
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/time_s", &Limits::cycle_points, std::max(0.0, lines - kHeaderLines)));
   HEVCAL_ASSIGN_OR_RETURN(const DelimitedTable t, ParseDelimitedText(text));
   const std::string at_header = "line " + std::to_string(t.header_line);
   int t_col = -1;

@@ -4,10 +4,12 @@
 #include <functional>
 #include <charconv>
 #include <cmath>
-#include <sstream>
+#include <cstdlib>
 
+#include "core/limits.h"
 #include "core/units.h"
 #include "server/codec/csv.h"
+#include "server/codec/json_parse.h"
 #include "server/codec/json_reader.h"
 
 namespace hevcal::codec {
@@ -37,8 +39,16 @@ void CheckKind(ObjectReader& r, std::string_view expected) {
   if (r.ok() && kind != expected) r.Fail("kind", "expected \"" + std::string(expected) + "\", got \"" + kind + "\"");
 }
 
+// Required: every fuel figure (mass, energy, mpgge, CO2) depends on it, and a default would
+// silently price a gasoline map as another fuel.
 void ReadFuel(ObjectReader& r, FuelProperties& fuel) {
-  r.Object("fuel", false, [&](ObjectReader& f) {
+  if (r.ok() && !r.Has("fuel")) {
+    r.Fail("fuel",
+           "missing: give the fuel's name, lhv_j_per_g, density_g_per_l and carbon_mass_fraction (E85: 28260, "
+           "781, 0.57; gasoline: 42600, 749, 0.866)");
+    return;
+  }
+  r.Object("fuel", true, [&](ObjectReader& f) {
     fuel.name = f.StringOr("name", "fuel");
     fuel.lhv_j_per_g = f.Number("lhv_j_per_g");
     fuel.density_g_per_l = f.Number("density_g_per_l");
@@ -103,6 +113,16 @@ Result<Spec> ReadTop(const Json& j, Fn fn) {
   return s;
 }
 
+// The data lines from `first` on (not blank) against the cycle_points limit, before any is
+// parsed: a body of a million lines is refused in milliseconds.
+Status CheckCycleLines(const std::vector<TextLine>& lines, size_t first) {
+  double count = 0;
+  for (size_t i = first; i < lines.size(); ++i) {
+    if (lines[i].text.find_first_not_of(" \t\r") != std::string_view::npos) ++count;
+  }
+  return CheckLimit("/time_s", &Limits::cycle_points, count);
+}
+
 }  // namespace
 
 std::optional<MapKind> ParseMapKind(std::string_view name) {
@@ -123,10 +143,13 @@ std::string_view MapKindName(MapKind kind) {
 
 double RoundSignificant(double x, int digits) {
   if (x == 0 || !std::isfinite(x)) return x;
-  std::ostringstream os;
-  os.precision(digits);
-  os << x;
-  return std::strtod(os.str().c_str(), nullptr);
+  // %.<digits>g and back, both correctly rounded (what an ostream with precision(digits)
+  // writes, without its cost: canonical forms round every value of a map).
+  char buffer[64];
+  const auto written = std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::general, digits);
+  double rounded = x;
+  std::from_chars(buffer, written.ptr, rounded);
+  return rounded;
 }
 
 Result<EngineSpec> EngineFromJson(const Json& j) { return ReadTop<EngineSpec>(j, ReadEngine); }
@@ -267,7 +290,7 @@ Result<VehicleSpec> ReadVehicle(const Json& j, const ReferenceReader& read_refer
       std::optional<int> version;
       if (m->contains("version")) {
         const Json& v = (*m)["version"];
-        if (!v.is_number_integer() || v.get<int>() < 1) {
+        if (!v.is_number_integer() || v.get<std::int64_t>() < 1 || v.get<std::int64_t>() > 1'000'000'000) {
           r.FailStatus(Status::FieldError("/" + key + "/version", "expected a version number >= 1"));
           return;
         }
@@ -400,6 +423,7 @@ Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
     return Status::InvalidArgument("line " + std::to_string(lines[i].number) +
                                    ": header names no speed unit (mph or km/h)");
   }
+  HEVCAL_RETURN_IF_ERROR(CheckCycleLines(lines, i + 1));
   std::vector<double> t;
   std::vector<double> v;
   for (++i; i < lines.size(); ++i) {
@@ -419,8 +443,7 @@ Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
 Result<DriveCycle> CycleFromText(std::string_view text, std::string name, const CycleTextOptions& options) {
   const auto first = text.find_first_not_of(" \t\r\n\xef\xbb\xbf");
   if (first != std::string_view::npos && text[first] == '{') {
-    Json j = Json::parse(text, nullptr, false);
-    if (j.is_discarded()) return Status::InvalidArgument("not valid JSON");
+    HEVCAL_ASSIGN_OR_RETURN(const Json j, ParseJson(text));
     return CycleFromJson(j, std::move(name));
   }
   if (AsciiLower(text.substr(0, std::min<size_t>(text.size(), 4096))).find("test time") != std::string::npos) {

@@ -44,11 +44,11 @@ int HttpStatusCodeFor(StatusCode code) {
 
 nlohmann::json ProblemJson(const Status& status) { return ProblemJson(status, HttpStatusCodeFor(status.code())); }
 
-nlohmann::json ProblemJson(const Status& status, int http_status) {
+nlohmann::json ProblemJson(const Status& status, int http_status, std::string_view type) {
   const std::string_view code_name = StatusCodeName(status.code());
   nlohmann::json errors = nlohmann::json::array();
   for (const FieldIssue& issue : status.issues()) errors.push_back({{"pointer", issue.pointer}, {"detail", issue.reason}});
-  return {{"type", "urn:hevcal:problem:" + Slug(code_name)},
+  return {{"type", "urn:hevcal:problem:" + (type.empty() ? Slug(code_name) : std::string(type))},
           {"title", Title(code_name)},
           {"status", http_status},
           {"detail", status.message()},

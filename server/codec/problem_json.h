@@ -11,6 +11,8 @@
 #ifndef HEVCAL_SERVER_CODEC_PROBLEM_JSON_H_
 #define HEVCAL_SERVER_CODEC_PROBLEM_JSON_H_
 
+#include <string_view>
+
 #include <nlohmann/json.hpp>
 
 #include "core/status.h"
@@ -24,8 +26,10 @@ int HttpStatusCodeFor(StatusCode code);
 
 // The problem+json body of a non-OK Status, "status" from HttpStatusCodeFor().
 nlohmann::json ProblemJson(const Status& status);
-// The same with an explicit HTTP status (405, 429, 431: answers the table cannot tell apart).
-nlohmann::json ProblemJson(const Status& status, int http_status);
+// The same with an explicit HTTP status (405, 412, 429, 431: answers the table cannot tell
+// apart) and optionally its own problem type ("method-not-allowed" gives
+// urn:hevcal:problem:method-not-allowed; empty: the Status code's).
+nlohmann::json ProblemJson(const Status& status, int http_status, std::string_view type = {});
 
 }  // namespace hevcal::codec
 

@@ -96,6 +96,8 @@ class GenerateRunner final : public TypedJobRunner<GenerateRequest, GenerateInpu
 
   Result<GenerateInputs> PrepareTyped(service::Catalog& catalog, storage::Database& db,
                                       const GenerateRequest& request) const override {
+    // The schedule's size (core/limits.h) before it is queued.
+    HEVCAL_RETURN_IF_ERROR(CheckGenerationSize(request.params, request.soc_dependent).Prefixed("/params"));
     GenerateInputs inputs;
     HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, request.vehicle, "/vehicle"));
     inputs.calibration = request.calibration;

@@ -81,8 +81,6 @@ std::string PointerTo(std::string_view key) {
   return pointer;
 }
 
-std::string CanonicalBytes(const Json& canonical) { return canonical.dump(); }
-
 // A map's spec from its JSON, validated by the core factory (a map that passes can be
 // simulated).
 Result<std::variant<EngineSpec, MotorSpec, BatterySpec>> DecodeMap(MapKind kind, const Json& j) {
@@ -159,6 +157,17 @@ Json VehicleVersion::MapsJson() const {
   return maps;
 }
 
+std::string CanonicalBytes(const Json& canonical) { return canonical.dump(); }
+
+Result<Json> CanonicalMap(std::string_view kind, std::string_view name, const Json& input) {
+  HEVCAL_ASSIGN_OR_RETURN(const MapKind map_kind, ParseKind(kind));
+  Json body = input;
+  HEVCAL_RETURN_IF_ERROR(CheckName(name, body));
+  HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(body.value("name", std::string())));
+  HEVCAL_ASSIGN_OR_RETURN(const auto spec, DecodeMap(map_kind, body));
+  return MapToJson(spec);
+}
+
 Json VersionInfoJson(const storage::VersionInfo& info) {
   Json j = Json::object();
   if (!info.kind.empty()) j["kind"] = info.kind;
@@ -207,12 +216,7 @@ void Catalog::AppendMetrics(std::string& out) const {
 
 Result<storage::PutOutcome> Catalog::StoreMap(storage::Database& db, std::string_view kind, std::string_view name,
                                               const Json& input, std::string_view created_by) {
-  HEVCAL_ASSIGN_OR_RETURN(const MapKind map_kind, ParseKind(kind));
-  Json body = input;
-  HEVCAL_RETURN_IF_ERROR(CheckName(name, body));
-  HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(body.value("name", std::string())));
-  HEVCAL_ASSIGN_OR_RETURN(const auto spec, DecodeMap(map_kind, body));
-  const Json canonical = MapToJson(spec);
+  HEVCAL_ASSIGN_OR_RETURN(const Json canonical, CanonicalMap(kind, name, input));
   const std::string stored_name = canonical.at("name").get<std::string>();
   return InWriteTransaction(db, [&]() -> Result<storage::PutOutcome> {
     return storage::MapRepository().Put(db, kind, stored_name, CanonicalBytes(canonical), created_by);
@@ -306,8 +310,7 @@ Result<storage::PutOutcome> Catalog::StoreCycleText(storage::Database& db, std::
   HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(name));
   const auto first = text.find_first_not_of(" \t\r\n\xef\xbb\xbf");
   if (first != std::string_view::npos && text[first] == '{') {
-    Json body = Json::parse(text, nullptr, /*allow_exceptions=*/false);
-    if (body.is_discarded()) return Status::InvalidArgument("body is not valid JSON");
+    HEVCAL_ASSIGN_OR_RETURN(const Json body, codec::ParseJson(text));
     return StoreCycle(db, name, body, created_by);
   }
   HEVCAL_ASSIGN_OR_RETURN(const DriveCycle cycle, codec::CycleFromText(text, std::string(name)));

@@ -174,6 +174,12 @@ class Catalog {
 // {"kind","name","version","sha256","created_by","created_at"} ("kind" only for maps).
 Json VersionInfoJson(const storage::VersionInfo& info);
 
+// The canonical JSON of a map of `kind` after full validation (codec and core factory):
+// what StoreMap stores. `name`, when not empty, must equal the body's "name".
+Result<Json> CanonicalMap(std::string_view kind, std::string_view name, const Json& body);
+// The bytes that are stored and hashed.
+std::string CanonicalBytes(const Json& canonical);
+
 }  // namespace hevcal::service
 
 #endif  // HEVCAL_SERVER_SERVICE_CATALOG_H_
