@@ -44,14 +44,27 @@ function(hevcal_layer name)
 endfunction()
 
 hevcal_layer(util SOURCES
-  util/clock.cc util/gzip.cc util/log.cc util/random.cc util/sha256.cc util/time.cc
+  util/clock.cc util/gzip.cc util/log.cc util/random.cc util/etag.cc util/sha256.cc util/time.cc util/utf8.cc
   LINKS hevcal_core OpenSSL::Crypto ZLIB::ZLIB Threads::Threads)
 
+# server/mdf4: the ASAM MDF 4.x reader and writer, below codec; it links only hevcal_core
+# (Status/Result) and zlib (DZ blocks), so the format code is tested and fuzzed alone.
+hevcal_layer(mdf4 SOURCES
+  mdf4/mdf4_format.cc mdf4/mdf4_reader.cc mdf4/mdf4_writer.cc
+  LINKS hevcal_core ZLIB::ZLIB)
+
 hevcal_layer(codec SOURCES
-  codec/calibration_json.cc codec/csv.cc codec/dp_json.cc codec/json_parse.cc codec/json_reader.cc
-  codec/label_profile.cc codec/label_profile_json.cc codec/map_form.cc codec/model_json.cc codec/problem_json.cc codec/reference_json.cc codec/run_json.cc
-  codec/schedule_json.cc codec/schemas.cc codec/validation_json.cc
-  LINKS hevcal_util nlohmann_json::nlohmann_json)
+  codec/calibration_json.cc codec/csv.cc codec/cycle_text.cc codec/delimited_text.cc codec/dp_json.cc
+  codec/json_parse.cc codec/json_reader.cc codec/label_profile.cc codec/label_profile_json.cc codec/map_form.cc
+  codec/model_json.cc codec/problem_json.cc codec/reference_json.cc codec/run_json.cc codec/schedule_json.cc
+  codec/schemas.cc codec/timeseries_mdf4.cc codec/unit_text.cc codec/validation_json.cc
+  LINKS hevcal_util hevcal_mdf4 nlohmann_json::nlohmann_json)
+
+# server/testcell: measured test-cell runs (CSV/TSV and MDF4 files, their meta) against
+# their simulation.
+hevcal_layer(testcell SOURCES
+  testcell/measured_file.cc testcell/testrun.cc testcell/testrun_meta.cc
+  LINKS hevcal_codec)
 
 # migrations/NNNN_name.sql are compiled into the binary (see server/storage/migrator.h);
 # they are data, globbed: adding a file re-runs CMake (CONFIGURE_DEPENDS), editing one
@@ -67,8 +80,8 @@ add_custom_command(
   COMMENT "Embedding migrations/*.sql"
   VERBATIM)
 hevcal_layer(storage SOURCES
-  storage/calibration_repository.cc storage/database.cc storage/job_repository.cc storage/migrator.cc
-  storage/repositories.cc storage/run_repository.cc storage/token_repository.cc storage/versioned_repository.cc
+  storage/calibration_repository.cc storage/database.cc storage/instance_lock.cc storage/job_repository.cc
+  storage/migrator.cc storage/repositories.cc storage/run_repository.cc storage/token_repository.cc storage/versioned_repository.cc
   LINKS hevcal_codec SQLite::SQLite3)
 target_sources(hevcal_storage PRIVATE ${HEVCAL_EMBEDDED_MIGRATIONS})
 
@@ -94,15 +107,15 @@ hevcal_layer(auth SOURCES
 
 hevcal_layer(config SOURCES
   config.cc
-  LINKS hevcal_util nlohmann_json::nlohmann_json)
+  LINKS hevcal_codec)
 
 hevcal_layer(service SOURCES
   service/catalog.cc service/content_cache.cc service/export_cache.cc service/releases.cc
-  LINKS hevcal_storage hevcal_export hevcal_optimize hevcal_signing)
+  LINKS hevcal_storage hevcal_export hevcal_optimize hevcal_signing hevcal_testcell)
 
 hevcal_layer(jobs SOURCES
   jobs/dp_job.cc jobs/generate_job.cc jobs/job_fields.cc jobs/job_queue.cc jobs/optimize_job.cc
-  jobs/simulate_job.cc jobs/sweep_job.cc
+  jobs/simulate_job.cc jobs/sweep_job.cc jobs/testrun_job.cc
   LINKS hevcal_service)
 
 hevcal_layer(http SOURCES
@@ -112,14 +125,14 @@ hevcal_layer(http SOURCES
 
 hevcal_layer(api SOURCES
   api/calibration_diff.cc api/calibration_routes.cc api/cycle_routes.cc api/job_routes.cc api/map_routes.cc
-  api/openapi.cc api/profile_routes.cc api/route_util.cc api/routes.cc api/run_routes.cc api/signing_routes.cc api/system_routes.cc api/token_routes.cc
+  api/openapi.cc api/profile_routes.cc api/route_util.cc api/routes.cc api/run_routes.cc api/signing_routes.cc api/system_routes.cc api/testrun_routes.cc api/token_routes.cc
   api/vehicle_routes.cc api/versioned_routes.cc
   LINKS hevcal_http hevcal_jobs hevcal_config)
 
 hevcal_layer(cli SOURCES
   cli/args.cc cli/commands.cc cli/dp_command.cc cli/export_command.cc cli/generate_command.cc cli/import.cc
   cli/migrate.cc cli/optimize_command.cc cli/run_inputs.cc cli/seed.cc cli/seed_modal_cycles.cc
-  cli/seed_synthetic_demo.cc cli/serve.cc cli/simulate_command.cc cli/token.cc cli/verify_command.cc
+  cli/seed_synthetic_demo.cc cli/serve.cc cli/simulate_command.cc cli/testrun_command.cc cli/token.cc cli/verify_command.cc
   LINKS hevcal_api)
 
 # Everything below main, for the tests and benchmarks (target_link_libraries(X hevcal_server)).

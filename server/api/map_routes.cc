@@ -1,5 +1,5 @@
 // /api/v1/maps/{kind}[/{name}[/versions/{version}]]: engine, motor and battery maps as
-// JSON (CONTRACT.md) or multipart/form-data grid CSVs (server/api/map_form.h).
+// JSON (CONTRACT.md) or multipart/form-data grid CSVs (server/codec/map_form.h).
 #include "server/codec/map_form.h"
 #include "server/api/route_util.h"
 #include "server/api/routes.h"

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <limits>
 
+#include "server/codec/json_parse.h"
 #include "server/service/catalog.h"
 
 namespace hevcal::api {
@@ -12,11 +13,7 @@ namespace hevcal::api {
 Result<Json> ParseJsonBody(const http::RequestContext& context) {
   const std::string& body = context.request().body();
   if (body.empty()) return Status::InvalidArgument("empty body (expected JSON)");
-  try {
-    return Json::parse(body);
-  } catch (const Json::parse_error& e) {
-    return Status::InvalidArgument("body is not valid JSON (at byte " + std::to_string(e.byte) + ")");
-  }
+  return codec::ParseJson(body);
 }
 
 namespace {
@@ -235,6 +232,18 @@ Json Operation(std::string_view operation_id, std::string_view summary, std::str
                  {"responses", Json::object()}};
   for (const auto& [code, response] : responses) operation["responses"][code] = response;
   return operation;
+}
+
+Json TimeSeriesResponse() {
+  return Json{{"description", "The time series"},
+              {"content",
+               {{"application/json", {{"schema", Ref("TimeSeries")}}},
+                {"text/csv", {{"schema", {{"type", "string"}}}}},
+                {"application/octet-stream", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}};
+}
+
+Json TimeSeriesFormatParameter() {
+  return QueryParameter("format", "json (default), csv or mf4", Json{{"enum", {"json", "csv", "mf4"}}});
 }
 
 Json QueryParameter(std::string_view name, std::string_view description, Json schema) {

@@ -9,13 +9,14 @@
 #include "server/codec/model_json.h"
 
 namespace hevcal::cli {
-namespace {
-
-namespace fs = std::filesystem;
 
 Status InFile(const std::string& path, const Status& s) {
   return Status(s.code(), path + ": " + s.message());
 }
+
+namespace {
+
+namespace fs = std::filesystem;
 
 Result<std::string> ReadText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -43,11 +44,11 @@ Result<DriveCycle> NamedCycle(const std::string& name, const std::string& dir) {
   if (dir.empty()) {
     return Status::NotFound(name + ": no cycles folder (give --cycles-dir DIR or set HEVCAL_CYCLES_DIR)");
   }
-  for (const char* ext : {".csv", ".json", ".txt"}) {
+  for (const char* ext : {".csv", ".json", ".txt", ".tsv"}) {
     const fs::path p = fs::path(dir) / (name + ext);
     if (fs::exists(p)) return ReadCycleFile(p.string());
   }
-  return Status::NotFound(name + ": no such cycle in " + dir + " (looked for " + name + ".csv, .json, .txt)");
+  return Status::NotFound(name + ": no such cycle in " + dir + " (looked for " + name + ".csv, .json, .txt, .tsv)");
 }
 
 }  // namespace
@@ -60,6 +61,8 @@ std::string DefaultCyclesDir() {
   const fs::path dir = exe.parent_path().parent_path().parent_path() / "shared" / "data" / "cycles";
   return fs::is_directory(dir, ec) ? dir.lexically_normal().string() : "";
 }
+
+Result<std::string> LoadBytes(const std::string& path) { return ReadText(path); }
 
 Result<codec::Json> LoadJson(const std::string& path) { return ReadJson(path); }
 
@@ -87,7 +90,7 @@ Result<ReadyCycle> LoadCycle(const std::string& argument, const std::string& cyc
   const fs::path p(argument);
   const std::string ext = p.extension().string();
   ReadyCycle out;
-  if (ext == ".csv" || ext == ".json" || ext == ".txt") {
+  if (ext == ".csv" || ext == ".json" || ext == ".txt" || ext == ".tsv") {
     HEVCAL_ASSIGN_OR_RETURN(out.cycle, ReadCycleFile(argument));
   } else {
     HEVCAL_ASSIGN_OR_RETURN(out.cycle, NamedCycle(argument, cycles_dir));

@@ -206,8 +206,11 @@ constexpr std::size_t kNumericSignals = std::size(kSignals) - 1;  // all but mod
 constexpr std::string_view kCharts[] = {"Vehicle speed", "Gear", "Battery SOC", "Torque",
                                         "Shaft speeds", "Pedal", "Battery current"};
 
-// The numeric signals of a row, in kSignals order.
-std::array<double, kNumericSignals> Values(const TimeSeriesRow& r) {
+static_assert(kNumericSignals == kTimeSeriesNumericSignals);
+
+}  // namespace
+
+std::array<double, kTimeSeriesNumericSignals> TimeSeriesValues(const TimeSeriesRow& r) {
   return {r.time_s,
           units::MpsToKph(r.target_speed_mps),
           units::MpsToKph(r.speed_mps),
@@ -224,6 +227,8 @@ std::array<double, kNumericSignals> Values(const TimeSeriesRow& r) {
           r.soc * 100.0,
           r.friction_brake_w};
 }
+
+namespace {
 
 // The JSON value of numeric signal i (gear and engine_on as integer and boolean).
 Json ValueJson(std::size_t i, double v) {
@@ -256,7 +261,7 @@ std::string TimeSeriesToCsv(std::span<const TimeSeriesRow> rows) {
   out += '\n';
   out.reserve(out.size() + rows.size() * 160);
   for (const TimeSeriesRow& r : rows) {
-    for (double v : Values(r)) {
+    for (double v : TimeSeriesValues(r)) {
       AppendNumber(&out, v);
       out += ',';
     }
@@ -272,7 +277,7 @@ namespace {
 std::vector<Json> Columns(std::span<const TimeSeriesRow> rows) {
   std::vector<Json> columns(std::size(kSignals), Json::array());
   for (const TimeSeriesRow& r : rows) {
-    const auto values = Values(r);
+    const auto values = TimeSeriesValues(r);
     for (std::size_t i = 0; i < values.size(); ++i) columns[i].push_back(ValueJson(i, values[i]));
     columns.back().push_back(std::string(StepModeName(r.mode)));
   }

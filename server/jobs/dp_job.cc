@@ -200,10 +200,14 @@ class DpRunner final : public TypedJobRunner<DpRequest, DpInputs, DpJobResult> {
     HEVCAL_ASSIGN_OR_RETURN(inputs.cycle, catalog.ResolveCycle(db, request.cycle, "/cycle"));
     // The params are checked against the resolved vehicle now, so that a bad one is a 400.
     HEVCAL_ASSIGN_OR_RETURN(const auto decoded, catalog.Vehicle(db, inputs.vehicle.name, inputs.vehicle.version));
-    HEVCAL_RETURN_IF_ERROR(Options(request, *decoded->model).status());
+    HEVCAL_ASSIGN_OR_RETURN(codec::DpOptions options, Options(request, *decoded->model));
     DpParams check;
     check.initial_soc = units::PctToFraction(inputs.initial_soc_pct);
     HEVCAL_RETURN_IF_ERROR(ValidateDpParams(check, *decoded->model));
+    // The run's size (SOC grid, memory, work; core/limits.h) too, before it is queued.
+    options.dp.initial_soc = check.initial_soc;
+    HEVCAL_ASSIGN_OR_RETURN(const auto cycle, catalog.Ready(db, inputs.cycle));
+    HEVCAL_RETURN_IF_ERROR(CheckDpSize(*decoded->model, cycle->cycle, options.dp).Prefixed("/params"));
     return inputs;
   }
 

@@ -32,7 +32,14 @@ export const PARAM_DOCS = {
   'torque_split.ecms.soc_min_pct': ['Lower edge of the SOC window the ECMS penalty p(SOC) is centred in.', '%', 'Eq 2'],
   'torque_split.ecms.soc_max_pct': ['Upper edge of the SOC window the ECMS penalty p(SOC) is centred in.', '%', 'Eq 2'],
   'torque_split.ecms.penalty_exponent': ['Exponent a of the SOC penalty p(SOC).', '—', 'Eq 2'],
+  'generation.shaping.enabled': ['Driveability shaping of the generated lines after Eq 12 (off: the unshaped schedule; the raw Eq-12 map is kept either way).', '—', '§3 shift lines, shaping'],
+  'generation.shaping.monotone_in_app': ['Upshift and downshift lines never fall as the pedal rises: more pedal, later upshift.', '—', 'shaping'],
+  'generation.shaping.ordered_pairs': ['Each pair\'s line lies at or below the next pair\'s (UP_k ≤ UP_k+1, DN_k ≤ DN_k+1).', '—', 'shaping'],
+  'generation.shaping.min_gap_kph': ['Least distance between the upshift and downshift line of each pair (UP_k − DN_k).', 'km/h', 'shaping; MODEL.md\'s 5 km/h hysteresis'],
+  'generation.shaping.max_island_cells': ['Islands of one gear of at most this many gear-map cells are removed (0 keeps them).', 'cells', 'shaping'],
   'shift_logic.min_time_in_gear_s': ['Shortest time between two shifts at run time.', 's', '§3 shift logic'],
+  'shift_logic.kickdown_horizon_s': ['The kickdown counts on the battery discharge it could sustain for this long when it asks whether a gear can deliver the demand.', 's', '§3 shift logic, kickdown'],
+  'shift_logic.upshift_torque_reserve': ['An upshift under traction needs the next gear to deliver the demand with this margin to spare.', 'fraction', '§3 shift logic'],
 };
 
 // [words, unit, equation] of a dotted parameter name, or null.
