@@ -31,10 +31,14 @@
 //
 // SOC grid and boundaries. Points soc_step apart (default 0.1 %), anchored at the initial
 // SOC (which is a grid point), over [SOC_0 − soc_window, SOC_0 + soc_window] (default
-// ±15 %: 301 points) clipped to the battery's [soc_min, soc_max]; soc_window = 0 takes the
-// battery's whole window. The value function is linear in SOC between grid points; a
-// step whose SOC would leave the grid is infeasible (the window edges are hard limits,
-// like the battery's own limits, which Battery() enforces through the current window).
+// ±15 %: 301 points) clipped to the battery's window; soc_window = 0 takes the
+// battery's whole window. The window's bottom is min(soc_min, SOC_0) less what the
+// accessories draw over the cycle: the SOC floor forbids the motor to discharge, not the
+// accessories (core/powertrain_step.h), so a run at the floor dips below it while
+// standing and must charge back. The initial SOC may be anywhere in 0..soc_max. The
+// value function is linear in SOC between grid points; a step whose SOC would leave the
+// grid is infeasible (the window edges are hard limits, like the battery's own limits,
+// which Battery() enforces through the current window).
 // Infinite values are stored as kDpInfeasibleG (1e30); anything above 1e20 is infeasible.
 // Terminal constraint SOC_N ≥ final_soc_min (default the initial SOC: charge
 // sustaining), handled by the boundary-line method: for every step and state the lowest
@@ -74,10 +78,13 @@
 // Memory: the value function of every step is kept for the forward pass, as float:
 // (steps + 1) · 2K · soc_points · 4 bytes (eec, 301 points, 8 gears: 36 MB), plus the
 // candidates (24 bytes each, ≈ 50 per step) and the boundaries (16 bytes per step and
-// state). More than 2 GiB is refused (kResourceExhausted).
+// state). Before anything is allocated, EstimateDp bounds the run from the params, the
+// vehicle and the cycle's times (upper bounds: every gear's full torque grid counted), and
+// CheckDpSize refuses it (kResourceExhausted naming the limit, core/limits.h) over
+// dp_soc_points, dp_memory_mib or dp_evaluations_millions; `threads` is 0..job_threads.
 //
 // SolveDp is thread-safe (it only reads its arguments); it starts and joins its own
-// threads.
+// threads (core/parallel.h: when the OS refuses some, it runs on those it got).
 #ifndef HEVCAL_CORE_DP_H_
 #define HEVCAL_CORE_DP_H_
 
@@ -109,7 +116,7 @@ struct DpParams {
                                          // initial SOC [final_soc_min_pct]
   int initial_gear = 1;                  // [initial_gear]
   double max_step_s = 1.0;               // longer cycle steps are sub-stepped [max_step_s]
-  int threads = 0;                       // backward-pass threads; 0 = all cores
+  int threads = 0;                       // threads, 0..job_threads (core/limits.h); 0 = all cores
   MetricsParams metrics;
   std::vector<SegmentSpan> segments;     // composites, as SimulationOptions::segments
   const std::atomic<bool>* cancel = nullptr;
@@ -118,6 +125,21 @@ struct DpParams {
 
 // Field errors use the JSON names above ("/soc_step_pct: must be > 0").
 Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle);
+
+// The size of a DP run, known before it allocates: SOC grid points, (sub-)steps, memory
+// and backward-pass evaluations (upper bounds). Doubles, so that absurd params cannot
+// overflow. Expects params that pass ValidateDpParams.
+struct DpEstimate {
+  double soc_points = 0.0;
+  double steps = 0.0;
+  double memory_bytes = 0.0;
+  double evaluations = 0.0;
+};
+DpEstimate EstimateDp(const Vehicle& vehicle, const DriveCycle& cycle, const DpParams& params);
+// ValidateDpParams, then the estimate against the limits dp_soc_points, dp_memory_mib and
+// dp_evaluations_millions (kResourceExhausted at /soc_step_pct, or /soc_window_pct when
+// the window is the battery's). SolveDp runs it first; job requests run it at submit.
+Status CheckDpSize(const Vehicle& vehicle, const DriveCycle& cycle, const DpParams& params);
 
 // One step of the optimal trajectory as a vote for the DP-derived shift map.
 struct GearVote {

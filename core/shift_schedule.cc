@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
+
+#include "core/limits.h"
 
 namespace hevcal {
 namespace {
@@ -37,10 +40,40 @@ Status ValidateLines(std::string_view name, const std::vector<std::vector<std::v
   return Status::Ok();
 }
 
+Status ValidateGearMap(std::string_view name, const std::vector<std::vector<std::vector<int>>>& map,
+                       const ShiftSchedule& s) {
+  if (map.size() != s.soc.size()) {
+    return Status::FieldError(name, "has " + std::to_string(map.size()) + " layers, soc_pct has " +
+                                        std::to_string(s.soc.size()));
+  }
+  for (size_t l = 0; l < map.size(); ++l) {
+    if (map[l].size() != s.app.size()) {
+      return Status::FieldError(P(name, l), "has " + std::to_string(map[l].size()) + " rows, app_pct has " +
+                                                std::to_string(s.app.size()));
+    }
+    for (size_t j = 0; j < map[l].size(); ++j) {
+      if (map[l][j].size() != s.speed_mps.size()) {
+        return Status::FieldError(P(name, l, j), "has " + std::to_string(map[l][j].size()) +
+                                                     " values, speed_kph has " + std::to_string(s.speed_mps.size()));
+      }
+      for (size_t i = 0; i < map[l][j].size(); ++i) {
+        const int g = map[l][j][i];
+        if (g < 1 || g > s.gears) {
+          return Status::FieldError(P(P(name, l, j), i),
+                                    "gear " + std::to_string(g) + " is outside 1.." + std::to_string(s.gears));
+        }
+      }
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 Status ValidateShiftSchedule(const ShiftSchedule& s) {
   if (s.gears < 1) return Status::FieldError("/gears", "must be >= 1");
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/gears", &Limits::gears, s.gears));
+  HEVCAL_RETURN_IF_ERROR(CheckScheduleSize(s.soc.size(), s.app.size(), s.speed_mps.size()));
   HEVCAL_ASSIGN_OR_RETURN(Axis app, Axis::Create("/app_pct", s.app));
   HEVCAL_RETURN_IF_ERROR(CheckRange("/app_pct", s.app, 0, 1));
   HEVCAL_ASSIGN_OR_RETURN(Axis speed, Axis::Create("/speed_kph", s.speed_mps));
@@ -53,32 +86,14 @@ Status ValidateShiftSchedule(const ShiftSchedule& s) {
   if (!s.soc_dependent && s.soc.size() != 1) {
     return Status::FieldError("/soc_pct", "a SOC-independent schedule has exactly one layer");
   }
-  if (s.gear_map.size() != s.soc.size()) {
-    return Status::FieldError("/gear_map", "has " + std::to_string(s.gear_map.size()) +
-                                               " layers, soc_pct has " + std::to_string(s.soc.size()));
-  }
-  for (size_t l = 0; l < s.gear_map.size(); ++l) {
-    if (s.gear_map[l].size() != s.app.size()) {
-      return Status::FieldError(P("/gear_map", l), "has " + std::to_string(s.gear_map[l].size()) +
-                                                       " rows, app_pct has " + std::to_string(s.app.size()));
-    }
-    for (size_t j = 0; j < s.gear_map[l].size(); ++j) {
-      if (s.gear_map[l][j].size() != s.speed_mps.size()) {
-        return Status::FieldError(P("/gear_map", l, j),
-                                  "has " + std::to_string(s.gear_map[l][j].size()) +
-                                      " values, speed_kph has " + std::to_string(s.speed_mps.size()));
-      }
-      for (size_t i = 0; i < s.gear_map[l][j].size(); ++i) {
-        const int g = s.gear_map[l][j][i];
-        if (g < 1 || g > s.gears) {
-          return Status::FieldError(P(P("/gear_map", l, j), i), "gear " + std::to_string(g) +
-                                                                    " is outside 1.." + std::to_string(s.gears));
-        }
-      }
-    }
-  }
+  HEVCAL_RETURN_IF_ERROR(ValidateGearMap("/gear_map", s.gear_map, s));
   HEVCAL_RETURN_IF_ERROR(ValidateLines("/upshift_kph", s.upshift_mps, s));
   HEVCAL_RETURN_IF_ERROR(ValidateLines("/downshift_kph", s.downshift_mps, s));
+  if (s.raw) {
+    HEVCAL_RETURN_IF_ERROR(ValidateGearMap("/raw/gear_map", s.raw->gear_map, s));
+    HEVCAL_RETURN_IF_ERROR(ValidateLines("/raw/upshift_kph", s.raw->upshift_mps, s));
+    HEVCAL_RETURN_IF_ERROR(ValidateLines("/raw/downshift_kph", s.raw->downshift_mps, s));
+  }
   return Status::Ok();
 }
 
@@ -127,27 +142,65 @@ int ShiftLookup::MapGear(double app, double v, double soc) const {
                            [nearest(schedule_.speed_mps, v)];
 }
 
-ShiftLogic::ShiftLogic(const ShiftLookup* lookup, ShiftLogicParams params, int initial_gear)
-    : lookup_(lookup), params_(params), gear_(initial_gear), time_in_gear_s_(kInf) {}
-
-int ShiftLogic::Update(double v, double app, double soc, double dt) {
-  time_in_gear_s_ += dt;
-  if (time_in_gear_s_ < params_.min_time_in_gear_s) return gear_;
-  if (gear_ < lookup_->gears() && v > lookup_->UpshiftSpeed(gear_, app, soc)) {
-    ++gear_;
-    time_in_gear_s_ = 0.0;
-  } else if (gear_ > 1 && v < lookup_->DownshiftSpeed(gear_ - 1, app, soc)) {
-    --gear_;
-    time_in_gear_s_ = 0.0;
-  }
-  return gear_;
+Status ValidateShiftLogicParams(const ShiftLogicParams& p) {
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_time_in_gear_s", p.min_time_in_gear_s, 0, 3600));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/kickdown_horizon_s", p.kickdown_horizon_s, 0, 3600));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/upshift_torque_reserve", p.upshift_torque_reserve, 0, 10));
+  return Status::Ok();
 }
 
-void ShiftLogic::Force(int gear) {
-  if (gear != gear_) {
-    gear_ = gear;
-    time_in_gear_s_ = 0.0;
+std::vector<GearSpeedWindow> GearSpeedWindows(const Vehicle& vehicle) {
+  std::vector<GearSpeedWindow> w(static_cast<size_t>(vehicle.gear_count()));
+  for (int k = 1; k <= vehicle.gear_count(); ++k) {
+    GearSpeedWindow& g = w[static_cast<size_t>(k - 1)];
+    g.min_mps = k == 1 ? 0.0 : vehicle.SpeedAtEngineSpeed(vehicle.engine().min_radps(), k);
+    g.max_mps = vehicle.SpeedAtEngineSpeed(vehicle.engine().max_radps(), k);
   }
+  return w;
+}
+
+ShiftLogic::ShiftLogic(const ShiftLookup* lookup, ShiftLogicParams params, std::vector<GearSpeedWindow> windows,
+                       int initial_gear)
+    : lookup_(lookup), params_(params), windows_(std::move(windows)), gear_(initial_gear), time_in_gear_s_(kInf) {}
+
+void ShiftLogic::Shift(int gear) {
+  gear_ = gear;
+  time_in_gear_s_ = 0.0;
+}
+
+ShiftDecision ShiftLogic::Update(const ShiftInput& in) {
+  time_in_gear_s_ += in.dt_s;
+  ShiftDecision d;
+  d.from = gear_;
+  const int top = lookup_->gears();
+  const double v = in.v_mps;
+  auto window = [&](int k) { return windows_[static_cast<size_t>(k - 1)]; };
+  const TorqueReach& reach = in.reach;
+  const bool check = in.traction && reach.known;
+  const double need = reach.demand_nm * (1.0 - 1e-9) - 1e-6;
+  // In an under-speed gear the engine cannot run, so reach.current_nm is the motor's alone.
+  const bool motor_suffices = check && reach.current_nm >= need;
+  if (gear_ < top && v > window(gear_).max_mps) {
+    Shift(gear_ + 1);
+    d.forced = true;
+  } else if (in.traction && gear_ > 1 && v < window(gear_).min_mps && !motor_suffices) {
+    Shift(gear_ - 1);
+    d.forced = true;
+  } else if (time_in_gear_s_ >= params_.min_time_in_gear_s) {
+    const bool short_of_torque = check && reach.current_nm < need;
+    if (short_of_torque && gear_ > 1 && reach.lower_nm > reach.current_nm && v <= window(gear_ - 1).max_mps) {
+      Shift(gear_ - 1);
+    } else if (gear_ < top && !in.braking && v > lookup_->UpshiftSpeed(gear_, in.app, in.soc) &&
+               v >= window(gear_ + 1).min_mps &&
+               !(check && reach.higher_nm < need * (1.0 + params_.upshift_torque_reserve))) {
+      Shift(gear_ + 1);
+    } else if (gear_ > 1 && v < lookup_->DownshiftSpeed(gear_ - 1, in.app, in.soc) &&
+               v <= window(gear_ - 1).max_mps) {
+      Shift(gear_ - 1);
+    }
+  }
+  d.gear = gear_;
+  return d;
 }
 
 }  // namespace hevcal

@@ -8,6 +8,9 @@
 #include <sstream>
 #include <thread>
 
+#include "core/limits.h"
+#include "core/parallel.h"
+
 namespace hevcal {
 
 std::string SweepColumn::Label() const {
@@ -28,8 +31,12 @@ void BuildSweepRows(SweepTable* table) {
     row.values.reserve(n);
     for (const SweepColumn& c : table->columns) row.values.push_back(f.value(c.summary));
     const double r = ref < n ? row.values[ref] : 0.0;
-    for (double v : row.values) {
-      if (r != 0) {
+    const bool ref_valid = ref < n && table->columns[ref].valid();
+    for (size_t c = 0; c < n; ++c) {
+      const double v = row.values[c];
+      if (!ref_valid || !table->columns[c].valid()) {
+        row.diff_pct.push_back(std::numeric_limits<double>::quiet_NaN());
+      } else if (r != 0) {
         row.diff_pct.push_back((v - r) / std::abs(r) * 100.0);
       } else {
         row.diff_pct.push_back(v == 0 ? 0.0 : std::numeric_limits<double>::quiet_NaN());
@@ -56,6 +63,7 @@ Result<SweepTable> RunSweep(const std::shared_ptr<const Vehicle>& vehicle, const
     }
   }
   const size_t total = spec.calibrations.size() * spec.cycles.size() * spec.initial_socs.size();
+  HEVCAL_RETURN_IF_ERROR(CheckLimit("/", &Limits::sweep_columns, static_cast<double>(total)));
   if (spec.reference_column < 0 || static_cast<size_t>(spec.reference_column) >= total) {
     return Status::FieldError("/reference_column", "must be from 0 to " + std::to_string(total - 1));
   }
@@ -121,10 +129,7 @@ Result<SweepTable> RunSweep(const std::shared_ptr<const Vehicle>& vehicle, const
   };
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const size_t threads = std::min(total, static_cast<size_t>(spec.threads > 0 ? static_cast<unsigned>(spec.threads) : hw));
-  std::vector<std::thread> pool;
-  for (size_t i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  RunOnThreads(static_cast<int>(threads), {}, [&](int) { worker(); });
   if (!first_error.ok()) return first_error;
   BuildSweepRows(&table);
   return table;

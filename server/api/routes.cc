@@ -18,6 +18,7 @@ constexpr RegisterFn kRouteTable[] = {
     RegisterCalibrationRoutes,
     RegisterSigningKeyRoutes,
     RegisterRunRoutes,
+    RegisterTestRunRoutes,
     RegisterStaticFiles,
 };
 

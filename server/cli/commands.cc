@@ -22,6 +22,7 @@ int RunOptimizeCommand(const std::vector<std::string>& args);
 int RunCalibrateCommand(const std::vector<std::string>& args);
 int RunCompareCommand(const std::vector<std::string>& args);
 int RunSyntheticVehicle(const std::vector<std::string>& args);
+int RunTestrun(const std::vector<std::string>& args);
 int RunVerify(const std::vector<std::string>& args);
 int RunSigningKey(const std::vector<std::string>& args);
 
@@ -83,6 +84,11 @@ constexpr Command kCommands[] = {
      RunCompareCommand},
     {"synthetic-vehicle", "synthetic-vehicle [--preset demo|compact] --out VEHICLE.json",
      "write a vehicle JSON with synthetic maps (the demo, or a compact 6-speed one unlike it)", RunSyntheticVehicle},
+    {"testrun",
+     "testrun --vehicle VEHICLE.json --calibration CALIBRATION.json [--cycle CYCLE] --file RUN(.csv|.tsv|.mf4) "
+     "[--meta META.json] [--initial-soc-pct P] [--baseline-file RUN2 [--baseline-meta META2.json]] [--cycles-dir DIR] "
+     "--out SUMMARY.json",
+     "measured run (CSV/TSV or MDF4) against its simulation: Table 1 metrics, Eq 18, J2951, comparison", RunTestrun},
     {"verify", "verify --manifest MANIFEST.json --signature MANIFEST.sig --key KEYS.json [FILE...]",
      "check a release manifest's Ed25519 signature and that downloaded files match it (exit 0 or 1)", RunVerify},
     {"signing-key", "signing-key list|rotate|jwks --db PATH",

@@ -7,7 +7,7 @@
 //                                  from properties.csv and an optional fields.json whose
 //                                  members are merged into the map
 //   json/vehicles/*.json           vehicles (maps inline or by reference)
-//   cycles/*.csv, cycles/*.txt, cycles/*.json
+//   cycles/*.csv, cycles/*.tsv, cycles/*.txt, cycles/*.json
 //                                  drive cycles named after the file
 // Each document is stored on its own through the service layer (server/service/catalog.h),
 // like an HTTP upload (the same content again is a no-op). A CSV map folder
@@ -26,6 +26,7 @@
 #include "server/cli/args.h"
 #include "server/cli/command.h"
 #include "server/codec/csv.h"
+#include "server/codec/json_parse.h"
 #include "server/codec/map_form.h"
 #include "server/service/catalog.h"
 
@@ -45,9 +46,7 @@ Result<std::string> ReadFile(const fs::path& path) {
 
 Result<Json> ReadJsonFile(const fs::path& path) {
   HEVCAL_ASSIGN_OR_RETURN(const std::string text, ReadFile(path));
-  Json j = Json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) return Status::InvalidArgument("not valid JSON");
-  return j;
+  return codec::ParseJson(text);
 }
 
 std::vector<fs::path> SortedEntries(const fs::path& dir, bool directories, std::string_view extension = "") {
@@ -211,14 +210,14 @@ class Importer {
     }
     for (const fs::path& path : SortedEntries(dir / "cycles", false)) {
       const std::string extension = path.extension().string();
-      if (extension != ".csv" && extension != ".txt" && extension != ".json") continue;
+      if (extension != ".csv" && extension != ".tsv" && extension != ".txt" && extension != ".json") continue;
       auto text = ReadFile(path);
       if (!text.ok()) {
         Done(path, text.status(), "cycle");
         continue;
       }
       const std::string head = text->substr(0, text->find('\n'));
-      if (extension == ".csv" && head.find("time") == std::string::npos) {
+      if ((extension == ".csv" || extension == ".tsv") && head.find("time") == std::string::npos) {
         Skip(path, Status::InvalidArgument("not a drive cycle (no time_s column)"));
         continue;
       }

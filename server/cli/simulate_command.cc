@@ -13,6 +13,7 @@
 #include "server/cli/command.h"
 #include "server/cli/run_inputs.h"
 #include "server/codec/run_json.h"
+#include "server/codec/timeseries_mdf4.h"
 
 namespace hevcal::cli {
 namespace {
@@ -45,13 +46,21 @@ std::optional<double> ParseDouble(const std::string& s) {
   return v;
 }
 
+// A schedule that does not meet its own driveability shaping (edited by hand, or made
+// before shaping existed) still runs, with a warning naming the first failing field.
+void WarnIfNotDriveable(std::string_view where, const std::string& path, const codec::CalibrationDocument& cal,
+                        const Vehicle& vehicle, std::ostream& err) {
+  const Status shaped = codec::CheckScheduleShaping(cal, vehicle);
+  if (!shaped.ok()) err << where << ": warning: " << path << ": the schedule is not driveable: " << shaped.message() << "\n";
+}
+
 }  // namespace
 
 int RunSimulate(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
   constexpr std::string_view kWhere = "hevcal simulate";
   constexpr const char* kUsage =
       "hevcal simulate --vehicle VEHICLE.json --calibration CALIBRATION.json --cycle CYCLE [--initial-soc-pct 35] "
-      "[--cycles-dir DIR] --out SUMMARY.json [--timeseries TS.csv]";
+      "[--cycles-dir DIR] --out SUMMARY.json [--timeseries TS.csv|TS.mf4]";
   if (argv.size() == 1 && (argv[0] == "--help" || argv[0] == "-h")) {
     out << kUsage << "\n";
     return kExitOk;
@@ -78,6 +87,7 @@ int RunSimulate(const std::vector<std::string>& argv, std::ostream& out, std::os
 
   auto sim = Simulator::Create(*vehicle, cal->calibration);
   if (!sim.ok()) return Fail(Status(sim.status().code(), cal_path + ": " + sim.status().message()), err);
+  WarnIfNotDriveable(kWhere, cal_path, *cal, **vehicle, err);
   SimulationOptions o;
   o.initial_soc = units::PctToFraction(soc_pct);
   o.segments = cycle->segments;
@@ -93,9 +103,21 @@ int RunSimulate(const std::vector<std::string>& argv, std::ostream& out, std::os
   const Status wrote = WriteTextFile(*args->Get("out"), codec::SimulationSummaryToJson(*r, labels).dump(1) + "\n");
   if (!wrote.ok()) return Fail(wrote, err);
   if (auto ts = args->Get("timeseries")) {
-    const Status w = WriteTextFile(*ts, codec::TimeSeriesToCsv(r->timeseries));
+    const std::string ext = std::filesystem::path(*ts).extension().string();
+    std::string bytes;
+    if (ext == ".mf4" || ext == ".mdf" || ext == ".MF4" || ext == ".MDF") {
+      codec::TimeSeriesMdf4Options mo;
+      mo.comment = cycle->name + ", " + cal->calibration.name + ", from " + FormatNumber(soc_pct) + " % SOC";
+      auto mdf = codec::TimeSeriesToMdf4(r->timeseries, mo);
+      if (!mdf.ok()) return Fail(mdf.status(), err);
+      bytes = std::move(mdf).value();
+    } else {
+      bytes = codec::TimeSeriesToCsv(r->timeseries);
+    }
+    const Status w = WriteTextFile(*ts, bytes);
     if (!w.ok()) return Fail(w, err);
   }
+  if (!r->summary.valid) err << kWhere << ": warning: the run is invalid: " << r->summary.invalid_reason << "\n";
   return kExitOk;
 }
 
@@ -141,6 +163,7 @@ int RunSweepCommand(const std::vector<std::string>& argv, std::ostream& out, std
     auto cal = LoadCalibration(path);
     if (!cal.ok()) return Fail(cal.status(), err);
     if (eq != std::string::npos) cal->calibration.name = item.substr(0, eq);
+    if (cal->calibration.schedule.gears == (*vehicle)->gear_count()) WarnIfNotDriveable(kWhere, path, *cal, **vehicle, err);
     spec.calibrations.push_back(std::move(cal->calibration));
   }
   const std::string cycles_dir = args->GetOr("cycles-dir", DefaultCyclesDir());
@@ -189,6 +212,9 @@ int RunSweepCommand(const std::vector<std::string>& argv, std::ostream& out, std
   if (auto p = args->Get("csv")) {
     const Status w = WriteTextFile(*p, codec::SweepTableToCsv(*table));
     if (!w.ok()) return Fail(w, err);
+  }
+  for (const SweepColumn& c : table->columns) {
+    if (!c.valid()) err << kWhere << ": warning: " << c.Label() << " is invalid: " << c.summary.invalid_reason << "\n";
   }
   return kExitOk;
 }

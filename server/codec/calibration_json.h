@@ -8,7 +8,7 @@
 //                      "w4_transient": 0.05, "cs_k_norm": 20, "cs_k_exp": 3,
 //                      "trns_k_sat_nm": 50, "trns_k_norm_per_nm": 0.02,
 //                      "engine_off_cost": 0},
-//    "ecms": {"equivalence_factor": 3.75, "soc_min_pct": 30, "soc_max_pct": 40,
+//    "ecms": {"equivalence_factor": 4.25, "soc_min_pct": 30, "soc_max_pct": 40,
 //             "penalty_exponent": 3},
 //    "adaptive_ecms": {"equivalence_factor": 3.5, "kp_per_pct": 1, "k3_per_pct3": 0,
 //                      "ki_per_pct_s": 0.0005, "s_min": 0, "s_max": 10,
@@ -22,7 +22,9 @@
 // Calibration JSON:
 //   {"kind": "calibration", "name": "...",             name optional ("" by default)
 //    "schedule": {schedule JSON, server/codec/schedule_json.h},
-//    "shift_logic": {"min_time_in_gear_s": 2},         optional
+//    "shift_logic": {"min_time_in_gear_s": 2,          optional; every field optional
+//                    "kickdown_horizon_s": 10,         (core/shift_schedule.h)
+//                    "upshift_torque_reserve": 0.2},
 //    "torque_split": {torque-split params JSON},       optional
 //    "source": {...}}                                  optional free object: the versions
 //                                                      of the vehicle and maps it came from
@@ -38,6 +40,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/schedule_generator.h"
 #include "core/simulator.h"
 #include "core/status.h"
 #include "core/torque_split.h"
@@ -61,6 +64,16 @@ struct CalibrationDocument {
 Json CalibrationToJson(const Calibration& c, const Json& source = Json::object(),
                        const Json& schedule_params = Json::object());
 Result<CalibrationDocument> CalibrationDocumentFromJson(const Json& j);
+
+// The driveability shaping a calibration's schedule was made with: the "shaping" object of
+// its generation params (server/codec/schedule_json.h); the defaults (shaping on) when the
+// params have none or are not generation params (a schedule written by hand).
+ShapingParams ScheduleShapingParams(const CalibrationDocument& d);
+// CheckShapedSchedule (core/schedule_generator.h) of the calibration's schedule on
+// `vehicle` with ScheduleShapingParams; OK when that shaping is switched off. The first
+// failure names the layer, pair and APP under "/schedule" ("/schedule/upshift_kph/3/0/12:
+// upshift 1→2 falls from ...").
+Status CheckScheduleShaping(const CalibrationDocument& d, const Vehicle& vehicle);
 
 }  // namespace hevcal::codec
 

@@ -4,10 +4,12 @@
 #include <functional>
 #include <charconv>
 #include <cmath>
-#include <sstream>
+#include <cstdlib>
 
+#include "core/limits.h"
 #include "core/units.h"
 #include "server/codec/csv.h"
+#include "server/codec/json_parse.h"
 #include "server/codec/json_reader.h"
 
 namespace hevcal::codec {
@@ -37,8 +39,16 @@ void CheckKind(ObjectReader& r, std::string_view expected) {
   if (r.ok() && kind != expected) r.Fail("kind", "expected \"" + std::string(expected) + "\", got \"" + kind + "\"");
 }
 
+// Required: every fuel figure (mass, energy, mpgge, CO2) depends on it, and a default would
+// silently price a gasoline map as another fuel.
 void ReadFuel(ObjectReader& r, FuelProperties& fuel) {
-  r.Object("fuel", false, [&](ObjectReader& f) {
+  if (r.ok() && !r.Has("fuel")) {
+    r.Fail("fuel",
+           "missing: give the fuel's name, lhv_j_per_g, density_g_per_l and carbon_mass_fraction (E85: 28260, "
+           "781, 0.57; gasoline: 42600, 749, 0.866)");
+    return;
+  }
+  r.Object("fuel", true, [&](ObjectReader& f) {
     fuel.name = f.StringOr("name", "fuel");
     fuel.lhv_j_per_g = f.Number("lhv_j_per_g");
     fuel.density_g_per_l = f.Number("density_g_per_l");
@@ -103,6 +113,16 @@ Result<Spec> ReadTop(const Json& j, Fn fn) {
   return s;
 }
 
+// The data lines from `first` on (not blank) against the cycle_points limit, before any is
+// parsed: a body of a million lines is refused in milliseconds.
+Status CheckCycleLines(const std::vector<TextLine>& lines, size_t first) {
+  double count = 0;
+  for (size_t i = first; i < lines.size(); ++i) {
+    if (lines[i].text.find_first_not_of(" \t\r") != std::string_view::npos) ++count;
+  }
+  return CheckLimit("/time_s", &Limits::cycle_points, count);
+}
+
 }  // namespace
 
 std::optional<MapKind> ParseMapKind(std::string_view name) {
@@ -123,10 +143,13 @@ std::string_view MapKindName(MapKind kind) {
 
 double RoundSignificant(double x, int digits) {
   if (x == 0 || !std::isfinite(x)) return x;
-  std::ostringstream os;
-  os.precision(digits);
-  os << x;
-  return std::strtod(os.str().c_str(), nullptr);
+  // %.<digits>g and back, both correctly rounded (what an ostream with precision(digits)
+  // writes, without its cost: canonical forms round every value of a map).
+  char buffer[64];
+  const auto written = std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::general, digits);
+  double rounded = x;
+  std::from_chars(buffer, written.ptr, rounded);
+  return rounded;
 }
 
 Result<EngineSpec> EngineFromJson(const Json& j) { return ReadTop<EngineSpec>(j, ReadEngine); }
@@ -267,7 +290,7 @@ Result<VehicleSpec> ReadVehicle(const Json& j, const ReferenceReader& read_refer
       std::optional<int> version;
       if (m->contains("version")) {
         const Json& v = (*m)["version"];
-        if (!v.is_number_integer() || v.get<int>() < 1) {
+        if (!v.is_number_integer() || v.get<std::int64_t>() < 1 || v.get<std::int64_t>() > 1'000'000'000) {
           r.FailStatus(Status::FieldError("/" + key + "/version", "expected a version number >= 1"));
           return;
         }
@@ -369,51 +392,19 @@ Result<DriveCycle> CycleFromJson(const Json& j, std::string fallback_name) {
   // The other speed columns, if present, are accepted and ignored.
   r.Raw("speed_kph");
   r.Raw("speed_mph");
+  std::vector<double> grade = r.OptNumbers("grade_pct", Pct2Frac);
   HEVCAL_RETURN_IF_ERROR(r.Finish());
-  return DriveCycle::Create(std::move(name), std::move(t), std::move(v));
+  return DriveCycle::Create(std::move(name), std::move(t), std::move(v), std::move(grade));
 }
 
 Json CycleToJson(const DriveCycle& c) {
-  return Json{{"name", c.name()}, {"time_s", c.time_s()}, {"speed_mps", Rounded(c.speed_mps())}};
+  Json j{{"name", c.name()}, {"time_s", c.time_s()}, {"speed_mps", Rounded(c.speed_mps())}};
+  if (!c.grade().empty()) j["grade_pct"] = Rounded(c.grade(), ToPct);
+  return j;
 }
 
-Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name) {
-  const std::vector<TextLine> lines = ContentLines(text);
-  if (lines.empty()) return Status::InvalidArgument("line 1: empty file (expected a header time_s,speed_mps)");
-  const std::string at_header = "line " + std::to_string(lines[0].number);
-  const std::vector<std::string> header = SplitCsvLine(lines[0].text);
-  int t_col = -1;
-  int v_col = -1;
-  double scale = 1.0;
-  int v_rank = 99;
-  for (size_t c = 0; c < header.size(); ++c) {
-    const std::string h = AsciiLower(header[c]);
-    if (h == "time_s" || h == "time" || h == "t_s") t_col = static_cast<int>(c);
-    if (h == "speed_mps" && v_rank > 0) { v_col = static_cast<int>(c); scale = 1.0; v_rank = 0; }
-    if (h == "speed_kph" && v_rank > 1) { v_col = static_cast<int>(c); scale = 1.0 / 3.6; v_rank = 1; }
-    if (h == "speed_mph" && v_rank > 2) { v_col = static_cast<int>(c); scale = units::kMpsPerMph; v_rank = 2; }
-  }
-  if (t_col < 0) return Status::InvalidArgument(at_header + ": header has no time_s column");
-  if (v_col < 0) return Status::InvalidArgument(at_header + ": header has no speed_mps, speed_kph or speed_mph column");
-  const size_t tc = static_cast<size_t>(t_col);
-  const size_t vc = static_cast<size_t>(v_col);
-  std::vector<double> t;
-  std::vector<double> v;
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const std::string at = "line " + std::to_string(lines[i].number);
-    const std::vector<std::string> f = SplitCsvLine(lines[i].text);
-    if (f.size() < std::max(tc, vc) + 1) {
-      return Status::InvalidArgument(at + ": expected " + std::to_string(header.size()) + " columns, got " +
-                                     std::to_string(f.size()));
-    }
-    const auto tv = ParseNumber(f[tc]);
-    const auto vv = ParseNumber(f[vc]);
-    if (!tv) return Status::InvalidArgument(at + ", " + header[tc] + ": not a number ('" + f[tc] + "')");
-    if (!vv) return Status::InvalidArgument(at + ", " + header[vc] + ": not a number ('" + f[vc] + "')");
-    t.push_back(*tv);
-    v.push_back(*vv * scale);
-  }
-  return DriveCycle::Create(std::move(name), std::move(t), std::move(v));
+Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name, const CycleTextOptions& options) {
+  return CycleFromTable(text, std::move(name), options);
 }
 
 Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
@@ -432,6 +423,7 @@ Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
     return Status::InvalidArgument("line " + std::to_string(lines[i].number) +
                                    ": header names no speed unit (mph or km/h)");
   }
+  HEVCAL_RETURN_IF_ERROR(CheckCycleLines(lines, i + 1));
   std::vector<double> t;
   std::vector<double> v;
   for (++i; i < lines.size(); ++i) {
@@ -448,17 +440,16 @@ Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name) {
   return DriveCycle::Create(std::move(name), std::move(t), std::move(v));
 }
 
-Result<DriveCycle> CycleFromText(std::string_view text, std::string name) {
+Result<DriveCycle> CycleFromText(std::string_view text, std::string name, const CycleTextOptions& options) {
   const auto first = text.find_first_not_of(" \t\r\n\xef\xbb\xbf");
   if (first != std::string_view::npos && text[first] == '{') {
-    Json j = Json::parse(text, nullptr, false);
-    if (j.is_discarded()) return Status::InvalidArgument("not valid JSON");
+    HEVCAL_ASSIGN_OR_RETURN(const Json j, ParseJson(text));
     return CycleFromJson(j, std::move(name));
   }
   if (AsciiLower(text.substr(0, std::min<size_t>(text.size(), 4096))).find("test time") != std::string::npos) {
     return CycleFromEpaText(text, std::move(name));
   }
-  return CycleFromCsv(text, std::move(name));
+  return CycleFromCsv(text, std::move(name), options);
 }
 
 }  // namespace hevcal::codec

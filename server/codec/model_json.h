@@ -10,9 +10,9 @@
 // the number the user wrote.
 //
 // Optional fields and their defaults (documented in README "Data formats"):
-//   engine: description "", idle_rpm = min_rpm, fuel = E85 {28260 J/g, 781 g/L, 0.57}
-//           (when "fuel" is given, lhv_j_per_g, density_g_per_l and carbon_mass_fraction
-//           are all required; name defaults to "fuel"); fuel_gps or efficiency
+//   engine: description "", idle_rpm = min_rpm; "fuel" is required (lhv_j_per_g,
+//           density_g_per_l and carbon_mass_fraction; name defaults to "fuel"): every fuel
+//           figure depends on it, so no fuel is guessed; fuel_gps or efficiency
 //   motor:  min_torque_nm = −max_torque_nm, max_rpm = the last speed_rpm breakpoint
 //   vehicle: rotating_mass_kg = 3 % of mass_kg, gear_efficiency = all 1,
 //           final_drive_efficiency 1, motor_ratio 1, motor_ratio_efficiency 1,
@@ -35,6 +35,7 @@
 #include "core/motor.h"
 #include "core/status.h"
 #include "core/vehicle.h"
+#include "server/codec/cycle_text.h"
 
 namespace hevcal::codec {
 
@@ -78,19 +79,22 @@ Json VehicleToJson(const VehicleSpec& s);  // maps inline
 Result<Vehicle> VehicleModelFromJson(const Json& j, const MapResolver& resolver = {});
 
 // Cycles. JSON {"name":..,"time_s":[..],"speed_mps":[..]} (speed_kph or speed_mph
-// accepted instead of speed_mps).
+// accepted instead of speed_mps; optional "grade_pct":[..], written back only when the
+// cycle has a grade, so cycles without one keep their canonical form).
 Result<DriveCycle> CycleFromJson(const Json& j, std::string fallback_name = "cycle");
 Json CycleToJson(const DriveCycle& c);
-// CSV with a header naming time_s and one of speed_mps, speed_kph, speed_mph (speed_mps
-// wins when several are present; other columns are ignored). Blank lines and lines
-// starting with '#' are skipped.
-Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name);
+// CSV or TSV through the tolerant importer of server/codec/cycle_text.h (CycleFromTable):
+// a header naming a time column (time_s, ...) and a speed column (speed_mps, speed_kph,
+// speed_mph, speed [km/h], ...; speed_mps wins when several are present; other columns
+// are ignored), or a speed-only column with its step. Blank lines and lines starting
+// with '#' are skipped.
+Result<DriveCycle> CycleFromCsv(std::string_view text, std::string name, const CycleTextOptions& options = {});
 // The EPA dynamometer-schedule text: title line(s), then a header line with
 // "Test Time, secs" and "Target Speed, mph" (or km/h), then time/speed pairs separated
 // by tabs, spaces or commas.
 Result<DriveCycle> CycleFromEpaText(std::string_view text, std::string name);
 // Picks JSON, EPA text or CSV by content.
-Result<DriveCycle> CycleFromText(std::string_view text, std::string name);
+Result<DriveCycle> CycleFromText(std::string_view text, std::string name, const CycleTextOptions& options = {});
 
 }  // namespace hevcal::codec
 

@@ -46,6 +46,8 @@ Json SummaryToJson(const RunSummary& s) {
       j[std::string(f.name)] = Num(v);
     }
   }
+  j["valid"] = s.valid;
+  if (!s.valid) j["invalid_reason"] = s.invalid_reason;
   return j;
 }
 
@@ -72,6 +74,10 @@ Json SummarySchema() {
                                           : Json{{"type", {"number", "null"}}, {"description", description}};
     required.push_back(std::string(f.name));
   }
+  properties["valid"] = Json{{"type", "boolean"},
+                             {"description", "false when the run left the trace tolerance or a battery limit"}};
+  properties["invalid_reason"] = Json{{"type", "string"}, {"description", "why the run is invalid (only when it is)"}};
+  required.push_back("valid");
   return Json{{"type", "object"}, {"required", std::move(required)}, {"properties", std::move(properties)}};
 }
 
@@ -123,12 +129,14 @@ Json SweepTableSchema() {
                  {{"type", "array"},
                   {"items",
                    {{"type", "object"},
-                    {"required", {"label", "calibration", "cycle", "initial_soc_pct"}},
+                    {"required", {"label", "calibration", "cycle", "initial_soc_pct", "valid"}},
                     {"properties",
                      {{"label", {{"type", "string"}}},
                       {"calibration", {{"type", "string"}}},
                       {"cycle", {{"type", "string"}}},
                       {"initial_soc_pct", {{"type", {"number", "null"}}}},
+                      {"valid", {{"type", "boolean"}}},
+                      {"invalid_reason", {{"type", "string"}}},
                       {"weighted", WeightedSchema()}}}}}}},
                 {"rows",
                  {{"type", "array"},
@@ -198,8 +206,11 @@ constexpr std::size_t kNumericSignals = std::size(kSignals) - 1;  // all but mod
 constexpr std::string_view kCharts[] = {"Vehicle speed", "Gear", "Battery SOC", "Torque",
                                         "Shaft speeds", "Pedal", "Battery current"};
 
-// The numeric signals of a row, in kSignals order.
-std::array<double, kNumericSignals> Values(const TimeSeriesRow& r) {
+static_assert(kNumericSignals == kTimeSeriesNumericSignals);
+
+}  // namespace
+
+std::array<double, kTimeSeriesNumericSignals> TimeSeriesValues(const TimeSeriesRow& r) {
   return {r.time_s,
           units::MpsToKph(r.target_speed_mps),
           units::MpsToKph(r.speed_mps),
@@ -216,6 +227,8 @@ std::array<double, kNumericSignals> Values(const TimeSeriesRow& r) {
           r.soc * 100.0,
           r.friction_brake_w};
 }
+
+namespace {
 
 // The JSON value of numeric signal i (gear and engine_on as integer and boolean).
 Json ValueJson(std::size_t i, double v) {
@@ -248,7 +261,7 @@ std::string TimeSeriesToCsv(std::span<const TimeSeriesRow> rows) {
   out += '\n';
   out.reserve(out.size() + rows.size() * 160);
   for (const TimeSeriesRow& r : rows) {
-    for (double v : Values(r)) {
+    for (double v : TimeSeriesValues(r)) {
       AppendNumber(&out, v);
       out += ',';
     }
@@ -264,7 +277,7 @@ namespace {
 std::vector<Json> Columns(std::span<const TimeSeriesRow> rows) {
   std::vector<Json> columns(std::size(kSignals), Json::array());
   for (const TimeSeriesRow& r : rows) {
-    const auto values = Values(r);
+    const auto values = TimeSeriesValues(r);
     for (std::size_t i = 0; i < values.size(); ++i) columns[i].push_back(ValueJson(i, values[i]));
     columns.back().push_back(std::string(StepModeName(r.mode)));
   }
@@ -297,7 +310,9 @@ Json SweepTableToJson(const SweepTable& t) {
     Json col = {{"label", c.Label()},
                 {"calibration", c.calibration},
                 {"cycle", c.cycle},
-                {"initial_soc_pct", Num(c.initial_soc * 100.0)}};
+                {"initial_soc_pct", Num(c.initial_soc * 100.0)},
+                {"valid", c.valid()}};
+    if (!c.valid()) col["invalid_reason"] = c.summary.invalid_reason;
     if (c.weighted) col["weighted"] = WeightedSummaryToJson(*c.weighted);
     cols.push_back(std::move(col));
   }
@@ -322,12 +337,22 @@ std::string SweepTableToCsv(const SweepTable& t) {
       out += ',';
       AppendNumber(&out, v);
     }
-    for (double d : r.diff_pct) {
+    const bool ref_valid = static_cast<size_t>(t.reference_column) < t.columns.size() &&
+                           t.columns[static_cast<size_t>(t.reference_column)].valid();
+    for (size_t c = 0; c < r.diff_pct.size(); ++c) {
       out += ',';
-      AppendNumber(&out, d);
+      if (c < t.columns.size() && (!t.columns[c].valid() || !ref_valid)) {
+        out += t.columns[c].valid() ? "invalid reference" : "invalid";
+      } else {
+        AppendNumber(&out, r.diff_pct[c]);
+      }
     }
     out += '\n';
   }
+  out += "invalid_reason,Why a run is invalid,";
+  for (const SweepColumn& c : t.columns) out += "," + CsvField(c.summary.invalid_reason);
+  for (size_t c = 0; c < t.columns.size(); ++c) out += ',';
+  out += '\n';
   return out;
 }
 

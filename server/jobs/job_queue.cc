@@ -28,6 +28,14 @@ Status WithRetries(Fn fn) {
 
 std::string Id(std::int64_t id) { return "job " + std::to_string(id); }
 
+// A request over a limit (core/limits.h, kResourceExhausted) is a bad request at submit:
+// the 429 that kResourceExhausted becomes there means a full queue, which trying again fixes.
+Status AsBadRequest(const Status& status) {
+  if (status.code() != StatusCode::kResourceExhausted) return status;
+  if (status.issues().empty()) return Status::InvalidArgument(status.message());
+  return Status::FieldErrors(status.issues(), StatusCode::kInvalidArgument);
+}
+
 }  // namespace
 
 void JobContext::ReportProgress(double fraction) const {
@@ -132,8 +140,12 @@ Result<SubmittedJob> JobQueue::Submit(storage::Database& db, const Json& request
     return Status::FieldError("/type", "must be one of " + known);
   }
   Prepared prepared;
-  HEVCAL_ASSIGN_OR_RETURN(prepared.request, runner->ReadRequest(request));
-  HEVCAL_ASSIGN_OR_RETURN(prepared.inputs, runner->Prepare(*options_.catalog, db, *prepared.request));
+  Result<std::shared_ptr<const JobRequest>> read = runner->ReadRequest(request);
+  if (!read.ok()) return AsBadRequest(read.status());
+  prepared.request = std::move(read).value();
+  Result<std::shared_ptr<const JobInputs>> inputs = runner->Prepare(*options_.catalog, db, *prepared.request);
+  if (!inputs.ok()) return AsBadRequest(inputs.status());
+  prepared.inputs = std::move(inputs).value();
   {
     MutexLock lock(&mutex_);
     if (stopping_) return Status::Unavailable("the service is shutting down");
@@ -275,10 +287,10 @@ void JobQueue::RunOne(storage::Database& db, std::int64_t id, const std::shared_
       return;
     }
     status = JobStatus::kCancelled;
-    error_json = codec::ProblemJson(result.status()).dump();
+    error_json = codec::ProblemJson(result.status()).dump(-1, ' ', false, Json::error_handler_t::replace);
   } else {
     status = JobStatus::kFailed;
-    error_json = codec::ProblemJson(result.status()).dump();
+    error_json = codec::ProblemJson(result.status()).dump(-1, ' ', false, Json::error_handler_t::replace);
     util::LogInfo(Id(id) + " (" + record->type + ") failed: " + result.status().ToString());
   }
   const Status finished = WithRetries([&] { return storage::FinishJob(db, id, status, result_json, error_json); });

@@ -8,6 +8,7 @@
 //           "initial_soc_pct": [30, 35, 40] (or one number; default [35]), "reference": 0}
 // Inputs:  {"vehicle", "calibrations": [...], "cycles": [...], "initial_soc_pct": [...], "reference"}
 // Result:  {"table": {sweep table JSON, server/codec/run_json.h}, "csv": "..."}
+#include "core/limits.h"
 #include "core/sweep.h"
 #include "core/units.h"
 #include "server/codec/run_json.h"
@@ -20,8 +21,6 @@ namespace {
 using codec::Optional;
 using codec::Required;
 using codec::StructCodec;
-
-constexpr std::size_t kMaxColumns = 20000;
 
 struct SweepRequest : JobRequest {
   std::optional<VersionReference> vehicle;
@@ -104,6 +103,13 @@ class SweepRunner final : public TypedJobRunner<SweepRequest, SweepInputs, Sweep
 
   Result<SweepInputs> PrepareTyped(service::Catalog& catalog, storage::Database& db,
                                    const SweepRequest& request) const override {
+    // The size first (core/limits.h), before any reference is resolved: the lists hold each
+    // version once, so the request's lengths are the columns'.
+    HEVCAL_RETURN_IF_ERROR(CheckLimit("/", &Limits::sweep_columns,
+                                      static_cast<double>(request.calibrations.size()) *
+                                          static_cast<double>(request.cycles.size()) *
+                                          static_cast<double>(request.initial_soc_pct.size()),
+                                      "calibrations × cycles × initial_soc_pct"));
     SweepInputs inputs;
     inputs.initial_soc_pct = request.initial_soc_pct;
     for (std::size_t i = 0; i < request.calibrations.size(); ++i) {
@@ -125,10 +131,6 @@ class SweepRunner final : public TypedJobRunner<SweepRequest, SweepInputs, Sweep
       inputs.cycles.push_back(std::move(resolved));
     }
     const std::size_t columns = inputs.calibrations.size() * inputs.cycles.size() * inputs.initial_soc_pct.size();
-    if (columns > kMaxColumns) {
-      return Status::InvalidArgument("a sweep has at most " + std::to_string(kMaxColumns) + " columns, this one " +
-                                     std::to_string(columns));
-    }
     const Json& reference = request.reference;
     if (!reference.is_number_integer() || reference.get<std::int64_t>() < 0 ||
         reference.get<std::int64_t>() >= static_cast<std::int64_t>(columns)) {

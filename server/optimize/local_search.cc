@@ -4,9 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <thread>
 
 #include <nlopt.hpp>
+
+#include "core/parallel.h"
 
 namespace hevcal::optimize {
 namespace {
@@ -168,10 +169,7 @@ Result<std::vector<std::string>> RunLocalSearches(const LocalSearchSpec& spec, c
     }
   };
   const int concurrent = std::max(1, std::min(searches, spec.threads));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < concurrent; ++i) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  RunOnThreads(concurrent, {}, [&](int) { worker(); });  // a refused thread never ends the process
   if (!shared.first_error.ok()) return shared.first_error;
   if (shared.cancelled.load() || (spec.cancel != nullptr && spec.cancel->load())) {
     return Status::Cancelled("search cancelled");

@@ -58,7 +58,7 @@ grep -q '^{"status":"succeeded","progress":1,"result":{"calibration":{"created":
   || fail "the generate job's result as the comment shows it"
 grep -q '^null$\|no run' <<<"$out" && fail "a null or a missing run in the output"
 fuel=$(grep -o '"fuel_g":[0-9.]*' <<<"$out" | cut -d: -f2)
-[[ -n $fuel ]] && awk -v f="$fuel" 'BEGIN{exit !(f > 3500 && f < 3620)}' || fail "fuel about 3558 g (got '$fuel')"
+[[ -n $fuel ]] && awk -v f="$fuel" 'BEGIN{exit !(f > 3500 && f < 3620)}' || fail "fuel about 3525 g (got '$fuel')"
 grep -q '^time_s,' <<<"$out" || fail "the CSV header of the time series"
 grep -qi 'content-disposition: attachment; filename="p3-demo_v1.dcm"' <<<"$out" || fail "the DCM file name"
 grep -q '^304$' <<<"$out" || fail "the 304 of the repeated download"

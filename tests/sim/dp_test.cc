@@ -13,6 +13,7 @@
 #include "core/dp.h"
 #include "core/dp_schedule.h"
 #include "tests/sim/sim_fixture.h"
+#include "tests/sim/strategy_fixture.h"
 
 namespace hevcal {
 namespace {
@@ -156,6 +157,30 @@ TEST(DpOnDemo, DerivedScheduleKeepsTheEngineWithinLimitsAndRunsWithTheOnlineSpli
     EXPECT_LT(std::abs(run->summary.energy_balance_error_pct), 0.5);
     const DpResult best = OptimumEndingAtOrAbove(*dp, eec.cycle, run->summary.final_soc);
     EXPECT_LE(best.run.summary.fuel_g, run->summary.fuel_g);
+  }
+}
+
+// The lower feasibility boundary of a step can lie where the controls that end exactly at
+// the next step's boundary may not run (below the SOC floor nothing may discharge), while
+// the same controls are allowed from a higher SOC: the boundary is then that SOC, not
+// "never". The compact synthetic vehicle on eec, from 35 %, with the whole battery window
+// (the grid reaches below the floor) met that case at US06's first hill: before the
+// boundary search tried higher starts, every end SOC from 34.5 % up was "infeasible" there.
+TEST(DpOnCompact, BoundaryBelowTheFloorStaysFeasibleFromAbove) {
+  const Powertrain pt = Powertrain::Create(testing::CompactVehicle()).value();
+  const ReadyCycle eec = testing::SharedReadyCycle("eec");
+  for (double end : {0.345, 0.35, 0.355}) {
+    DpParams p;
+    p.initial_soc = 0.35;
+    p.soc_step = 0.002;
+    p.soc_window = 0.0;  // the battery's whole window
+    p.motor_torque_levels = 21;
+    p.final_soc_min = end;
+    p.segments = eec.segments;
+    auto r = SolveDp(pt, eec.cycle, p);
+    ASSERT_TRUE(r.ok()) << "end SOC >= " << end * 100 << " %: " << r.status().ToString();
+    EXPECT_GE(r->run.summary.final_soc, end - 1e-4);
+    EXPECT_EQ(r->run.summary.trace_miss_steps, 0);
   }
 }
 

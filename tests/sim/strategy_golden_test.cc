@@ -1,7 +1,7 @@
 // The online strategies against the optimum on every shared cycle (issue 13), for the demo
 // vehicle and the synthetic compact one (core/synthetic_maps.h), through the comparison of
 // core/comparison.h (the table of `hevcal compare`): per cycle from 35 % SOC the paper's
-// controller (cost function on the Eq 12 SOC-dependent schedule), ECMS (s = 3.75) and the
+// controller (cost function on the Eq 12 SOC-dependent schedule), ECMS (s = 4.25, the default) and the
 // adaptive ECMS with its defaults (both on the Eq 12 2-D schedule), and the calibration
 // `hevcal calibrate` finds with its defaults (tuned on udds, hwfet, us06 and eec2 from 30,
 // 35 and 40 %: sc03 and nycc are cycles it has not seen) — fuel, final SOC, the DP at the
@@ -70,7 +70,7 @@ std::vector<ComparisonEntry> Entries(const testing::StrategyVehicle& v) {
   Calibration ecms = paper;
   ecms.schedule = eq12(false);
   ecms.torque_split.strategy = EcmsParams{};
-  e.push_back({"ECMS, s = 3.75 (Eq 12 2-D)", "eq12-2d", ecms});
+  e.push_back({"ECMS, s = 4.25 (Eq 12 2-D)", "eq12-2d", ecms});
   Calibration aecms = ecms;
   aecms.torque_split.strategy = AdaptiveEcmsParams{};
   e.push_back({"Adaptive ECMS, defaults (Eq 12 2-D)", "eq12-2d", aecms});
