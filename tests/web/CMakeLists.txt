@@ -24,3 +24,6 @@ set_tests_properties(web.browser PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 # The lock file's packages must run on Debian 12's own Node.js (a newer one here would hide it).
 add_test(NAME web.lock_engines
          COMMAND ${HEVCAL_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/lock_engines_test.mjs ${PROJECT_SOURCE_DIR}/package-lock.json)
+# The page's test-run channel guessing mirrors the server's rules (read from its sources).
+add_test(NAME web.testcell_guess
+         COMMAND ${HEVCAL_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/testcell_guess_test.mjs ${PROJECT_SOURCE_DIR})

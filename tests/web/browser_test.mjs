@@ -10,7 +10,8 @@
 // field; view the map; upload the vehicle and cycles; generate a calibration and watch the
 // progress reach 100 %; see one shift line per gear pair and direction; move the SOC
 // slider; download a DCM; release; simulate eec2 and see the summary; the run's traces;
-// compare two runs; the jobs list and cancelling a job; the layout at laptop size. Any
+// compare two runs; upload a test run (a simulated run's CSV), compare it with the simulation
+// (overlay, Table 2 with about 0 % fuel difference) and a bad upload's errors at the fields; the jobs list and cancelling a job; the layout at laptop size. Any
 // console error not expected by a step fails the test. A screenshot of every step goes to
 // --out; the timings (performance.now() in the page) are printed and written to
 // --out/perf.json.
@@ -539,6 +540,105 @@ async function main() {
       await screenshot(page, 'compare');
     });
 
+    // A test run built from the first simulated run's CSV time series: measured = simulated,
+    // so the comparison's fuel difference is about 0 %.
+    const csvOfRun = (id) => page.evaluate(async (runId) => (await fetch(`/api/v1/runs/${runId}/timeseries?format=csv`,
+      {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).text(), id);
+    await run('upload a test run (a simulated run\'s CSV) with its channels guessed, see it listed and open it', async () => {
+      const csv = await csvOfRun(runIds[0]);
+      await page.goto(`${base}/#/testruns`);
+      await page.locator('[data-testid=testrun-drop]').waitFor();
+      await dropFiles(page, '[data-testid=testrun-drop]', [{name: 'cell3-eec2.csv', text: csv}]);
+      const mapped = page.locator('[data-testid=channel-mapping] select[data-signal]');
+      await mapped.first().waitFor();
+      const guesses = Object.fromEntries(await mapped.evaluateAll((els) => els.map((e) => [e.dataset.signal, e.value])));
+      for (const [signal, column] of [['time', 'time_s'], ['speed', 'speed_kph'], ['gear', 'gear'], ['soc', 'soc_pct'],
+        ['engine_speed', 'engine_speed_rpm'], ['fuel_rate', 'fuel_gps'], ['battery_current', 'battery_current_a'], ['hc', '']]) {
+        check(guesses[signal] === column, `${signal} guessed as '${column}' (${guesses[signal]})`);
+      }
+      check(await page.getByLabel('Name', {exact: true}).inputValue() === 'cell3-eec2', 'the name comes from the file');
+      await page.locator('select[name="meta.vehicle"]').selectOption('p3-camaro-demo');
+      await page.locator('select[name="meta.cycle"]').selectOption('eec2');
+      await page.locator('select[name="meta.calibration"]').selectOption('p3-web');
+      await page.locator('select[name="meta.calibration.version"] option[value="2"]').waitFor({state: 'attached'});
+      await page.locator('select[name="meta.calibration.version"]').selectOption('2');
+      await page.getByLabel('Test cell').fill('web cell 3');
+      await screenshot(page, 'testrun-upload-form');
+      await page.getByRole('button', {name: 'Upload test run'}).click();
+      await page.locator('.msg-ok', {hasText: 'Stored test run cell3-eec2 version 1'}).waitFor();
+      const row = page.locator('[data-testid=testruns] tr[data-name="cell3-eec2"]');
+      await row.waitFor();
+      const cells = await row.locator('td').allTextContents();
+      check(cells.includes('p3-camaro-demo v1') && cells.includes('p3-web v2') && cells.includes('web cell 3'),
+        `the list shows vehicle, calibration and test cell (${cells})`);
+      await row.locator('a').click();
+      await page.locator('h1', {hasText: 'Test run cell3-eec2 v1'}).waitFor();
+      const summary = page.locator('[data-testid=measured-summary] [data-testid=summary-table]');
+      await summary.waitFor();
+      const keys = await summary.locator('tbody tr[data-metric]').evaluateAll((els) => els.map((e) => e.dataset.metric));
+      check(keys.includes('initial_soc_pct') && keys.includes('engine_fuel_economy_mpg') && keys.includes('fuel_g'),
+        `the measured summary has the Table 1 keys (${keys})`);
+      await screenshot(page, 'testrun');
+    });
+
+    await run('compare the test run with the simulation: overlay, comparison and a Table-2 fuel difference of about 0 %', async () => {
+      await page.getByRole('button', {name: 'Compare with simulation'}).click();
+      const job = await waitJob(page, 600000);
+      check(job.status === 'succeeded', `the testrun job succeeded (${job.status})`);
+      const table2 = page.locator('[data-testid=table2]');
+      await table2.waitFor();
+      const fuel = await table2.evaluate((el) => {
+        const tr = [...el.querySelectorAll('tbody tr[data-metric]')].find((r) => /^fuel_g$|fuel/.test(r.dataset.metric));
+        return tr ? {metric: tr.dataset.metric, text: tr.querySelector('td:last-child').textContent, cls: tr.querySelector('td:last-child').className} : null;
+      });
+      check(fuel, 'a fuel row in the Table-2 view');
+      const d = Number(fuel.text.replace(/[^0-9.+-]/g, ''));
+      check(Number.isFinite(d) && Math.abs(d) < 0.5, `${fuel.metric} measured vs simulated about 0 % (${fuel.text})`);
+      const whole = await page.locator('[data-testid=comparison] tr[data-figure=fuel_diff_pct] td').first().textContent();
+      check(Math.abs(Number(whole)) < 0.5, `comparison fuel_diff_pct about 0 (${whole})`);
+      await page.waitForFunction(() => {
+        const gd = document.getElementById('overlay-plot');
+        return gd && gd.data && gd.data.length >= 4;
+      }, null, {timeout: 600000});
+      const traces = await page.evaluate(() => document.getElementById('overlay-plot').data.map((t) => t.name));
+      check(traces.includes('measured vehicle speed') && traces.includes('simulated vehicle speed')
+        && traces.includes('measured soc') && traces.includes('simulated soc'), `measured and simulated traces overlaid (${traces})`);
+      console.log(`      ${fuel.metric} ${fuel.text} %; overlaid: ${traces.join(', ')}`);
+      await screenshot(page, 'testrun-comparison');
+    });
+
+    await run('a bad test-run upload shows the error at the field, nothing stored', async () => {
+      allowedConsole = [/status of 400/];
+      const csv = (await csvOfRun(runIds[0])).split('\n');
+      await page.goto(`${base}/#/testruns`);
+      await page.locator('[data-testid=testrun-drop]').waitFor();
+      // Speed marked as not logged: the server refuses the mapping at /meta/channels/speed.
+      await dropFiles(page, '[data-testid=testrun-drop]', [{name: 'bad-run.csv', text: csv.join('\n')}]);
+      await page.locator('select[data-signal=speed]').selectOption('-');
+      await page.getByRole('button', {name: 'Upload test run'}).click();
+      const speedRow = page.locator('[data-testid=channel-mapping] tr[data-field="/meta/channels/speed"]');
+      await speedRow.locator('.field-error:not([hidden])').waitFor();
+      check(await page.locator('.has-error').count() === 1, 'only the speed mapping is marked');
+      await screenshot(page, 'testrun-bad-mapping');
+      // A speed of 9999 km/h in one row: the server names the file's line, at the file.
+      const header = csv[0].split(',');
+      const cells = csv[5].split(',');
+      cells[header.indexOf('speed_kph')] = '9999';
+      csv[5] = cells.join(',');
+      await dropFiles(page, '[data-testid=testrun-drop]', [{name: 'bad-run.csv', text: csv.join('\n')}]);
+      await page.locator('select[data-signal=speed]').waitFor();
+      check(await page.locator('select[data-signal=speed]').inputValue() === 'speed_kph', 'speed guessed again');
+      await page.getByRole('button', {name: 'Upload test run'}).click();
+      const fileError = page.locator('[data-testid=testrun-drop] .field-error:not([hidden])');
+      await fileError.waitFor();
+      const text = await fileError.textContent();
+      check(/line 6/.test(text) && /speed/.test(text) && /\(\/file\)/.test(text), `the error names the line and the channel at /file (${text})`);
+      await page.reload();
+      await page.locator('[data-testid=testruns] tr[data-name="cell3-eec2"]').waitFor();
+      check(await page.locator('[data-testid=testruns] tr[data-name="bad-run"]').count() === 0, 'nothing stored');
+      await screenshot(page, 'testrun-bad-file');
+    });
+
     await run('jobs list with status and progress; cancel a job', async () => {
       // A sweep of 6 000 runs (about 10 s; 303 runs took under half a second, a race with the
       // clicks below) is long enough to be cancelled; the page has no sweep form,
@@ -593,7 +693,7 @@ async function main() {
   await run('fits 1024×768, 1280×800 and a 1366×768 laptop screen: one header row, nothing clipped, no sideways scrolling', async () => {
     for (const viewport of [{width: 1024, height: 768}, {width: 1280, height: 800}, {width: 1366, height: 768}]) {
       await page.setViewportSize(viewport);
-      for (const hash of ['#/maps', '#/runs/1', '#/calibrations/p3-web/2']) {
+      for (const hash of ['#/maps', '#/runs/1', '#/calibrations/p3-web/2', '#/testruns/cell3-eec2']) {
         await page.goto(`${base}/${hash}`);
         await page.waitForLoadState('networkidle');
         await page.waitForTimeout(300);
@@ -612,7 +712,7 @@ async function main() {
         return {height: box.height, bottom: box.bottom, width: window.innerWidth, boxes,
           nav: [...document.querySelectorAll('#nav li:not([hidden]) a')].map((a) => a.getBoundingClientRect().top)};
       });
-      check(header.boxes.length === 11, `brand, 8 menu entries, role and sign-out (${header.boxes.map((b) => b.text)})`);
+      check(header.boxes.length === 12, `brand, 9 menu entries, role and sign-out (${header.boxes.map((b) => b.text)})`);
       for (const b of header.boxes) {
         check(b.top >= 0 && b.bottom <= header.bottom && b.left >= 0 && b.right <= header.width && b.width > 0,
           `"${b.text}" is inside the header at ${viewport.width}×${viewport.height} (${JSON.stringify(b)}, header bottom ${header.bottom})`);

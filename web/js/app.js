@@ -11,6 +11,7 @@ import * as generate from './views/generate.js';
 import * as calibrations from './views/calibrations.js';
 import * as simulate from './views/simulate.js';
 import * as runs from './views/runs.js';
+import * as testruns from './views/testruns.js';
 import * as jobs from './views/jobs.js';
 
 // [pattern, view, names of the captured segments]
@@ -30,6 +31,8 @@ const ROUTES = [
   [/^\/runs$/, runs, []],
   [/^\/runs\/(\d+)$/, runs, ['id']],
   [/^\/compare\/([\d,]+)$/, runs, ['compare']],
+  [/^\/testruns$/, testruns, []],
+  [/^\/testruns\/([^/]+)(?:\/(\d+))?$/, testruns, ['name', 'version']],
   [/^\/jobs$/, jobs, []],
 ];
 

@@ -5,6 +5,18 @@ import {h, field, setFieldError, message, uid} from './dom.js';
 
 const TYPES = {json: 'application/json', csv: 'text/csv', txt: 'text/plain'};
 
+// One file from `dropZone` (dropped) or `fileInput` (chosen) goes to take(file).
+export function wireDropZone(dropZone, fileInput, take) {
+  dropZone.addEventListener('dragover', (e) => { e.preventDefault(); dropZone.classList.add('over'); });
+  dropZone.addEventListener('dragleave', () => dropZone.classList.remove('over'));
+  dropZone.addEventListener('drop', (e) => {
+    e.preventDefault();
+    dropZone.classList.remove('over');
+    if (e.dataTransfer.files.length) take(e.dataTransfer.files[0]);
+  });
+  fileInput.addEventListener('change', () => { if (fileInput.files.length) take(fileInput.files[0]); });
+}
+
 // {title, what ('vehicle'), accept ('.json'), url(name) -> POST target, onStored(info)}
 export function docUploader({title, what, accept, url, onStored, testid}) {
   let file = null;
@@ -41,14 +53,7 @@ export function docUploader({title, what, accept, url, onStored, testid}) {
     }
     submit.disabled = false;
   }
-  dropZone.addEventListener('dragover', (e) => { e.preventDefault(); dropZone.classList.add('over'); });
-  dropZone.addEventListener('dragleave', () => dropZone.classList.remove('over'));
-  dropZone.addEventListener('drop', (e) => {
-    e.preventDefault();
-    dropZone.classList.remove('over');
-    if (e.dataTransfer.files.length) take(e.dataTransfer.files[0]);
-  });
-  fileInput.addEventListener('change', () => { if (fileInput.files.length) take(fileInput.files[0]); });
+  wireDropZone(dropZone, fileInput, take);
 
   form.addEventListener('submit', async (event) => {
     event.preventDefault();
