@@ -639,6 +639,39 @@ async function main() {
       await screenshot(page, 'testrun-bad-file');
     });
 
+    await run('compare two test runs Table-2 style: % differences coloured better/worse', async () => {
+      // The second eec2 run (calibration v1) as a second test run, uploaded over the API.
+      const other = await page.evaluate(async (first) => {
+        const auth = {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`};
+        const runs = (await (await fetch('/api/v1/runs?limit=100', {headers: auth})).json()).runs;
+        const run = runs.find((r) => r.id !== first && r.calibration && r.calibration.version === 1);
+        const csv = await (await fetch(`/api/v1/runs/${run.id}/timeseries?format=csv`, {headers: auth})).text();
+        const body = new FormData();
+        body.append('file', new Blob([csv], {type: 'text/csv'}), 'cell3-stock.csv');
+        body.append('meta', JSON.stringify({vehicle: 'p3-camaro-demo', cycle: 'eec2', calibration: {name: 'p3-web', version: 1}}));
+        const response = await fetch('/api/v1/testruns/cell3-stock', {method: 'POST', headers: auth, body});
+        const firstRun = await (await fetch(`/api/v1/runs/${first}`, {headers: auth})).json();
+        return {status: response.status, fuel: [firstRun.summary.fuel_g, run.summary.fuel_g]};
+      }, runIds[0]);
+      check(other.status === 201, `second test run stored (${other.status})`);
+      await page.reload();  // the list is the page already shown
+      for (const name of ['cell3-eec2', 'cell3-stock']) {
+        await page.locator(`[data-testid=testruns] tr[data-name="${name}"] input[type=checkbox]`).check();
+      }
+      await page.getByRole('button', {name: 'Compare selected'}).click();
+      const table = page.locator('[data-testid=testrun-compare-table] [data-testid=summary-table]');
+      await table.waitFor();
+      const headers = await table.locator('thead th').allTextContents();
+      check(headers.includes('cell3-stock v1 vs cell3-eec2 v1 %'), `a % difference column (${headers})`);
+      const fuel = await table.locator('tr[data-metric=fuel_g] td:last-child').evaluate((el) => ({text: el.textContent, cls: el.className}));
+      const d = Number(fuel.text.replace(/[^0-9.+-]/g, ''));
+      const expected = ((other.fuel[1] - other.fuel[0]) / other.fuel[0]) * 100;
+      check(Math.abs(d - expected) < 0.2, `measured fuel difference ${d} % is the simulated runs' ${expected.toFixed(2)} %`);
+      check(Math.abs(d) < 0.005 || /better|worse/.test(fuel.cls) === true && (/better/.test(fuel.cls) === d < 0),
+        `less fuel is better (${d} %, ${fuel.cls})`);
+      await screenshot(page, 'testrun-compare');
+    });
+
     await run('jobs list with status and progress; cancel a job', async () => {
       // A sweep of 6 000 runs (about 10 s; 303 runs took under half a second, a race with the
       // clicks below) is long enough to be cancelled; the page has no sweep form,

@@ -1,4 +1,5 @@
-// Test runs (measured test-cell runs, issue 14): the stored runs; an upload card (drop a
+// Test runs (measured test-cell runs, issue 14): the stored runs (tick two or more to
+// compare their measured summaries Table-2 style); an upload card (drop a
 // CSV/TSV/MDF4 file, the meta in a form, a channel mapping guessed from a CSV's header as
 // the server guesses); one run's measured summary, and "Compare with simulation": the
 // `testrun` job, then measured and simulated traces overlaid, the comparison figures and
@@ -25,7 +26,8 @@ async function listRows() {
       content = await getJson(`/api/v1/testruns/${enc(item.name)}/versions/${item.latest_version}`);
     } catch { /* the row shows what the list has */ }
     const meta = content.meta || {};
-    return h('tr', {'data-name': item.name},
+    const box = h('input', {type: 'checkbox', value: `${item.name}:${item.latest_version}`, 'aria-label': `Select test run ${item.name}`});
+    return h('tr', {'data-name': item.name}, h('td', {}, box),
       h('td', {}, h('a', {href: `#/testruns/${enc(item.name)}`}, item.name)), h('td', {class: 'num'}, item.latest_version),
       h('td', {}, ref(content.vehicle)), h('td', {}, ref(content.cycle)), h('td', {}, ref(content.calibration)),
       h('td', {}, meta.test_cell || '—'), h('td', {}, meta.date || fmtDate(item.updated_at)));
@@ -93,7 +95,7 @@ function uploader({vehicles, cycles, calibrations, onStored}) {
         'aria-label': `Unit of ${label} (override)`});
       const shown = () => {
         const column = columns && columns.find((c) => c.name === control.value);
-        unit.placeholder = column ? unitOf(column) || '?' : '';
+        unit.placeholder = column ? unitOf(column) || (signal === 'gear' ? '' : '?') : '';
       };
       control.addEventListener('change', shown);
       shown();
@@ -192,8 +194,15 @@ async function renderList(container) {
   const refresh = async () => {
     try {
       const rows = await listRows();
+      const compare = h('button', {type: 'button', class: 'primary', disabled: true}, 'Compare selected');
+      const boxes = rows.map((tr) => tr.querySelector('input[type=checkbox]'));
+      const ticked = () => boxes.filter((b) => b.checked).map((b) => b.value);
+      for (const box of boxes) box.addEventListener('change', () => { compare.disabled = ticked().length < 2; });
+      compare.addEventListener('click', () => { location.hash = `#/testruns?compare=${ticked().join(',')}`; });
       mount(listEl, rows.length
-        ? table(['Name', 'Version', 'Vehicle', 'Cycle', 'Calibration', 'Test cell', 'Date'], rows, {class: 'list'})
+        ? [table(['', 'Name', 'Version', 'Vehicle', 'Cycle', 'Calibration', 'Test cell', 'Date'], rows, {class: 'list'}),
+          h('div', {class: 'actions'}, h('span', {class: 'hint'}, 'Tick two or more to compare them (the first is the reference). '),
+            compare)]
         : h('p', {class: 'empty'}, 'No test runs yet.'));
     } catch (err) {
       mount(listEl, errorBox(err));
@@ -211,7 +220,7 @@ async function renderList(container) {
     side = h('aside', {class: 'card'}, message('info', 'Your role may read test runs; uploading needs an engineer token.'));
   }
   mount(container, h('h1', {}, 'Test runs'),
-    h('div', {class: 'two-col'},
+    h('div', {class: 'two-col wide-left'},
       h('section', {class: 'card', 'aria-labelledby': 'tr-list', 'data-testid': 'testruns'}, h('h2', {id: 'tr-list'}, 'Stored test runs'), listEl),
       side));
   await refresh();
@@ -381,7 +390,29 @@ async function renderRun(container, {name, version}) {
   };
 }
 
-export async function render(container, params) {
+// Two or more test runs side by side (Table-2 style, e.g. a candidate calibration against
+// the stock one): their measured summaries with % differences against the first, coloured
+// better/worse per metric. `compare`: "name:version,name:version,...".
+async function renderCompare(container, compare) {
+  const keys = compare.split(',').filter(Boolean).map((item) => {
+    const [name, version] = item.split(':');
+    return {name, version: Number(version)};
+  });
+  const runs = await Promise.all(keys.map(({name, version}) => getJson(`/api/v1/testruns/${enc(name)}/versions/${version}`)));
+  const label = (i) => `${keys[i].name} v${keys[i].version}`;
+  mount(container,
+    h('p', {class: 'crumbs'}, h('a', {href: '#/testruns'}, 'Test runs')),
+    h('h1', {}, `Compare test runs ${keys.map((k, i) => label(i)).join(', ')}`),
+    h('section', {class: 'card', 'data-testid': 'testrun-compare-table'},
+      table(['Test run', 'Vehicle', 'Calibration', 'Cycle', 'Test cell'], runs.map((r, i) => h('tr', {},
+        h('td', {}, h('a', {href: `#/testruns/${enc(keys[i].name)}/${keys[i].version}`}, label(i))), h('td', {}, ref(r.vehicle)),
+        h('td', {}, ref(r.calibration)), h('td', {}, ref(r.cycle)), h('td', {}, (r.meta || {}).test_cell || '—'))),
+      {class: 'list compact'}),
+      summaryTable(runs.map((r, i) => ({label: label(i), summary: r.measured})))));
+}
+
+export async function render(container, params, query) {
   if (params.name) return renderRun(container, params);
+  if (query && query.get('compare')) return renderCompare(container, query.get('compare'));
   return renderList(container);
 }
