@@ -11,7 +11,8 @@
 // progress reach 100 %; see one shift line per gear pair and direction; move the SOC
 // slider; download a DCM; release; simulate eec2 and see the summary; the run's traces;
 // compare two runs; upload a test run (a simulated run's CSV), compare it with the simulation
-// (overlay, Table 2 with about 0 % fuel difference) and a bad upload's errors at the fields; the jobs list and cancelling a job; the layout at laptop size. Any
+// (overlay, Table 2 with about 0 % fuel difference), a bad upload's errors at the fields, two test
+// runs compared, an MDF4 test run; the jobs list and cancelling a job; the layout at laptop size. Any
 // console error not expected by a step fails the test. A screenshot of every step goes to
 // --out; the timings (performance.now() in the page) are printed and written to
 // --out/perf.json.
@@ -670,6 +671,28 @@ async function main() {
       check(Math.abs(d) < 0.005 || /better|worse/.test(fuel.cls) === true && (/better/.test(fuel.cls) === d < 0),
         `less fuel is better (${d} %, ${fuel.cls})`);
       await screenshot(page, 'testrun-compare');
+    });
+
+    await run('upload an MDF4 test run: the mapping stays empty and the server guesses the channels', async () => {
+      const response = await page.request.get(`${base}/api/v1/runs/${runIds[0]}/timeseries?format=mf4`,
+        {headers: {Authorization: `Bearer ${server.tokens.releaser}`}});
+      check(response.ok(), `MDF4 time series (${response.status()})`);
+      await page.goto(`${base}/#/maps`);
+      await page.goto(`${base}/#/testruns`);
+      await page.locator('[data-testid=testrun-file]').setInputFiles({name: 'cell3-eec2-mdf.mf4', mimeType: 'application/octet-stream',
+        buffer: await response.body()});
+      const speed = page.locator('[data-testid=channel-mapping] input[data-signal=speed]');
+      await speed.waitFor();
+      check(await speed.inputValue() === '', 'no mapping for an MDF4 file');
+      await page.locator('select[name="meta.cycle"]').selectOption('eec2');
+      await page.getByRole('button', {name: 'Upload test run'}).click();
+      await page.locator('.msg-ok', {hasText: 'Stored test run cell3-eec2-mdf version 1'}).waitFor();
+      await page.locator('[data-testid=open-testrun]').click();
+      const row = page.locator('tr[data-signal=speed] td');
+      await row.first().waitFor();
+      const cells = await row.allTextContents();
+      check(cells[1] === 'speed_kph' && cells[3] === 'guessed', `speed guessed from the MDF4 channels (${cells})`);
+      await screenshot(page, 'testrun-mdf4');
     });
 
     await run('jobs list with status and progress; cancel a job', async () => {

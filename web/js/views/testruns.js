@@ -230,7 +230,13 @@ async function renderList(container) {
 function comparisonTable(comparison) {
   const whole = comparison.whole || {};
   const segments = Array.isArray(comparison.segments) ? comparison.segments : [];
-  const keys = Object.keys(whole).filter((k) => typeof whole[k] === 'number' || whole[k] === null);
+  // Fuel first, then SOC, speed, gears and shifts, engine on; anything new after them.
+  const order = ['fuel_diff_pct', 'fuel_measured_g', 'fuel_simulated_g', 'final_soc_measured_pct', 'final_soc_simulated_pct',
+    'soc_rmse_pct', 'speed_rmse_kph', 'app_rmse_pct', 'gear_agreement_pct', 'shifts_measured', 'shifts_simulated',
+    'shift_count_diff', 'engine_on_time_measured_s', 'engine_on_time_simulated_s', 'engine_on_time_diff_s', 'samples'];
+  const rank = (k) => (order.includes(k) ? order.indexOf(k) : order.length);
+  const keys = Object.keys(whole).filter((k) => typeof whole[k] === 'number' || whole[k] === null)
+    .sort((a, b) => rank(a) - rank(b) || a.localeCompare(b));
   const label = (k) => k.replace(/_pct$/, ' %').replace(/_kph$/, ' km/h').replace(/_g$/, ' g').replace(/_s$/, ' s').replace(/_/g, ' ');
   return h('div', {class: 'table-scroll'}, h('table', {class: 'summary', 'data-testid': 'comparison'},
     h('thead', {}, h('tr', {}, h('th', {scope: 'col'}, 'Figure'), h('th', {scope: 'col', class: 'num'}, 'whole run'),
