@@ -731,6 +731,12 @@ async function main() {
     await page.locator('[data-testid=role]').filter({hasText: 'viewer'}).waitFor();
     await page.locator('[data-testid=maps-engine] tr[data-name="saturn-1p9l"]').waitFor();
     check(await page.getByRole('button', {name: 'Upload map'}).count() === 0, 'no upload form for a viewer');
+    await page.goto(`${base}/#/testruns`);
+    await page.locator('[data-testid=testruns] tr[data-name="cell3-eec2"]').waitFor();
+    check(await page.getByRole('button', {name: 'Upload test run'}).count() === 0, 'no test-run upload for a viewer');
+    await page.goto(`${base}/#/testruns/cell3-eec2`);
+    await page.locator('[data-testid=measured-summary] [data-testid=summary-table]').waitFor();
+    check(await page.getByRole('button', {name: 'Compare with simulation'}).count() === 0, 'no comparison job for a viewer');
     await page.goto(`${base}/#/calibrations`);
     const listed = page.locator('[data-testid=calibrations] tr[data-name="p3-web"]');
     await listed.waitFor();
