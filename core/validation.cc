@@ -115,12 +115,14 @@ Result<ValidationReport> RunValidation(const Powertrain& powertrain, const Calib
     o.metrics = params.metrics;
     o.segments = cycle->spans;
     o.cancel = params.cancel;
+    o.record_timeseries = params.record_timeseries;
     auto run = sim.Run(cycle->cycle, o);
     if (!run.ok()) return run.status().WithContext(vc.cycle + " from " + Pct(o.initial_soc));
     ValidationCaseResult r;
     r.cycle = vc.cycle;
     r.initial_soc = o.initial_soc;
     r.summary = run->summary;
+    r.run = std::move(run).value();
     r.checks = {ChargeSustaining(r.summary, veh, target, params), Trace(r.summary, params),
                 Hunting(r.summary, params), EnergyBalance(r.summary, params)};
     if (params.compute_dp_gap) {

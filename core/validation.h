@@ -71,6 +71,7 @@ struct ValidationParams {
   DpParams dp;                               // its grid and penalties; initial_soc and
                                              // segments are set per case
   MetricsParams metrics;                     // trace tolerance, hunting window, ...
+  bool record_timeseries = false;            // keep each run's time series (to store it)
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -91,6 +92,8 @@ struct ValidationCaseResult {
   std::string cycle;
   double initial_soc = 0.0;
   RunSummary summary;
+  SimulationResult run;                      // the whole run (summary included); its time
+                                             // series with record_timeseries
   std::vector<ValidationCheck> checks;
   bool passed = true;
   std::optional<double> dp_fuel_g;           // with compute_dp_gap

@@ -81,7 +81,8 @@ add_custom_command(
   VERBATIM)
 hevcal_layer(storage SOURCES
   storage/calibration_repository.cc storage/database.cc storage/instance_lock.cc storage/job_repository.cc
-  storage/migrator.cc storage/repositories.cc storage/run_repository.cc storage/token_repository.cc storage/versioned_repository.cc
+  storage/migrator.cc storage/repositories.cc storage/run_repository.cc storage/token_repository.cc
+  storage/validation_repository.cc storage/versioned_repository.cc
   LINKS hevcal_codec SQLite::SQLite3)
 target_sources(hevcal_storage PRIVATE ${HEVCAL_EMBEDDED_MIGRATIONS})
 
@@ -116,7 +117,7 @@ hevcal_layer(service SOURCES
 
 hevcal_layer(jobs SOURCES
   jobs/dp_job.cc jobs/generate_job.cc jobs/job_fields.cc jobs/job_queue.cc jobs/optimize_job.cc
-  jobs/simulate_job.cc jobs/sweep_job.cc jobs/testrun_job.cc
+  jobs/simulate_job.cc jobs/sweep_job.cc jobs/testrun_job.cc jobs/validate_job.cc
   LINKS hevcal_service)
 
 hevcal_layer(http SOURCES

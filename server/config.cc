@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "server/codec/json_parse.h"
+#include "server/codec/validation_json.h"
 #include "server/util/log.h"
 
 namespace hevcal {
@@ -37,6 +38,14 @@ Status ReadInteger(const Json& value, const std::string& key, T* out) {
 Status ReadString(const Json& value, const std::string& key, std::string* out) {
   if (!value.is_string()) return Status::FieldError("/" + key, "expected a string");
   *out = value.get<std::string>();
+  return Status::Ok();
+}
+
+// The "validation" object; its errors point into it ("/validation/checklist/2/cycle").
+Status ReadValidation(const Json& value, ValidationParams* out) {
+  auto params = codec::ValidationParamsFromJson(value);
+  if (!params.ok()) return params.status().Prefixed("/validation");
+  *out = std::move(params).value();
   return Status::Ok();
 }
 
@@ -96,6 +105,7 @@ Status ApplyConfigJson(const Json& file, Config* c) {
     else if (key == "token_cache_ms") s = ReadInteger(value, key, &c->token_cache_ms);
     else if (key == "job_workers") s = ReadInteger(value, key, &c->job_workers);
     else if (key == "job_queue_limit") s = ReadInteger(value, key, &c->job_queue_limit);
+    else if (key == "validation") s = ReadValidation(value, &c->validation);
     else s = Status::FieldError("/" + key, "unknown field");
     HEVCAL_RETURN_IF_ERROR(s);
   }
@@ -166,7 +176,8 @@ Json ConfigToJson(const Config& c) {
               {"job_workers", c.job_workers},
               {"job_queue_limit", c.job_queue_limit},
               {"log_level", c.log_level},
-              {"limits", LimitsToJson(c.limits)}};
+              {"limits", LimitsToJson(c.limits)},
+              {"validation", codec::ValidationParamsToJson(c.validation)}};
 }
 
 Status ApplyLimitsJson(const Json& object, Limits* limits) {

@@ -14,6 +14,7 @@
 
 #include "core/limits.h"
 #include "core/status.h"
+#include "core/validation.h"
 
 namespace hevcal {
 
@@ -41,6 +42,10 @@ struct Config {
   int job_queue_limit = 1000;     // jobs waiting at most; a submit beyond answers 429
   std::string log_level = "info";  // debug | info | warning | error | off
   Limits limits;                   // "limits": {name: value} overrides core/limits.h's defaults
+  // "validation": the release gate's checklist and limits, what every validate job of this
+  // deployment runs (codec/validation_json.h; default: eec2 from 30, 35 and 40 %, udds,
+  // hwfet and us06, the limits of core/validation.h).
+  ValidationParams validation;
 
   // The host and port parts of `listen`.
   Result<std::pair<std::string, std::uint16_t>> ListenEndpoint() const;

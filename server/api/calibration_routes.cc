@@ -22,6 +22,7 @@
 #include "server/service/releases.h"
 #include "server/storage/calibration_repository.h"
 #include "server/storage/repositories.h"
+#include "server/storage/validation_repository.h"
 #include "server/util/etag.h"
 
 namespace hevcal::api {
@@ -238,9 +239,50 @@ struct Shared {
   }
 };
 
-// {metadata..., "calibration": content} without re-parsing the content.
-Response VersionWithContent(const storage::CalibrationRecord& record) {
-  std::string body = VersionJson(record.info).dump();
+// A stored validation as the version shows it: the report of the validate job
+// (server/jobs/validate_job.cc: passed, failures, vehicle, vehicle_mismatch, cases with
+// their checks and runs) with the job and when it ran.
+Json ValidationJson(const storage::ValidationRecord& v) {
+  Json out = Json::parse(v.report, nullptr, false);
+  if (!out.is_object()) out = Json::object();
+  out["job_id"] = v.job_id;
+  out["job"] = "/api/v1/jobs/" + std::to_string(v.job_id);
+  out["passed"] = v.passed;
+  out["created_by"] = v.created_by;
+  out["created_at"] = v.created_at;
+  return out;
+}
+
+// What the release gate (server/service/releases.h) knows of a version: "validation", its
+// latest validation (null when none), and once released "release_validation_job_id" (the
+// validation it was released on) and "release_override_reason" (why it was released
+// without a passed one); null otherwise.
+Result<Json> GateJson(storage::Database& db, const storage::CalibrationInfo& info) {
+  Json out = {{"validation", nullptr}, {"release_validation_job_id", nullptr}, {"release_override_reason", nullptr}};
+  auto latest = storage::LatestValidation(db, info.name, info.version);
+  if (latest.ok()) {
+    out["validation"] = ValidationJson(*latest);
+  } else if (latest.status().code() != StatusCode::kNotFound) {
+    return latest.status();
+  }
+  if (info.released()) {
+    auto record = storage::GetReleaseRecord(db, info.name, info.version);
+    if (record.ok()) {
+      if (record->validation_job_id > 0) out["release_validation_job_id"] = record->validation_job_id;
+      if (!record->override_reason.empty()) out["release_override_reason"] = record->override_reason;
+    } else if (record.status().code() != StatusCode::kNotFound) {
+      return record.status();
+    }
+  }
+  return out;
+}
+
+// {metadata..., the gate's fields, "calibration": content} without re-parsing the content.
+Result<Response> VersionWithContent(storage::Database& db, const storage::CalibrationRecord& record) {
+  Json meta = VersionJson(record.info);
+  HEVCAL_ASSIGN_OR_RETURN(const Json gate, GateJson(db, record.info));
+  meta.update(gate);
+  std::string body = meta.dump();
   body.pop_back();
   body += ",\"calibration\":";
   body += record.content;
@@ -454,11 +496,14 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationRecord record,
                                         storage::GetCalibration(*db, name, version));
                 HEVCAL_RETURN_IF_ERROR(VehicleMayRead(context, record.info.released(), name, version));
-                return VersionWithContent(record);
+                return VersionWithContent(*db, record);
               },
               openapi::Operation("getCalibrationVersion", "Get a calibration version",
-                                 "Its metadata (state, who released it and why, source versions, job) and "
-                                 "`calibration`, the calibration JSON. Vehicle tokens: released versions only.",
+                                 "Its metadata (state, who released it and why, source versions, job), the release "
+                                 "gate's `validation` (the latest validate job's checklist: each case's checks and "
+                                 "run; null when never validated), `release_validation_job_id` and "
+                                 "`release_override_reason` (what a release relied on), and `calibration`, the "
+                                 "calibration JSON. Vehicle tokens: released versions only.",
                                  {{"200", openapi::JsonResponse("The version", openapi::Ref("CalibrationVersionWithContent"))},
                                   {"404", openapi::ProblemResponse("No such calibration or version")}})});
 
@@ -469,7 +514,7 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 auto db = pool->Acquire();
                 HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationRecord record,
                                         storage::GetCalibration(*db, name, version));
-                return VersionWithContent(record);
+                return VersionWithContent(*db, record);
               },
               openapi::Operation("getReleasedCalibration", "Get the newest released version",
                                  "The same answer as versions/{version} for the newest released version: what a "
@@ -483,14 +528,18 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
       "{\"name\", \"version\"}; absent or \"default\": the built-in one) that the release's exports go "
       "through. The server signs a manifest of every export format (SHA-256 and size of each file) with its "
       "Ed25519 key, in the same transaction: GET .../versions/{version}/manifest and manifest.sig serve it. "
-      "The version's content never changes. With If-Match, only when it lists the version's ETag, "
-      "\"<sha256>\" (its sha256 field; also the ETag of its json export), or *: otherwise 412 and nothing "
-      "changes.",
+      "The version's content never changes. The release gate: only when the version's latest validation "
+      "(a validate job) passed on the calibration's own vehicle, else 409 listing the failing checks (errors[], "
+      "pointers into the version's `validation`); `override_reason` (a non-empty string) releases anyway and "
+      "is stored with the release (release_override_reason). With If-Match, only when it lists the version's "
+      "ETag, \"<sha256>\" (its sha256 field; also the ETag of its json export), or *: otherwise 412 and "
+      "nothing changes.",
       {{"200", openapi::JsonResponse("The released version's metadata, its profile and signing key",
                                      openapi::Ref("CalibrationRelease"))},
        {"400", openapi::ProblemResponse("The note is missing, the profile is not stored or cannot hold the values")},
        {"404", openapi::ProblemResponse("No such calibration or version")},
-       {"409", openapi::ProblemResponse("Released already")},
+       {"409", openapi::ProblemResponse("Released already, or the release gate is closed: no passed validation "
+                                        "(errors[] lists the failing checks) and no override_reason")},
        {"412", openapi::ProblemResponse("If-Match does not list the version's ETag")}});
   release["requestBody"] = {
       {"required", true},
@@ -499,7 +548,13 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
          {{"schema",
            {{"type", "object"},
             {"required", {"note"}},
-            {"properties", {{"note", {{"type", "string"}}}, {"profile", codec::VersionReferenceSchema(false)}}}}}}}}}};
+            {"properties",
+             {{"note", {{"type", "string"}}},
+              {"profile", codec::VersionReferenceSchema(false)},
+              {"override_reason",
+               {{"type", "string"},
+                {"minLength", 1},
+                {"description", "release without a passed validation, saying why (stored with the release)"}}}}}}}}}}}};
   const service::Releases* releases = services.releases;
   router.Add({http::Verb::post, base + "/{name}/versions/{version}/release", auth::Access::kRelease,
               [pool, shared, releases](const RequestContext& context) -> Result<Response> {
@@ -514,6 +569,15 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 std::optional<codec::VersionReference> profile;
                 if (const auto it = body.find("profile"); it != body.end() && !it->is_null()) {
                   HEVCAL_ASSIGN_OR_RETURN(profile, codec::VersionReferenceFromJson(*it, "/profile", false));
+                }
+                std::string override_reason;
+                if (const auto it = body.find("override_reason"); it != body.end() && !it->is_null()) {
+                  if (!it->is_string() || it->get<std::string>().find_first_not_of(" \t\r\n") == std::string::npos) {
+                    return Status::FieldError("/override_reason",
+                                              "expected a non-empty string: why the version is released without "
+                                              "a passed validation");
+                  }
+                  override_reason = it->get<std::string>();
                 }
                 if (releases == nullptr) return Status::Unavailable("this server has no signing key; releases are off");
                 auto db = pool->Acquire();
@@ -532,7 +596,7 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 }
                 HEVCAL_ASSIGN_OR_RETURN(const service::ReleaseOutcome outcome,
                                         releases->Release(*db, name, version, context.CallerName(),
-                                                          note->get<std::string>(), profile));
+                                                          note->get<std::string>(), profile, override_reason));
                 HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationInfo newest,
                                         storage::LatestReleasedCalibrationInfo(*db, name));
                 shared->cache.SetReleased(name, newest.version);
@@ -542,6 +606,9 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                                         : Json{{"name", outcome.record.profile_name},
                                                {"version", outcome.record.profile_version}};
                 answer["key_id"] = outcome.record.key_id;
+                HEVCAL_ASSIGN_OR_RETURN(Json gate, GateJson(*db, outcome.info));
+                gate.erase("validation");  // the version's GET shows it; the answer says what was relied on
+                answer.update(gate);
                 return http::JsonResponse(http::HttpStatus::ok, answer);
               },
               std::move(release)});

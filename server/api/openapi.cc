@@ -52,7 +52,13 @@ Json RunSchema() {
   const Json reference = Object({{"name", Text()}, {"version", Integer()}}, {"name", "version"});
   return Object({{"id", Integer()},
                  {"location", Text()},
+                 {"title", {{"type", "string"},
+                            {"description", "\"Run 7: eec2 from 35 %, p3-demo v1 on p3-camaro-demo v1\""}}},
                  {"job_id", Integer()},
+                 {"job_part", {{"type", "integer"}, {"description", "the run's number within its job (validate: the case)"}}},
+                 {"vehicle_mismatch",
+                  {{"type", {"string", "null"}},
+                   {"description", "set when the run's vehicle is not the one its calibration was made for"}}},
                  {"vehicle", reference},
                  {"calibration", reference},
                  {"cycle", Text()},
@@ -65,7 +71,20 @@ Json RunSchema() {
 }
 
 Json Components() {
+  // The release gate's fields of a version (calibration_routes.cc GateJson).
+  const Json gate_fields = {
+      {"validation",
+       {{"type", {"object", "null"}},
+        {"description",
+         "the latest validation (validate job): passed, failures, vehicle, vehicle_mismatch, cases [{cycle, "
+         "initial_soc_pct, passed, run_id, run, checks [{name, gated, passed, measured, threshold, unit, "
+         "detail}]}], job_id, job, created_by, created_at; null when never validated"}}},
+      {"release_validation_job_id",
+       {{"type", {"integer", "null"}}, {"description", "the passed validation the release relied on"}}},
+      {"release_override_reason",
+       {{"type", {"string", "null"}}, {"description", "why it was released without a passed validation"}}}};
   Json calibration_with_content = CalibrationVersionSchema();
+  calibration_with_content["properties"].update(gate_fields);
   calibration_with_content["properties"]["calibration"] = codec::CalibrationSchema();
   calibration_with_content["required"].push_back("calibration");
   Json created_token = TokenSchema();
@@ -79,6 +98,8 @@ Json Components() {
   calibration_release["properties"]["key_id"] = {{"type", "string"}, {"description", "the signing key (JWK kid)"}};
   calibration_release["required"].push_back("profile");
   calibration_release["required"].push_back("key_id");
+  calibration_release["properties"]["release_validation_job_id"] = gate_fields["release_validation_job_id"];
+  calibration_release["properties"]["release_override_reason"] = gate_fields["release_override_reason"];
   const Json manifest_file = Object({{"file_name", Text()}, {"sha256", Text()}, {"size", Integer()}},
                                     {"file_name", "sha256", "size"});
   Json manifest = Object({{"kind", {{"const", "hevcal_release_manifest"}}},

@@ -30,9 +30,16 @@ Json RunJson(const storage::RunRecord& run, bool full = true) {
     summary.erase("segments");
     summary.erase("weighted");
   }
+  const std::string title = "Run " + std::to_string(run.id) + ": " + run.cycle + " from " +
+                            FormatNumber(run.initial_soc_pct) + " %, " + run.calibration_name + " v" +
+                            std::to_string(run.calibration_version) + " on " + run.vehicle_name + " v" +
+                            std::to_string(run.vehicle_version);
   return Json{{"id", run.id},
               {"location", "/api/v1/runs/" + std::to_string(run.id)},
+              {"title", title},
               {"job_id", run.job_id},
+              {"job_part", run.job_part},
+              {"vehicle_mismatch", run.vehicle_mismatch.empty() ? Json(nullptr) : Json(run.vehicle_mismatch)},
               {"vehicle", {{"name", run.vehicle_name}, {"version", run.vehicle_version}}},
               {"calibration", {{"name", run.calibration_name}, {"version", run.calibration_version}}},
               {"cycle", run.cycle},

@@ -118,7 +118,9 @@ int RunServe(const std::vector<std::string>& argv) {
   job_options.db_options = db_options;
   job_options.workers = config.EffectiveJobWorkers();
   job_options.max_queued = config.job_queue_limit;
-  auto job_queue = jobs::JobQueue::Start(job_options, jobs::DefaultRunners());
+  jobs::RunnerOptions runner_options;
+  runner_options.validation = config.validation;
+  auto job_queue = jobs::JobQueue::Start(job_options, jobs::DefaultRunners(runner_options));
   if (!job_queue.ok()) return ReportError(job_queue.status(), config.db_path);
 
   // The release signing key, beside the database (<db>.signing-keys/, 0700/0600): made at

@@ -134,7 +134,7 @@ class GenerateRunner final : public TypedJobRunner<GenerateRequest, GenerateInpu
 
 std::unique_ptr<JobRunner> MakeGenerateRunner() { return std::make_unique<GenerateRunner>(); }
 
-std::vector<std::unique_ptr<JobRunner>> DefaultRunners() {
+std::vector<std::unique_ptr<JobRunner>> DefaultRunners(const RunnerOptions& options) {
   std::vector<std::unique_ptr<JobRunner>> runners;
   runners.push_back(MakeGenerateRunner());
   runners.push_back(MakeSimulateRunner());
@@ -142,6 +142,7 @@ std::vector<std::unique_ptr<JobRunner>> DefaultRunners() {
   runners.push_back(MakeDpRunner());
   runners.push_back(MakeOptimizeRunner());
   runners.push_back(MakeTestRunRunner());
+  runners.push_back(MakeValidateRunner(options.validation));
   return runners;
 }
 

@@ -116,6 +116,51 @@ ValueType<ShiftLogicParams> ShiftLogicType() {
                {"properties", {{"min_time_in_gear_s", {{"type", "number"}, {"minimum", 0}}}}}}};
 }
 
+Result<RunVehicle> ResolveRunVehicle(service::Catalog& catalog, storage::Database& db,
+                                     const ResolvedVersion& calibration,
+                                     const std::optional<VersionReference>& requested, bool allow_other,
+                                     const std::string& pointer) {
+  std::optional<VersionReference> own;
+  {
+    auto source = catalog.SourceVehicle(db, calibration, pointer, "");
+    if (source.ok()) {
+      own = *source;
+    } else if (source.status().code() != StatusCode::kInvalidArgument) {
+      return source.status();
+    }
+  }
+  if (!requested && !own) {
+    return Status::FieldError(pointer, "missing, and the calibration's source names no vehicle");
+  }
+  RunVehicle out;
+  HEVCAL_ASSIGN_OR_RETURN(out.vehicle, catalog.ResolveVehicle(db, requested ? *requested : *own, pointer));
+  if (requested && own) {
+    // The calibration's vehicle version; a source naming no version means its latest.
+    HEVCAL_ASSIGN_OR_RETURN(const ResolvedVersion made_for, catalog.ResolveVehicle(db, *own, pointer));
+    if (made_for.name != out.vehicle.name || made_for.version != out.vehicle.version) {
+      out.mismatch = "calibration '" + calibration.name + "' v" + std::to_string(calibration.version) +
+                     " was made for " + codec::VersionLabel(made_for) + "; run on " +
+                     codec::VersionLabel(out.vehicle);
+      if (!allow_other) {
+        return Status::FieldError(pointer, out.mismatch +
+                                               ". Leave the vehicle out to run on its own vehicle, or set "
+                                               "\"allow_other_vehicle\": true");
+      }
+    }
+  }
+  HEVCAL_ASSIGN_OR_RETURN(const auto vehicle, catalog.Vehicle(db, out.vehicle.name, out.vehicle.version));
+  HEVCAL_ASSIGN_OR_RETURN(const auto decoded, catalog.Calibration(db, calibration.name, calibration.version));
+  const int vehicle_gears = vehicle->model->gear_count();
+  const int schedule_gears = decoded->document.calibration.schedule.gears;
+  if (vehicle_gears != schedule_gears) {
+    return Status::FieldError(pointer, codec::VersionLabel(out.vehicle) + " has " + std::to_string(vehicle_gears) +
+                                           " gears, calibration '" + calibration.name + "' v" +
+                                           std::to_string(calibration.version) + " schedules " +
+                                           std::to_string(schedule_gears));
+  }
+  return out;
+}
+
 StoredCalibration StoredCalibrationOf(const storage::CalibrationPut& put) {
   return {put.info.name, put.info.version, put.info.sha256, put.info.state, put.created};
 }

@@ -6,6 +6,7 @@
 #ifndef HEVCAL_SERVER_JOBS_JOB_FIELDS_H_
 #define HEVCAL_SERVER_JOBS_JOB_FIELDS_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,27 @@ codec::ValueType<std::vector<double>> SocListType();
 codec::ValueType<GenerationParams> GenerationParamsType();
 codec::ValueType<TorqueSplitParams> TorqueSplitType();
 codec::ValueType<ShiftLogicParams> ShiftLogicType();
+
+// The vehicle a job runs a calibration on (issue 12): the request's `requested`, or, when it
+// names none, the vehicle version the calibration was made for (its source's "vehicle").
+// A vehicle other than the calibration's needs `allow_other` (else a field error at
+// `pointer` saying so, pointing at allow_other_vehicle); `mismatch` then names both
+// ("calibration 'p3-demo' v1 was made for p3-camaro-demo v1; run on p3-heavy v1"). A
+// vehicle whose gear count is not the calibration schedule's is a field error at `pointer`.
+// A calibration whose source names no vehicle needs `requested` (field error at `pointer`)
+// and has no mismatch.
+struct RunVehicle {
+  ResolvedVersion vehicle;
+  std::string mismatch;  // empty: the calibration's own vehicle
+};
+Result<RunVehicle> ResolveRunVehicle(service::Catalog& catalog, storage::Database& db,
+                                     const ResolvedVersion& calibration,
+                                     const std::optional<VersionReference>& requested, bool allow_other,
+                                     const std::string& pointer = "/vehicle");
+// The request member "allow_other_vehicle" (documented once for every job type).
+inline constexpr const char* kAllowOtherVehicleDoc =
+    "run on a vehicle other than the one the calibration was made for (its source's vehicle version); the "
+    "run records the mismatch. Default false: another vehicle is a 400";
 
 // What a job stored as a calibration version: {"name", "version", "sha256", "state", "created"}.
 struct StoredCalibration {

@@ -1,5 +1,6 @@
 // What the job queue (server/jobs/job_queue.h) runs: one JobRunner per job type
-// ("generate", "simulate", "sweep", "dp", "optimize"), and the JobContext a running job sees.
+// ("generate", "simulate", "sweep", "dp", "optimize", "testrun", "validate"), and the
+// JobContext a running job sees.
 //
 // A job type has typed values at every seam: a request struct (read once from the POST
 // body by one reader), an inputs struct (every reference resolved to a stored version) and
@@ -39,6 +40,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/status.h"
+#include "core/validation.h"
 #include "server/codec/struct_json.h"
 #include "server/service/catalog.h"
 #include "server/storage/database.h"
@@ -163,14 +165,21 @@ class TypedJobRunner : public JobRunner {
   virtual Result<ResultT> RunTyped(const JobContext& context, const Request& request, const Inputs& inputs) const = 0;
 };
 
-// generate, simulate, sweep, dp, optimize and testrun (server/jobs/*_job.cc).
+// generate, simulate, sweep, dp, optimize, testrun and validate (server/jobs/*_job.cc).
 std::unique_ptr<JobRunner> MakeGenerateRunner();
 std::unique_ptr<JobRunner> MakeSimulateRunner();
 std::unique_ptr<JobRunner> MakeSweepRunner();
 std::unique_ptr<JobRunner> MakeDpRunner();
 std::unique_ptr<JobRunner> MakeOptimizeRunner();
 std::unique_ptr<JobRunner> MakeTestRunRunner();
-std::vector<std::unique_ptr<JobRunner>> DefaultRunners();
+// `params`: the deployment's checklist and limits (the server config's "validation").
+std::unique_ptr<JobRunner> MakeValidateRunner(ValidationParams params);
+
+// What the deployment configures about the job types.
+struct RunnerOptions {
+  ValidationParams validation;  // every validate job's checklist and limits
+};
+std::vector<std::unique_ptr<JobRunner>> DefaultRunners(const RunnerOptions& options = {});
 
 }  // namespace hevcal::jobs
 

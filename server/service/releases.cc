@@ -1,11 +1,16 @@
 #include "server/service/releases.h"
 
 #include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "server/export/export_input.h"
 #include "server/signing/release_signer.h"
 
 namespace hevcal::service {
+
+using Json = nlohmann::json;
 
 Result<exports::CalibrationExport> ExportInput(const CalibrationVersion& decoded, const storage::CalibrationInfo& info) {
   HEVCAL_ASSIGN_OR_RETURN(exports::CalibrationExport input,
@@ -20,6 +25,44 @@ Result<exports::CalibrationExport> ExportInput(const CalibrationVersion& decoded
   release.released_at = info.released_at;
   release.release_note = info.release_note;
   return input;
+}
+
+Status CheckReleaseGate(std::string_view name, std::int64_t version,
+                        const std::optional<storage::ValidationRecord>& latest) {
+  const std::string what = "calibration '" + std::string(name) + "' version " + std::to_string(version);
+  const std::string otherwise = "; or release with \"override_reason\" saying why it goes out anyway";
+  if (!latest) {
+    return Status::FieldErrors({{"/validation", what + " has no validation: run a validate job ({\"type\": " +
+                                                    "\"validate\", \"calibration\": {\"name\": \"" +
+                                                    std::string(name) + "\", \"version\": " +
+                                                    std::to_string(version) + "}}) first" + otherwise}},
+                               StatusCode::kFailedPrecondition);
+  }
+  const std::string job = "its latest validation (job " + std::to_string(latest->job_id) + ")";
+  if (!latest->vehicle_mismatch.empty()) {
+    return Status::FieldErrors({{"/validation", job + " ran on another vehicle (" + latest->vehicle_mismatch +
+                                                    "): validate it on its own vehicle" + otherwise}},
+                               StatusCode::kFailedPrecondition);
+  }
+  if (latest->passed) return Status::Ok();
+  std::vector<FieldIssue> issues;
+  const Json report = Json::parse(latest->report, nullptr, false);
+  const Json cases = report.is_object() ? report.value("cases", Json::array()) : Json::array();
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Json checks = cases[i].value("checks", Json::array());
+    for (std::size_t j = 0; j < checks.size(); ++j) {
+      const Json& c = checks[j];
+      if (!c.value("gated", true) || c.value("passed", true)) continue;
+      issues.push_back({"/validation/cases/" + std::to_string(i) + "/checks/" + std::to_string(j),
+                        cases[i].value("cycle", std::string()) + " from " +
+                            FormatNumber(cases[i].value("initial_soc_pct", 0.0)) + " %: " +
+                            c.value("name", std::string()) + ": " + c.value("detail", std::string())});
+    }
+  }
+  issues.insert(issues.begin(), FieldIssue{"/validation", what + " failed " + job + ": " +
+                                                               std::to_string(issues.size()) + " check(s) fail" +
+                                                               otherwise});
+  return Status::FieldErrors(std::move(issues), StatusCode::kFailedPrecondition);
 }
 
 Result<std::shared_ptr<const ProfileVersion>> ExportProfile(Catalog& catalog, storage::Database& db,
@@ -54,10 +97,23 @@ Result<std::shared_ptr<const ProfileVersion>> ExportProfile(Catalog& catalog, st
 
 Result<ReleaseOutcome> Releases::Release(storage::Database& db, std::string_view name, std::int64_t version,
                                          std::string_view released_by, std::string_view note,
-                                         const std::optional<codec::VersionReference>& profile) const {
+                                         const std::optional<codec::VersionReference>& profile,
+                                         std::string_view override_reason) const {
   HEVCAL_ASSIGN_OR_RETURN(storage::Transaction transaction, storage::Transaction::Begin(db));
   HEVCAL_ASSIGN_OR_RETURN(storage::CalibrationInfo info,
                           storage::ReleaseCalibration(db, name, version, released_by, note));
+  // The gate, after the version is known to exist and be a draft (404 and "released
+  // already" first); a refusal rolls the release back with the transaction.
+  std::optional<storage::ValidationRecord> latest;
+  {
+    auto found = storage::LatestValidation(db, name, version);
+    if (found.ok()) {
+      latest = std::move(found).value();
+    } else if (found.status().code() != StatusCode::kNotFound) {
+      return found.status();
+    }
+  }
+  if (override_reason.empty()) HEVCAL_RETURN_IF_ERROR(CheckReleaseGate(name, version, latest));
   codec::VersionReference builtin;
   builtin.name = std::string(kDefaultProfileName);
   HEVCAL_ASSIGN_OR_RETURN(const std::shared_ptr<const ProfileVersion> chosen,
@@ -90,6 +146,8 @@ Result<ReleaseOutcome> Releases::Release(storage::Database& db, std::string_view
   record.key_id = signed_release->manifest.key_id;
   record.manifest = std::move(signed_release->manifest_bytes);
   record.signature = std::move(signed_release->signature_base64);
+  record.validation_job_id = latest ? latest->job_id : 0;
+  record.override_reason = std::string(override_reason);
   HEVCAL_RETURN_IF_ERROR(storage::PutReleaseRecord(db, record));
   HEVCAL_RETURN_IF_ERROR(transaction.Commit());
   return ReleaseOutcome{std::move(info), std::move(record)};

@@ -197,7 +197,8 @@ Status PutReleaseRecord(Database& db, const ReleaseRecord& r) {
   }
   HEVCAL_ASSIGN_OR_RETURN(Statement insert,
                           db.Prepare("INSERT INTO calibration_releases (name, version, profile_name, profile_version, "
-                                     "key_id, manifest, signature) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
+                                     "key_id, manifest, signature, validation_job_id, override_reason) "
+                                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)"));
   insert.Bind(1, r.name).Bind(2, r.version);
   if (r.profile_name.empty()) {
     insert.BindNull(3).BindNull(4);
@@ -205,6 +206,16 @@ Status PutReleaseRecord(Database& db, const ReleaseRecord& r) {
     insert.Bind(3, r.profile_name).Bind(4, r.profile_version);
   }
   insert.Bind(5, r.key_id).Bind(6, r.manifest).Bind(7, r.signature);
+  if (r.validation_job_id > 0) {
+    insert.Bind(8, r.validation_job_id);
+  } else {
+    insert.BindNull(8);
+  }
+  if (r.override_reason.empty()) {
+    insert.BindNull(9);
+  } else {
+    insert.Bind(9, r.override_reason);
+  }
   Status status = insert.Run();
   if (status.code() == StatusCode::kFailedPrecondition && !r.profile_name.empty()) {
     return Status::FailedPrecondition("label profile '" + r.profile_name + "' version " +
@@ -216,7 +227,8 @@ Status PutReleaseRecord(Database& db, const ReleaseRecord& r) {
 Result<ReleaseRecord> GetReleaseRecord(Database& db, std::string_view name, std::int64_t version) {
   HEVCAL_ASSIGN_OR_RETURN(Statement select,
                           db.Prepare("SELECT coalesce(profile_name, ''), coalesce(profile_version, 0), key_id, "
-                                     "manifest, signature FROM calibration_releases WHERE name = ?1 AND version = ?2"));
+                                     "manifest, signature, coalesce(validation_job_id, 0), coalesce(override_reason, '') "
+                                     "FROM calibration_releases WHERE name = ?1 AND version = ?2"));
   select.BindAll(name, version);
   HEVCAL_ASSIGN_OR_RETURN(const bool row, select.Step());
   if (!row) {
@@ -231,6 +243,8 @@ Result<ReleaseRecord> GetReleaseRecord(Database& db, std::string_view name, std:
   r.key_id = select.ColumnString(2);
   r.manifest = select.ColumnString(3);
   r.signature = select.ColumnString(4);
+  r.validation_job_id = select.ColumnInt(5);
+  r.override_reason = select.ColumnString(6);
   return r;
 }
 

@@ -87,7 +87,9 @@ Result<CalibrationInfo> ReleaseCalibration(Database& db, std::string_view name, 
                                            std::string_view released_by, std::string_view note);
 
 // What a release was signed with (table `calibration_releases`, migrations/0003): the label
-// profile of its exports and the signed manifest. Written with the release, never changed.
+// profile of its exports and the signed manifest, and what the release gate saw (0006): the
+// passed validation it relied on, or the releaser's reason to release without one. Written
+// with the release, never changed.
 struct ReleaseRecord {
   std::string name;
   std::int64_t version = 0;
@@ -96,6 +98,8 @@ struct ReleaseRecord {
   std::string key_id;
   std::string manifest;   // the exact bytes the signature signs
   std::string signature;  // base64 of the 64 Ed25519 bytes
+  std::int64_t validation_job_id = 0;  // the latest validation at release (0: none)
+  std::string override_reason;         // empty: released on a passed validation
 };
 // Inside the release's write transaction. kFailedPrecondition when the version is not
 // released or the profile version does not exist; kAlreadyExists when it has a record.

@@ -6,7 +6,7 @@ namespace {
 
 constexpr std::string_view kColumns =
     "id, job_id, vehicle_name, vehicle_version, calibration_name, calibration_version, cycle, cycle_inputs, "
-    "initial_soc_pct, summary, created_by, created_at";
+    "initial_soc_pct, summary, created_by, created_at, job_part, vehicle_mismatch";
 
 RunRecord ReadRun(const Statement& row) {
   RunRecord run;
@@ -22,6 +22,8 @@ RunRecord ReadRun(const Statement& row) {
   run.summary = row.ColumnString(9);
   run.created_by = row.ColumnString(10);
   run.created_at = row.ColumnString(11);
+  run.job_part = row.ColumnInt(12);
+  run.vehicle_mismatch = row.ColumnString(13);
   return run;
 }
 
@@ -32,10 +34,11 @@ Result<std::int64_t> InsertRun(Database& db, const RunRecord& run, std::string_v
   HEVCAL_ASSIGN_OR_RETURN(Transaction transaction, Transaction::Begin(db));
   std::int64_t id = 0;
   {
-    // One run per job (migration 0005's unique index): a job run again after a crash finds
-    // the run its first attempt stored, and that is its run.
-    HEVCAL_ASSIGN_OR_RETURN(Statement existing, db.Prepare("SELECT id FROM runs WHERE job_id = ?1"));
-    existing.Bind(1, run.job_id);
+    // One run per job and part (migration 0006's unique index): a job run again after a
+    // crash finds the run its first attempt stored, and that is its run.
+    HEVCAL_ASSIGN_OR_RETURN(Statement existing,
+                            db.Prepare("SELECT id FROM runs WHERE job_id = ?1 AND job_part = ?2"));
+    existing.BindAll(run.job_id, run.job_part);
     HEVCAL_ASSIGN_OR_RETURN(const bool found, existing.Step());
     if (found) return existing.ColumnInt(0);  // the transaction rolls back: nothing written
   }
@@ -43,11 +46,11 @@ Result<std::int64_t> InsertRun(Database& db, const RunRecord& run, std::string_v
     HEVCAL_ASSIGN_OR_RETURN(
         Statement insert,
         db.Prepare("INSERT INTO runs (job_id, vehicle_name, vehicle_version, calibration_name, calibration_version, "
-                   "cycle, cycle_inputs, initial_soc_pct, summary, created_by, created_at) "
-                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11) RETURNING id"));
+                   "cycle, cycle_inputs, initial_soc_pct, summary, created_by, created_at, job_part, vehicle_mismatch) "
+                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, NULLIF(?13, '')) RETURNING id"));
     insert.BindAll(run.job_id, run.vehicle_name, run.vehicle_version, run.calibration_name, run.calibration_version,
                    run.cycle, run.cycle_inputs, run.initial_soc_pct, run.summary, run.created_by,
-                   db.clock().NowRfc3339());
+                   db.clock().NowRfc3339(), run.job_part, run.vehicle_mismatch);
     HEVCAL_ASSIGN_OR_RETURN(const bool row, insert.Step());
     if (!row) return Status::Internal("INSERT INTO runs returned no id");
     id = insert.ColumnInt(0);

@@ -20,6 +20,7 @@ namespace hevcal::storage {
 struct RunRecord {
   std::int64_t id = 0;  // set by InsertRun
   std::int64_t job_id = 0;
+  std::int64_t job_part = 0;  // the run's number within its job (0 for a simulate job)
   std::string vehicle_name;
   std::int64_t vehicle_version = 0;
   std::string calibration_name;
@@ -28,13 +29,17 @@ struct RunRecord {
   std::string cycle_inputs;  // JSON: the stored cycle versions it was built from
   double initial_soc_pct = 0.0;
   std::string summary;  // summary JSON text
+  // Empty when the run used the vehicle its calibration was made for; else a sentence
+  // naming both ("made for p3-camaro-demo v1, run on p3-heavy v1").
+  std::string vehicle_mismatch;
   std::string created_by;
   std::string created_at;  // set by InsertRun
 };
 
 // Stores the run and its time series in one write transaction; returns the run id. A job
-// has one run: when `run.job_id` has one stored already (its earlier attempt stored it
-// before a crash), nothing is written and that run's id is returned.
+// has one run per part: when (`run.job_id`, `run.job_part`) has one stored already (its
+// earlier attempt stored it before a crash), nothing is written and that run's id is
+// returned.
 Result<std::int64_t> InsertRun(Database& db, const RunRecord& run, std::string_view timeseries_csv,
                                std::string_view timeseries_json);
 // kNotFound when absent.

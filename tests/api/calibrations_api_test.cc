@@ -69,7 +69,7 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   EXPECT_EQ(no_note.status, 400);
   EXPECT_TRUE(no_note.IsProblem());
   const HttpResult released =
-      server().Post(Base(1) + "/release", R"({"note":"first drive on the dyno"})", "application/json", "releaser");
+      server().Post(Base(1) + "/release", R"({"note":"first drive on the dyno","override_reason":"test"})", "application/json", "releaser");
   ASSERT_EQ(released.status, 200) << released.body;
   EXPECT_EQ(released.Json()["state"], "released");
   EXPECT_EQ(released.Json()["released_by"], "releaser");
@@ -152,7 +152,7 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
 
 TEST_F(CalibrationApiTest, DownloadsAreGzipWhenAcceptEncodingAllowsItWithTheirOwnETag) {
   ASSERT_EQ(GenerateCalibration(server(), kCal, /*soc_dependent=*/false), 1);
-  ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"gzip"})", "application/json", "releaser").status, 200);
+  ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"gzip","override_reason":"test"})", "application/json", "releaser").status, 200);
   const std::string url = std::string("/api/v1/calibrations/") + kCal + "/released/export?format=dcm";
   const auto get = [&](std::vector<std::pair<std::string, std::string>> headers) {
     return GetWithHeaders(server(), url, "vehicle", std::move(headers));
@@ -286,7 +286,7 @@ TEST_F(CalibrationApiTest, VehicleTokensCannotUploadOrReadDrafts) {
   EXPECT_EQ(none.Json()["calibrations"].size(), 0u);
   EXPECT_EQ(server().Get("/api/v1/calibrations", "viewer").Json()["calibrations"].size(), 1u);
   // After the release the same version is the vehicle's to read, and listed.
-  ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"ok"})", "application/json", "releaser").status, 200);
+  ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"ok","override_reason":"test"})", "application/json", "releaser").status, 200);
   const Json listed = server().Get("/api/v1/calibrations", "vehicle").Json()["calibrations"];
   ASSERT_EQ(listed.size(), 1u) << listed.dump();
   EXPECT_EQ(listed[0]["name"], kCal);
@@ -369,8 +369,8 @@ TEST_F(CalibrationApiTest, UploadedVersionsAreImmutableNumberedAndDiffable) {
       << invalid.body;
 
   // The newest released version wins for the vehicle; an older release does not move it back.
-  ASSERT_EQ(server().Post(Base(2) + "/release", R"({"note":"v2"})", "application/json", "releaser").status, 200);
-  ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"v1 too"})", "application/json", "releaser").status, 200);
+  ASSERT_EQ(server().Post(Base(2) + "/release", R"({"note":"v2","override_reason":"test"})", "application/json", "releaser").status, 200);
+  ASSERT_EQ(server().Post(Base(1) + "/release", R"({"note":"v1 too","override_reason":"test"})", "application/json", "releaser").status, 200);
   const HttpResult download =
       server().Get(std::string("/api/v1/calibrations/") + kCal + "/released/export?format=json", "vehicle");
   EXPECT_EQ(download.Header("x-hevcal-version"), "2");

@@ -313,7 +313,7 @@ TEST_F(HardeningTest, ReleaseHonoursIfMatch) {
     HttpRequestSpec spec;
     spec.method = "POST";
     spec.target = base + "/release";
-    spec.body = R"({"note":"dyno ok"})";
+    spec.body = R"({"note":"dyno ok","override_reason":"test"})";
     spec.headers = {{"Authorization", "Bearer " + server().Token("releaser")},
                     {"Content-Type", "application/json"},
                     {"If-Match", if_match}};

@@ -108,6 +108,16 @@ try {
   check(simulated.status === 'succeeded', `the simulate job succeeds: ${JSON.stringify(simulated.error)}`);
   await expect('GET', '/api/v1/jobs/{id}', `/api/v1/jobs/${simulate.id}`, 200);
   await expect('GET', '/api/v1/jobs', '/api/v1/jobs', 200);
+  // The release gate's evidence over the default checklist (it needs hwfet and us06 too).
+  for (const name of ['hwfet', 'us06']) {
+    await expect('POST', '/api/v1/cycles/{name}', `/api/v1/cycles/${name}`, 201, {body: shared(`data/cycles/${name}.csv`), type: 'text/csv'});
+  }
+  const validate = await expect('POST', '/api/v1/jobs', '/api/v1/jobs', 202, {body: {type: 'validate', calibration: 'cal'}});
+  const validated = await wait(validate.id);
+  check(validated.status === 'succeeded' && validated.result.cases.length === 6,
+    `the validate job succeeds with six cases: ${JSON.stringify(validated.error)}`);
+  await expect('GET', '/api/v1/jobs/{id}', `/api/v1/jobs/${validate.id}`, 200);
+  await expect('GET', '/api/v1/runs/{id}', validated.result.cases[0].run, 200);
   await expect('GET', '/api/v1/calibrations/{name}/versions/{version}', '/api/v1/calibrations/cal/versions/1', 200);
   await expect('GET', '/api/v1/calibrations/{name}', '/api/v1/calibrations/cal', 200);
   await expect('GET', '/api/v1/calibrations', '/api/v1/calibrations', 200);
@@ -135,7 +145,7 @@ try {
   await expect('GET', '/api/v1/profiles/{name}', '/api/v1/profiles/tcu', 200);
   await expect('GET', '/api/v1/profiles', '/api/v1/profiles', 200);
   await expect('POST', '/api/v1/calibrations/{name}/versions/{version}/release', '/api/v1/calibrations/cal/versions/1/release', 200,
-    {body: {note: 'schema check', profile: 'tcu'}});
+    {body: {note: 'schema check', profile: 'tcu', override_reason: 'schema check'}});
   await expect('GET', '/api/v1/calibrations/{name}/released/manifest', '/api/v1/calibrations/cal/released/manifest', 200,
     {token: server.tokens.vehicle});
   await expect('GET', '/api/v1/calibrations/{name}/versions/{version}/manifest', '/api/v1/calibrations/cal/versions/1/manifest', 200);

@@ -91,14 +91,14 @@ TEST_F(ReleasesApiTest, AReleaseIsSignedWithItsProfileAndVerifiesOnTheVehicle) {
   EXPECT_EQ(draft_cdfx.body.find("wheel-speed check passed"), std::string::npos);
   EXPECT_EQ(server().Get(Cal("/versions/1/manifest")).status, 404);
 
-  const HttpResult unknown = server().Post(Cal("/versions/1/release"), R"({"note":"x","profile":"nope"})",
+  const HttpResult unknown = server().Post(Cal("/versions/1/release"), R"({"note":"x","override_reason":"test","profile":"nope"})",
                                            "application/json", "releaser");
   EXPECT_EQ(unknown.status, 400);
   EXPECT_EQ(unknown.Json()["errors"][0]["pointer"], "/profile") << unknown.body;
   EXPECT_EQ(server().Get(Cal("/versions/1")).Json()["state"], "draft");  // nothing stored on the error
 
   const HttpResult released = server().Post(
-      Cal("/versions/1/release"), R"({"note":"wheel-speed check passed","profile":"tcu"})", "application/json",
+      Cal("/versions/1/release"), R"({"note":"wheel-speed check passed","override_reason":"test","profile":"tcu"})", "application/json",
       "releaser");
   ASSERT_EQ(released.status, 200) << released.body;
   EXPECT_EQ(released.Json()["profile"], (Json{{"name", "tcu"}, {"version", 1}}));
@@ -174,7 +174,7 @@ TEST_F(ReleasesApiTest, AReleaseIsSignedWithItsProfileAndVerifiesOnTheVehicle) {
 TEST_F(ReleasesApiTest, AVersionReleasedWithoutAProfileIsSignedThroughTheBuiltInOne) {
   ASSERT_EQ(GenerateCalibration(server(), kCal, /*soc_dependent=*/false), 1);
   const HttpResult released =
-      server().Post(Cal("/versions/1/release"), R"({"note":"plain"})", "application/json", "releaser");
+      server().Post(Cal("/versions/1/release"), R"({"note":"plain","override_reason":"test"})", "application/json", "releaser");
   ASSERT_EQ(released.status, 200) << released.body;
   EXPECT_TRUE(released.Json()["profile"].is_null());
   const Json m = server().Get(Cal("/versions/1/manifest")).Json();

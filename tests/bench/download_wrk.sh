@@ -56,7 +56,7 @@ done
 job=$(as "$engineer" -d '{"type":"generate","vehicle":"p3-camaro-demo","calibration":"bench","soc_dependent":'"$soc_dependent"'}' \
   "$api/jobs" | json_field "['id']")
 [[ $(wait_job "$job") == succeeded ]] || { echo "generate job $job did not succeed"; exit 1; }
-as "$releaser" -d '{"note":"benchmark"}' "$api/calibrations/bench/versions/1/release" >/dev/null
+as "$releaser" -d '{"note":"benchmark","override_reason":"benchmark"}' "$api/calibrations/bench/versions/1/release" >/dev/null
 
 # Submit-to-start latency with an idle worker: wait_ms of a few small jobs, one at a time.
 latencies=()

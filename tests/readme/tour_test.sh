@@ -53,13 +53,24 @@ after=$(cd "$repo" && find . -path ./var -prune -o -print | sort)
 [[ $before == "$after" ]] || fail "the tour left files in the repository: $(comm -13 <(echo "$before") <(echo "$after") | tr '\n' ' ')"
 
 out=$(cat "$work/out.txt")
-[[ $(grep -c '^succeeded$' <<<"$out") -eq 2 ]] || fail "two jobs waited for until succeeded"
+[[ $(grep -c '^succeeded$' <<<"$out") -eq 3 ]] || fail "three jobs waited for until succeeded"
 grep -q '^{"status":"succeeded","progress":1,"result":{"calibration":{"created":true,"name":"p3-demo","sha256":"[0-9a-f]*","state":"draft","version":1}}}$' <<<"$out" \
   || fail "the generate job's result as the comment shows it"
 grep -q '^null$\|no run' <<<"$out" && fail "a null or a missing run in the output"
 fuel=$(grep -o '"fuel_g":[0-9.]*' <<<"$out" | cut -d: -f2)
 [[ -n $fuel ]] && awk -v f="$fuel" 'BEGIN{exit !(f > 3500 && f < 3620)}' || fail "fuel about 3525 g (got '$fuel')"
 grep -q '^time_s,' <<<"$out" || fail "the CSV header of the time series"
+# The validation before the release: six cases, and the gate as the comments describe it.
+validation=$(grep '^{"passed":' <<<"$out") || fail "the validation's checklist"
+[[ $(grep -o '"eec2@30: [a-z]*","eec2@35: [a-z]*","eec2@40: [a-z]*","udds@35: [a-z]*","hwfet@35: [a-z]*","us06@35: [a-z]*"' <<<"$validation") ]] \
+  || fail "six checklist cases (got $validation)"
+if grep -q '^{"passed":false' <<<"$validation"; then
+  grep -q '^{"status":409,"errors":\["/validation","/validation/cases/' <<<"$out" || fail "the gate refuses a failed validation"
+else
+  grep -q '^{"status":409' <<<"$out" && fail "the gate refused a passed validation"
+fi
+grep '"release_override_reason":"eec2 is charge sustaining' <<<"$out" | grep -q '"release_validation_job_id":3,.*"state":"released"' \
+  || fail "the release with its override reason and validation"
 grep -qi 'content-disposition: attachment; filename="p3-demo_v1.dcm"' <<<"$out" || fail "the DCM file name"
 grep -q '^304$' <<<"$out" || fail "the 304 of the repeated download"
 folder=$(sed -n 's/^tour-folder: //p' <<<"$out")

@@ -52,6 +52,26 @@ TEST(Config, RejectsUnknownFieldsWrongTypesAndBadValues) {
   EXPECT_EQ(endpoint->second, 8080);
 }
 
+TEST(Config, TheValidationChecklistIsReadWithPointersIntoIt) {
+  Config config;
+  ASSERT_TRUE(ApplyConfigJson(Json::parse(R"({"validation": {"checklist": [{"cycle": "udds", "initial_soc_pct": 40}],
+                                                             "max_hunting_per_100km": 12}})"),
+                              &config)
+                  .ok());
+  ASSERT_EQ(config.validation.checklist.size(), 1u);
+  EXPECT_EQ(config.validation.checklist[0].cycle, "udds");
+  EXPECT_DOUBLE_EQ(*config.validation.checklist[0].initial_soc, 0.40);
+  EXPECT_DOUBLE_EQ(config.validation.max_hunting_per_100km, 12);
+  EXPECT_EQ(ConfigToJson(config)["validation"]["checklist"], Json::parse(R"([{"cycle":"udds","initial_soc_pct":40}])"));
+  Config bad;
+  EXPECT_EQ(ApplyConfigJson(Json::parse(R"({"validation": {"checklist": [{"cycle": ""}]}})"), &bad).Pointer(),
+            "/validation/checklist/0/cycle");
+  EXPECT_EQ(ApplyConfigJson(Json::parse(R"({"validation": {"checklist": []}})"), &bad).Pointer(),
+            "/validation/checklist");
+  EXPECT_EQ(ApplyConfigJson(Json::parse(R"({"validation": {"hunting": 3}})"), &bad).Pointer(), "/validation/hunting");
+  EXPECT_EQ(bad.validation.checklist.size(), 6u);  // nothing applied on an error
+}
+
 TEST(Args, ParsesFlagsSwitchesAndPositionals) {
   auto args = cli::Args::Parse({"DIR", "--db", "x.db", "--name=a=b", "--soc-dependent", "--n", "3"},
                                {"db", "name", "n"}, {"soc-dependent"});

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include "server/storage/calibration_repository.h"
+#include "server/storage/job_repository.h"
 #include "server/storage/migrator.h"
 #include "server/storage/repositories.h"
 #include "server/storage/token_repository.h"
+#include "server/storage/validation_repository.h"
 #include "server/util/sha256.h"
 #include "tests/server/temp_dir.h"
 
@@ -116,7 +118,7 @@ TEST_F(RepositoryTest, ReleaseRecordsBelongToReleasedVersionsAndNeverChange) {
   c.created_by = "tester";
   ASSERT_TRUE(PutCalibration(*db_, c).ok());
   ASSERT_TRUE(Put(LabelProfileRepository(), "", "tcu", R"({"kind":"label_profile"})").ok());
-  ReleaseRecord record{"cal", 1, "tcu", 1, "kid", R"({"m":1})", "c2ln"};
+  ReleaseRecord record{"cal", 1, "tcu", 1, "kid", R"({"m":1})", "c2ln", 0, ""};
   EXPECT_EQ(PutReleaseRecord(*db_, record).code(), StatusCode::kFailedPrecondition);  // a draft
   EXPECT_EQ(GetReleaseRecord(*db_, "cal", 1).status().code(), StatusCode::kNotFound);
   ASSERT_TRUE(ReleaseCalibration(*db_, "cal", 1, "releaser", "why").ok());
@@ -138,8 +140,58 @@ TEST_F(RepositoryTest, ReleaseRecordsBelongToReleasedVersionsAndNeverChange) {
   c.content = R"({"kind":"calibration","v":2})";
   ASSERT_TRUE(PutCalibration(*db_, c).ok());
   ASSERT_TRUE(ReleaseCalibration(*db_, "cal", 2, "releaser", "why").ok());
-  ASSERT_TRUE(PutReleaseRecord(*db_, ReleaseRecord{"cal", 2, "", 0, "kid", "{}", "c2ln"}).ok());
+  ASSERT_TRUE(PutReleaseRecord(*db_, ReleaseRecord{"cal", 2, "", 0, "kid", "{}", "c2ln", 0, "dyno verified"}).ok());
   EXPECT_EQ(GetReleaseRecord(*db_, "cal", 2)->profile_name, "");
+  EXPECT_EQ(GetReleaseRecord(*db_, "cal", 2)->override_reason, "dyno verified");
+  EXPECT_EQ(GetReleaseRecord(*db_, "cal", 2)->validation_job_id, 0);
+  EXPECT_EQ(GetReleaseRecord(*db_, "cal", 1)->override_reason, "");
+}
+
+TEST_F(RepositoryTest, ValidationsAreKeptOncePerJobAndTheNewestIsTheLatest) {
+  NewCalibration c;
+  c.name = "cal";
+  c.content = R"({"kind":"calibration"})";
+  c.source = "{}";
+  c.created_by = "tester";
+  ASSERT_TRUE(PutCalibration(*db_, c).ok());
+  EXPECT_EQ(LatestValidation(*db_, "cal", 1).status().code(), StatusCode::kNotFound);
+  ValidationRecord v;
+  v.name = "cal";
+  v.version = 1;
+  v.vehicle_name = "car";
+  v.vehicle_version = 1;
+  v.report = R"({"cases":[]})";
+  v.params = "{}";
+  v.created_by = "tester";
+  for (const bool passed : {false, true}) {
+    auto job = InsertJob(*db_, "validate", "{}", "{}", "tester");
+    ASSERT_TRUE(job.ok());
+    v.job_id = *job;
+    v.passed = passed;
+    auto stored = PutValidation(*db_, v);
+    ASSERT_TRUE(stored.ok()) << stored.status().ToString();
+    EXPECT_FALSE(stored->created_at.empty());
+  }
+  auto latest = LatestValidation(*db_, "cal", 1);
+  ASSERT_TRUE(latest.ok());
+  EXPECT_EQ(latest->job_id, v.job_id);
+  EXPECT_TRUE(latest->passed);
+  EXPECT_EQ(latest->vehicle_mismatch, "");
+  // A job run again after a crash keeps what its first attempt stored.
+  ValidationRecord again = v;
+  again.passed = false;
+  again.vehicle_mismatch = "other car";
+  auto kept = PutValidation(*db_, again);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_TRUE(kept->passed);
+  EXPECT_EQ(*db_->QueryInt("SELECT COUNT(*) FROM calibration_validations"), 2);
+  // A validation of a version that does not exist is refused; none ever changes.
+  ValidationRecord orphan = v;
+  orphan.job_id = *InsertJob(*db_, "validate", "{}", "{}", "tester");
+  orphan.version = 9;
+  EXPECT_FALSE(PutValidation(*db_, orphan).ok());
+  EXPECT_FALSE(db_->Exec("UPDATE calibration_validations SET passed = 1").ok());
+  EXPECT_FALSE(db_->Exec("DELETE FROM calibration_validations").ok());
 }
 
 TEST_F(RepositoryTest, TokensAreStoredAsHashesOnly) {

@@ -366,9 +366,28 @@ async function main() {
       const dcm = readFileSync(target, 'utf8');
       check(/KONSERVIERUNG_FORMAT/.test(dcm), 'a DCM file (KONSERVIERUNG_FORMAT header)');
       console.log(`      downloaded ${download.suggestedFilename()} (${dcm.length} bytes)`);
+      // The release gate: validate first; the checklist shows every case with its checks.
+      check((await page.locator('[data-testid=validation-state]').textContent()).startsWith('Not validated'), 'not validated yet');
+      await page.getByRole('button', {name: 'Validate', exact: true}).click();
+      await page.locator('[data-testid=checklist] tbody tr').nth(5).waitFor({timeout: 60000});
+      const cases = await page.locator('[data-testid=checklist] tbody tr').evaluateAll((rows) => rows.map((r) => r.dataset.case));
+      check(cases.join(' ') === 'eec2@30 eec2@35 eec2@40 udds@35 hwfet@35 us06@35', `the default checklist (${cases})`);
+      const passed = (await page.locator('[data-testid=validation-state]').textContent()).startsWith('Passed');
+      check(await page.locator('[data-testid=checklist] td[data-check=charge_sustaining]').count() === 6, 'a charge-sustaining check per case');
+      await screenshot(page, 'calibration-validation');
       await page.getByLabel('Release note').fill('browser test release');
+      if (!passed) {
+        // A failed checklist asks for an override reason, and every release for a confirmation.
+        await page.getByRole('button', {name: /^Release v/}).click();
+        await page.locator('text=An override reason is required.').waitFor();
+        await page.getByLabel('Override reason').fill('browser test: checked on the dyno');
+      }
+      await page.getByRole('button', {name: /^Release v/}).click();
+      await page.locator('text=Confirm the release first.').waitFor();
+      await page.locator('#release-confirm').check();
       await page.getByRole('button', {name: /^Release v/}).click();
       await page.locator('[data-testid=cal-state]', {hasText: 'released'}).waitFor();
+      if (!passed) await page.locator('text=Released without a passed validation. Reason: browser test: checked on the dyno').waitFor();
       await screenshot(page, 'calibration-released');
     });
 

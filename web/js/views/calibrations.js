@@ -5,6 +5,7 @@ import {getJson, postJson, request, can, enc, session} from '../api.js';
 import {h, mount, table, fmtDate, fmt, field, message, errorBox, saveBlob, setFieldError} from '../dom.js';
 import {loadPlotly, CONFIG, shiftLineTraces, shiftLineLayout, shiftLegend, gearMapTrace, gearMapLayout, purge} from '../plots.js';
 import {perf} from '../perf.js';
+import {jobPanel} from '../jobwatch.js';
 import {paramDoc} from '../paramdocs.js';
 
 const FORMATS = [
@@ -108,27 +109,96 @@ function diffSection(name, v, versions, currentSoc, onGhost) {
   return {el: section, update: renderLines};
 }
 
+// The release gate's evidence: the latest validation's checklist (each case with its checks
+// and a link to its run) and, for engineers, a button that runs the deployment's checklist.
+const CHECKS = ['charge_sustaining', 'trace', 'hunting', 'energy_balance'];
+
+function gateOpen(version) {
+  const v = version.validation;
+  return Boolean(v && v.passed && !v.vehicle_mismatch);
+}
+
+function validationSection(name, version, onValidated) {
+  const v = version.validation;
+  const card = h('section', {class: 'card', 'data-testid': 'validation', 'aria-labelledby': 'validation-title'},
+    h('h2', {id: 'validation-title'}, 'Validation'));
+  if (!v) {
+    card.append(h('p', {'data-testid': 'validation-state'},
+      'Not validated: a release needs a passed validation (the deployment\'s checklist on the vehicle the calibration was made for) or an override reason.'));
+  } else {
+    const who = `job ${v.job_id}, ${fmtDate(v.created_at)}, on ${v.vehicle.name} v${v.vehicle.version}`;
+    card.append(v.passed
+      ? message('ok', `Passed every check (${who}).`)
+      : message('error', `Failed ${v.failures.length} check(s) (${who}).`));
+    card.lastChild.dataset.testid = 'validation-state';
+    if (v.vehicle_mismatch) card.append(message('error', `Ran on another vehicle (${v.vehicle_mismatch}): it does not open the release gate.`));
+    const mark = (check) => check
+      ? h('td', {class: check.passed ? 'ok' : 'bad', title: check.detail, 'data-check': check.name}, `${check.passed ? '✓' : '✗'} ${fmt(check.measured)} ${check.unit}`)
+      : h('td', {}, '—');
+    const rows = v.cases.map((c) => h('tr', {'data-case': `${c.cycle}@${c.initial_soc_pct}`, class: c.passed ? null : 'failed'},
+      h('td', {}, h('a', {href: `#/runs/${c.run_id}`}, c.cycle)), h('td', {class: 'num'}, `${fmt(c.initial_soc_pct)} %`),
+      ...CHECKS.map((n) => mark(c.checks.find((k) => k.name === n))), h('td', {}, c.passed ? 'pass' : 'fail')));
+    card.append(table(['Cycle', 'Initial SOC', 'Charge sustaining', 'Trace', 'Hunting', 'Energy balance', 'Case'], rows, {class: 'list', 'data-testid': 'checklist'}));
+    if (v.failures.length) card.append(h('ul', {class: 'failures'}, v.failures.map((f) => h('li', {}, f))));
+  }
+  if (can('write') && version.state !== 'released') {
+    const status = h('div', {});
+    const button = h('button', {type: 'button'}, v ? 'Validate again' : 'Validate');
+    button.addEventListener('click', async () => {
+      button.disabled = true;
+      status.replaceChildren();
+      try {
+        const job = await postJson('/api/v1/jobs', {type: 'validate', calibration: {name, version: version.version}});
+        const panel = jobPanel(job, {label: 'Validation progress'});
+        status.append(panel.el);
+        const done = await panel.done;
+        if (done.status === 'succeeded') { onValidated(); return; }
+      } catch (err) {
+        status.append(errorBox(err));
+      }
+      button.disabled = false;
+    });
+    card.append(h('div', {class: 'actions'}, button), status);
+  }
+  return card;
+}
+
 function releaseSection(name, version, onReleased) {
   if (version.state === 'released') {
+    const override = version.release_override_reason;
     return h('section', {class: 'card'}, h('h2', {}, 'Release'),
-      message('ok', `Released by ${version.released_by || '—'} on ${fmtDate(version.released_at)}: ${version.release_note || ''}`));
+      message('ok', `Released by ${version.released_by || '—'} on ${fmtDate(version.released_at)}: ${version.release_note || ''}`),
+      override ? message('error', `Released without a passed validation. Reason: ${override}`) : null);
   }
   if (!can('release')) {
     return h('section', {class: 'card'}, h('h2', {}, 'Release'), h('p', {}, 'Draft. Releasing needs a releaser token.'));
   }
+  const open = gateOpen(version);
   const note = h('textarea', {name: 'note', rows: 2, required: true, class: 'wide'});
+  const reason = h('textarea', {name: 'override_reason', rows: 2, required: true, class: 'wide'});
+  const confirm = h('input', {type: 'checkbox', name: 'confirm', id: 'release-confirm'});
   const status = h('div', {});
   const button = h('button', {type: 'submit', class: 'primary'}, `Release v${version.version}`);
   const form = h('form', {class: 'card', novalidate: true, 'data-testid': 'release'}, h('h2', {}, 'Release'),
-    field('Release note', note, 'why this version goes to vehicles').row, status, h('div', {class: 'actions'}, button));
+    field('Release note', note, 'why this version goes to vehicles').row,
+    open ? null : field('Override reason', reason, 'the checklist did not pass: why this version goes out anyway (stored with the release)').row,
+    h('div', {class: 'field'}, h('label', {class: 'check', for: 'release-confirm'}, confirm,
+      open ? ' I have read the checklist; release this version to vehicles'
+        : ' Release without a passed validation')),
+    status, h('div', {class: 'actions'}, button));
   form.addEventListener('submit', async (e) => {
     e.preventDefault();
     status.replaceChildren();
     setFieldError(note, '');
+    setFieldError(reason, '');
     if (!note.value.trim()) { setFieldError(note, 'A release note is required.'); note.focus(); return; }
+    if (!open && !reason.value.trim()) { setFieldError(reason, 'An override reason is required.'); reason.focus(); return; }
+    if (!confirm.checked) { status.append(message('error', 'Confirm the release first.')); confirm.focus(); return; }
     button.disabled = true;
+    const body = {note: note.value.trim()};
+    if (!open) body.override_reason = reason.value.trim();
     try {
-      await postJson(`/api/v1/calibrations/${enc(name)}/versions/${version.version}/release`, {note: note.value.trim()});
+      await postJson(`/api/v1/calibrations/${enc(name)}/versions/${version.version}/release`, body);
       onReleased();
     } catch (err) {
       status.append(errorBox(err));
@@ -251,7 +321,7 @@ async function renderVersion(container, {name, version}) {
           + 'a compared version is grey):'), legend), gearPlot)),
     h('div', {class: 'two-col'},
       vehicleRole ? null : diff.el,
-      h('div', {}, releaseSection(name, meta, rerender), downloadsSection(name, v))),
+      h('div', {}, validationSection(name, doc, rerender), releaseSection(name, doc, rerender), downloadsSection(name, v))),
     h('section', {class: 'card', 'aria-labelledby': 'params-title'}, h('h2', {id: 'params-title'}, 'Parameters'),
       h('details', {}, h('summary', {}, 'Every parameter, what it does and where it comes from'), paramsTable(calibration))));
 
