@@ -42,6 +42,7 @@ using codec::StructCodec;
 
 struct DpRequest : JobRequest {
   std::optional<VersionReference> vehicle;
+  bool allow_other_vehicle = false;
   VersionReference cycle;
   std::vector<double> initial_soc_pct = {35.0};  // exactly one
   std::optional<Json> params;                    // read with the vehicle at submit
@@ -52,6 +53,7 @@ struct DpRequest : JobRequest {
 
 struct DpInputs : JobInputs {
   ResolvedVersion vehicle;
+  std::optional<std::string> vehicle_mismatch;
   ResolvedCycle cycle;
   std::optional<ResolvedVersion> calibration;
   double initial_soc_pct = 35.0;
@@ -99,7 +101,9 @@ const StructCodec<DpRequest>& RequestFields() {
         .Member("calibration", &DpRequest::calibration, ReferenceType(true),
                 "a calibration to compare with the optimum (its torque split also drives the derived schedule)")
         .Member("vehicle", &DpRequest::vehicle, ReferenceType(),
-                "the vehicle; default the calibration's source vehicle")
+                "the vehicle; default the one the calibration was made for")
+        .Member("allow_other_vehicle", &DpRequest::allow_other_vehicle, codec::BoolType(), Optional(false),
+                kAllowOtherVehicleDoc)
         .Member("params", &DpRequest::params,
                 codec::ObjectType("DP params (server/codec/dp_json.h): soc_step_pct, soc_window_pct, "
                                   "motor_torque_levels, shift_penalty_g, engine_start_penalty_g, final_soc_min_pct, "
@@ -117,6 +121,8 @@ const StructCodec<DpInputs>& InputFields() {
               "initial SOC, %")
         .Member("calibration", &DpInputs::calibration, ResolvedVersionType(), "the calibration version")
         .Member("vehicle", &DpInputs::vehicle, ResolvedVersionType(), Required(), "the vehicle version")
+        .Member("vehicle_mismatch", &DpInputs::vehicle_mismatch, codec::StringType(),
+                "set when the vehicle is not the calibration's own")
         .Member("cycle", &DpInputs::cycle, ResolvedCycleType(), Required(), "the cycle version(s)");
     return c;
   }();
@@ -187,16 +193,16 @@ class DpRunner final : public TypedJobRunner<DpRequest, DpInputs, DpJobResult> {
     if (request.calibration) {
       HEVCAL_ASSIGN_OR_RETURN(inputs.calibration, catalog.ResolveCalibration(db, *request.calibration, "/calibration"));
     }
-    VersionReference vehicle;
-    if (request.vehicle) {
-      vehicle = *request.vehicle;
-    } else if (inputs.calibration) {
-      HEVCAL_ASSIGN_OR_RETURN(vehicle, catalog.SourceVehicle(db, *inputs.calibration, "/vehicle",
-                                                             "missing, and the calibration's source names no vehicle"));
+    if (inputs.calibration) {
+      HEVCAL_ASSIGN_OR_RETURN(const RunVehicle vehicle, ResolveRunVehicle(catalog, db, *inputs.calibration,
+                                                                          request.vehicle, request.allow_other_vehicle));
+      inputs.vehicle = vehicle.vehicle;
+      if (!vehicle.mismatch.empty()) inputs.vehicle_mismatch = vehicle.mismatch;
+    } else if (request.vehicle) {
+      HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, *request.vehicle, "/vehicle"));
     } else {
       return Status::FieldError("/vehicle", "missing (give a vehicle or a calibration)");
     }
-    HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, vehicle, "/vehicle"));
     HEVCAL_ASSIGN_OR_RETURN(inputs.cycle, catalog.ResolveCycle(db, request.cycle, "/cycle"));
     // The params are checked against the resolved vehicle now, so that a bad one is a 400.
     HEVCAL_ASSIGN_OR_RETURN(const auto decoded, catalog.Vehicle(db, inputs.vehicle.name, inputs.vehicle.version));

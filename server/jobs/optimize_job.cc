@@ -37,6 +37,7 @@ using codec::StructCodec;
 
 struct OptimizeRequest : JobRequest {
   std::optional<VersionReference> vehicle;
+  bool allow_other_vehicle = false;
   VersionReference calibration;
   std::vector<VersionReference> cycles;
   std::vector<double> initial_soc_pct = {35.0};
@@ -49,6 +50,7 @@ struct OptimizeRequest : JobRequest {
 
 struct OptimizeInputs : JobInputs {
   ResolvedVersion vehicle;
+  std::optional<std::string> vehicle_mismatch;
   ResolvedVersion calibration;
   std::vector<ResolvedCycle> cycles;
   std::vector<double> initial_soc_pct;
@@ -82,7 +84,9 @@ const StructCodec<OptimizeRequest>& RequestFields() {
                 "also compute the DP optimum and the gap to it; default true")
         .Member("note", &OptimizeRequest::note, codec::StringType(), Optional(false), "a note for the new version")
         .Member("vehicle", &OptimizeRequest::vehicle, ReferenceType(),
-                "the vehicle; default the start calibration's source vehicle")
+                "the vehicle; default the one the start calibration was made for")
+        .Member("allow_other_vehicle", &OptimizeRequest::allow_other_vehicle, codec::BoolType(), Optional(false),
+                kAllowOtherVehicleDoc)
         .Member("options", &OptimizeRequest::options,
                 codec::ObjectType("optimizer options (server/optimize/optimize_json.h): algorithm, max_evaluations, "
                                   "max_abs_soc_change_pct, k_exp_values, soc_dependent, parameters, ..."),
@@ -100,6 +104,8 @@ const StructCodec<OptimizeInputs>& InputFields() {
     c->Member("initial_soc_pct", &OptimizeInputs::initial_soc_pct, SocListType(), Required(), "initial SOCs, %")
         .Member("calibration", &OptimizeInputs::calibration, ResolvedVersionType(), Required(), "the start version")
         .Member("vehicle", &OptimizeInputs::vehicle, ResolvedVersionType(), Required(), "the vehicle version")
+        .Member("vehicle_mismatch", &OptimizeInputs::vehicle_mismatch, codec::StringType(),
+                "set when the vehicle is not the start calibration's own")
         .Member("cycles", &OptimizeInputs::cycles, codec::ArrayType(ResolvedCycleType(), "expected cycles"), Required(),
                 "the cycle versions");
     return c;
@@ -174,14 +180,10 @@ class OptimizeRunner final : public TypedJobRunner<OptimizeRequest, OptimizeInpu
     OptimizeInputs inputs;
     inputs.initial_soc_pct = request.initial_soc_pct;
     HEVCAL_ASSIGN_OR_RETURN(inputs.calibration, catalog.ResolveCalibration(db, request.calibration, "/calibration"));
-    VersionReference vehicle;
-    if (request.vehicle) {
-      vehicle = *request.vehicle;
-    } else {
-      HEVCAL_ASSIGN_OR_RETURN(vehicle, catalog.SourceVehicle(db, inputs.calibration, "/vehicle",
-                                                             "missing, and the calibration's source names no vehicle"));
-    }
-    HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, vehicle, "/vehicle"));
+    HEVCAL_ASSIGN_OR_RETURN(const RunVehicle vehicle, ResolveRunVehicle(catalog, db, inputs.calibration, request.vehicle,
+                                                                        request.allow_other_vehicle));
+    inputs.vehicle = vehicle.vehicle;
+    if (!vehicle.mismatch.empty()) inputs.vehicle_mismatch = vehicle.mismatch;
     for (std::size_t i = 0; i < request.cycles.size(); ++i) {
       HEVCAL_ASSIGN_OR_RETURN(ResolvedCycle resolved,
                               catalog.ResolveCycle(db, request.cycles[i], "/cycles/" + std::to_string(i)));

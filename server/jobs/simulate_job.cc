@@ -1,11 +1,14 @@
 // The "simulate" job: one drive-cycle simulation (core/simulator.h) of a stored
 // calibration version on a stored vehicle version, stored as a run with its time series.
 //
-// Request: {"type": "simulate", "vehicle": REF (optional: the calibration's source
-//           vehicle), "calibration": REF, "cycle": "udds" | {"name","version"} | "eec" |
-//           "eec2", "initial_soc_pct": 35, "timeseries": true}
-// Inputs:  {"vehicle", "calibration", "cycle" (resolved), "initial_soc_pct"}
-// Result:  {"run_id": 42, "summary": {summary JSON, server/codec/run_json.h}}
+// Request: {"type": "simulate", "vehicle": REF (optional: the vehicle version the
+//           calibration was made for), "allow_other_vehicle": false, "calibration": REF,
+//           "cycle": "udds" | {"name","version"} | "eec" | "eec2", "initial_soc_pct": 35,
+//           "timeseries": true}
+// Inputs:  {"vehicle", "calibration", "cycle" (resolved), "initial_soc_pct", "vehicle_mismatch"?}
+// Result:  {"run_id": 42, "summary": {summary JSON, server/codec/run_json.h}, "vehicle_mismatch"?}
+// Another vehicle than the calibration's is a 400 unless allow_other_vehicle; the run then
+// records the mismatch (job_fields.h ResolveRunVehicle).
 #include <span>
 #include <utility>
 
@@ -29,6 +32,7 @@ struct SimulateRequest : JobRequest {
   VersionReference cycle;
   double initial_soc_pct = 35.0;
   bool timeseries = true;
+  bool allow_other_vehicle = false;
 };
 
 struct SimulateInputs : JobInputs {
@@ -36,11 +40,13 @@ struct SimulateInputs : JobInputs {
   ResolvedVersion calibration;
   ResolvedCycle cycle;
   double initial_soc_pct = 35.0;
+  std::optional<std::string> vehicle_mismatch;
 };
 
 struct SimulateResult {
   std::int64_t run_id = 0;
   Json summary;
+  std::optional<std::string> vehicle_mismatch;
 };
 
 const StructCodec<SimulateRequest>& RequestFields() {
@@ -56,7 +62,9 @@ const StructCodec<SimulateRequest>& RequestFields() {
         .Member("timeseries", &SimulateRequest::timeseries, codec::BoolType(), Optional(false),
                 "store the per-step time series; default true")
         .Member("vehicle", &SimulateRequest::vehicle, ReferenceType(),
-                "the vehicle; default the calibration's source vehicle");
+                "the vehicle; default the one the calibration was made for")
+        .Member("allow_other_vehicle", &SimulateRequest::allow_other_vehicle, codec::BoolType(), Optional(false),
+                kAllowOtherVehicleDoc);
     return c;
   }();
   return *codec;
@@ -70,7 +78,9 @@ const StructCodec<SimulateInputs>& InputFields() {
                 "the calibration version")
         .Member("cycle", &SimulateInputs::cycle, ResolvedCycleType(), Required(), "the cycle version(s)")
         .Member("initial_soc_pct", &SimulateInputs::initial_soc_pct, codec::AtLeastType(0, "expected a number"),
-                Required(), "initial SOC, %");
+                Required(), "initial SOC, %")
+        .Member("vehicle_mismatch", &SimulateInputs::vehicle_mismatch, codec::StringType(),
+                "set when the vehicle is not the calibration's own");
     return c;
   }();
   return *codec;
@@ -82,7 +92,9 @@ const StructCodec<SimulateResult>& ResultFields() {
     c->Member("run_id", &SimulateResult::run_id, codec::IntegerType(1, "expected a run id"), Required(),
               "the stored run (GET /api/v1/runs/{id})")
         .Member("summary", &SimulateResult::summary, codec::JsonType(codec::SimulationSummarySchema()), Required(),
-                "the run's summary");
+                "the run's summary")
+        .Member("vehicle_mismatch", &SimulateResult::vehicle_mismatch, codec::StringType(),
+                "set when the vehicle is not the calibration's own");
     return c;
   }();
   return *codec;
@@ -105,14 +117,10 @@ class SimulateRunner final : public TypedJobRunner<SimulateRequest, SimulateInpu
     SimulateInputs inputs;
     inputs.initial_soc_pct = request.initial_soc_pct;
     HEVCAL_ASSIGN_OR_RETURN(inputs.calibration, catalog.ResolveCalibration(db, request.calibration, "/calibration"));
-    VersionReference vehicle;
-    if (request.vehicle) {
-      vehicle = *request.vehicle;
-    } else {
-      HEVCAL_ASSIGN_OR_RETURN(vehicle, catalog.SourceVehicle(db, inputs.calibration, "/vehicle",
-                                                             "missing, and the calibration's source names no vehicle"));
-    }
-    HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, vehicle, "/vehicle"));
+    HEVCAL_ASSIGN_OR_RETURN(const RunVehicle vehicle, ResolveRunVehicle(catalog, db, inputs.calibration, request.vehicle,
+                                                                        request.allow_other_vehicle));
+    inputs.vehicle = vehicle.vehicle;
+    if (!vehicle.mismatch.empty()) inputs.vehicle_mismatch = vehicle.mismatch;
     HEVCAL_ASSIGN_OR_RETURN(inputs.cycle, catalog.ResolveCycle(db, request.cycle, "/cycle"));
     HEVCAL_RETURN_IF_ERROR(catalog.CheckSocInWindow(db, inputs.vehicle, inputs.initial_soc_pct, "/initial_soc_pct"));
     return inputs;
@@ -140,6 +148,7 @@ class SimulateRunner final : public TypedJobRunner<SimulateRequest, SimulateInpu
     const codec::RunLabels labels = codec::LabelsFor(*cycle, cal.name, std::string(StrategyName(cal.torque_split.strategy)));
     SimulateResult out;
     out.summary = codec::SimulationSummaryToJson(result, labels);
+    out.vehicle_mismatch = inputs.vehicle_mismatch;
 
     storage::RunRecord run;
     run.job_id = context.job_id();
@@ -151,6 +160,7 @@ class SimulateRunner final : public TypedJobRunner<SimulateRequest, SimulateInpu
     run.cycle_inputs = codec::ResolvedCycleToJson(inputs.cycle).dump();
     run.initial_soc_pct = inputs.initial_soc_pct;
     run.summary = out.summary.dump();
+    run.vehicle_mismatch = inputs.vehicle_mismatch.value_or("");
     run.created_by = context.created_by();
     const std::span<const TimeSeriesRow> rows =
         request.timeseries ? std::span<const TimeSeriesRow>(result.timeseries) : std::span<const TimeSeriesRow>();

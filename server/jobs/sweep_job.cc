@@ -3,10 +3,11 @@
 // runs on one thread, the worker's, so that a sweep occupies one worker and the pool bounds
 // the CPU the jobs take.
 //
-// Request: {"type": "sweep", "vehicle": REF (optional: the first calibration's source
-//           vehicle), "calibrations": [REF, ...], "cycles": [CYCLE, ...],
+// Request: {"type": "sweep", "vehicle": REF (optional: the vehicle version the first
+//           calibration was made for), "allow_other_vehicle": false, "calibrations": [REF, ...], "cycles": [CYCLE, ...],
 //           "initial_soc_pct": [30, 35, 40] (or one number; default [35]), "reference": 0}
-// Inputs:  {"vehicle", "calibrations": [...], "cycles": [...], "initial_soc_pct": [...], "reference"}
+// Inputs:  {"vehicle", "calibrations": [...], "cycles": [...], "initial_soc_pct": [...], "reference",
+//           "vehicle_mismatch"? (job_fields.h ResolveRunVehicle)}
 // Result:  {"table": {sweep table JSON, server/codec/run_json.h}, "csv": "..."}
 #include "core/limits.h"
 #include "core/sweep.h"
@@ -24,6 +25,7 @@ using codec::StructCodec;
 
 struct SweepRequest : JobRequest {
   std::optional<VersionReference> vehicle;
+  bool allow_other_vehicle = false;
   std::vector<VersionReference> calibrations;
   std::vector<VersionReference> cycles;
   std::vector<double> initial_soc_pct = {35.0};
@@ -32,6 +34,7 @@ struct SweepRequest : JobRequest {
 
 struct SweepInputs : JobInputs {
   ResolvedVersion vehicle;
+  std::optional<std::string> vehicle_mismatch;  // each mismatching calibration's, "; " between
   std::vector<ResolvedVersion> calibrations;
   std::vector<ResolvedCycle> cycles;
   std::vector<double> initial_soc_pct;
@@ -41,6 +44,8 @@ struct SweepInputs : JobInputs {
 struct SweepResult {
   Json table;
   std::string csv;
+  ResolvedVersion vehicle;
+  std::optional<std::string> vehicle_mismatch;
 };
 
 const StructCodec<SweepRequest>& RequestFields() {
@@ -57,7 +62,9 @@ const StructCodec<SweepRequest>& RequestFields() {
                 codec::JsonType(Json{{"type", "integer"}, {"minimum", 0}}), Optional(),
                 "the column the differences are against (columns: calibration-major, then cycle, then SOC); default 0")
         .Member("vehicle", &SweepRequest::vehicle, ReferenceType(),
-                "the vehicle; default the first calibration's source vehicle");
+                "the vehicle; default the one the first calibration was made for")
+        .Member("allow_other_vehicle", &SweepRequest::allow_other_vehicle, codec::BoolType(), Optional(false),
+                std::string(kAllowOtherVehicleDoc) + " (for every calibration of the sweep)");
     return c;
   }();
   return *codec;
@@ -73,7 +80,9 @@ const StructCodec<SweepInputs>& InputFields() {
                 "the cycle versions")
         .Member("initial_soc_pct", &SweepInputs::initial_soc_pct, SocListType(), Required(), "initial SOCs, %")
         .Member("reference", &SweepInputs::reference, codec::IntegerType(0, "expected a column index"), Required(),
-                "the reference column");
+                "the reference column")
+        .Member("vehicle_mismatch", &SweepInputs::vehicle_mismatch, codec::StringType(),
+                "set when the vehicle is not every calibration's own: each mismatch");
     return c;
   }();
   return *codec;
@@ -83,7 +92,10 @@ const StructCodec<SweepResult>& ResultFields() {
   static const auto* codec = [] {
     auto* c = new StructCodec<SweepResult>();
     c->Member("table", &SweepResult::table, codec::JsonType(codec::SweepTableSchema()), Required(), "the table")
-        .Member("csv", &SweepResult::csv, codec::StringType(), Required(), "the same table as CSV");
+        .Member("csv", &SweepResult::csv, codec::StringType(), Required(), "the same table as CSV")
+        .Member("vehicle", &SweepResult::vehicle, ResolvedVersionType(), Optional(), "the vehicle every column ran on")
+        .Member("vehicle_mismatch", &SweepResult::vehicle_mismatch, codec::StringType(),
+                "set when that is not every calibration's own vehicle");
     return c;
   }();
   return *codec;
@@ -137,15 +149,23 @@ class SweepRunner final : public TypedJobRunner<SweepRequest, SweepInputs, Sweep
       return Status::FieldError("/reference", "expected a column index 0.." + std::to_string(columns - 1));
     }
     inputs.reference = reference.get<std::int64_t>();
-    VersionReference vehicle;
-    if (request.vehicle) {
-      vehicle = *request.vehicle;
-    } else {
-      HEVCAL_ASSIGN_OR_RETURN(vehicle,
-                              catalog.SourceVehicle(db, inputs.calibrations[0], "/vehicle",
-                                                    "missing, and the first calibration's source names no vehicle"));
+    // The vehicle: the request's, else the first calibration's; every calibration is checked
+    // against it (another calibration's own vehicle, or a gear count, that differs is a 400
+    // at that calibration unless allow_other_vehicle).
+    HEVCAL_ASSIGN_OR_RETURN(const RunVehicle first, ResolveRunVehicle(catalog, db, inputs.calibrations[0], request.vehicle,
+                                                                      request.allow_other_vehicle));
+    inputs.vehicle = first.vehicle;
+    std::string mismatches = first.mismatch;
+    for (std::size_t i = 1; i < inputs.calibrations.size(); ++i) {
+      VersionReference chosen;
+      chosen.name = inputs.vehicle.name;
+      chosen.version = inputs.vehicle.version;
+      HEVCAL_ASSIGN_OR_RETURN(const RunVehicle other,
+                              ResolveRunVehicle(catalog, db, inputs.calibrations[i], chosen, request.allow_other_vehicle,
+                                                request.vehicle ? "/vehicle" : "/calibrations/" + std::to_string(i)));
+      if (!other.mismatch.empty()) mismatches += (mismatches.empty() ? "" : "; ") + other.mismatch;
     }
-    HEVCAL_ASSIGN_OR_RETURN(inputs.vehicle, catalog.ResolveVehicle(db, vehicle, "/vehicle"));
+    if (!mismatches.empty()) inputs.vehicle_mismatch = mismatches;
     for (std::size_t i = 0; i < inputs.initial_soc_pct.size(); ++i) {
       HEVCAL_RETURN_IF_ERROR(catalog.CheckSocInWindow(db, inputs.vehicle, inputs.initial_soc_pct[i],
                                                       "/initial_soc_pct/" + std::to_string(i)));
@@ -175,7 +195,8 @@ class SweepRunner final : public TypedJobRunner<SweepRequest, SweepInputs, Sweep
       context.ReportProgress(total > 0 ? 0.99 * done / total : 0.0);
     };
     HEVCAL_ASSIGN_OR_RETURN(const SweepTable table, RunSweep(vehicle->model, spec));
-    return SweepResult{codec::SweepTableToJson(table), codec::SweepTableToCsv(table)};
+    return SweepResult{codec::SweepTableToJson(table), codec::SweepTableToCsv(table), inputs.vehicle,
+                       inputs.vehicle_mismatch};
   }
 };
 
