@@ -395,11 +395,32 @@ async function main() {
     await run('simulate eec2 and see the summary', async () => {
       await page.goto(`${base}/#/simulate?calibration=p3-web&version=2`);
       await page.locator('[data-testid=simulate-form]').waitFor();
+      // The vehicle is the calibration's own version; another one is warned about.
+      const vehicle = page.getByLabel('Vehicle', {exact: true});
+      await page.locator('select[name=vehicle] option[value=""]', {hasText: 'p3-camaro-demo v1 (the calibration\'s)'}).waitFor({state: 'attached'});
+      check(await vehicle.inputValue() === '', 'the calibration\'s vehicle is preselected');
+      check(await page.locator('[data-testid=vehicle-warning] .msg').count() === 0, 'no warning on its own vehicle');
+      // A second vehicle (the demo 50 kg heavier), stored over the API, then the page again.
+      const heavy = JSON.parse(readFileSync(join(data, 'json/vehicles/p3-camaro-demo.json'), 'utf8'));
+      heavy.name = 'p3-heavy';
+      heavy.mass_kg += 50;
+      const stored = await page.evaluate(async (body) => (await fetch('/api/v1/vehicles/p3-heavy', {method: 'POST',
+        headers: {'Content-Type': 'application/json', Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`},
+        body: JSON.stringify(body)})).status, heavy);
+      check(stored === 201, `a second vehicle stored (${stored})`);
+      await page.reload();
+      await page.locator('select[name=vehicle] option[value="p3-heavy"]').waitFor({state: 'attached'});
+      await vehicle.selectOption('p3-heavy');
+      await page.locator('[data-testid=vehicle-warning]', {hasText: 'Vehicle mismatch: the calibration was made for p3-camaro-demo v1; this run uses p3-heavy'}).waitFor();
+      await screenshot(page, 'simulate-vehicle-mismatch');
+      await vehicle.selectOption('');
+      check(await page.locator('[data-testid=vehicle-warning] .msg').count() === 0, 'the warning goes with the mismatch');
       await page.getByLabel('Cycle').selectOption('eec2');
       await page.getByLabel('Initial SOC (%)').fill('35');
       await page.getByRole('button', {name: 'Simulate'}).click();
       const job = await waitJob(page, 600000);
       check(job.status === 'succeeded', `the simulate job succeeded (${job.status})`);
+      check((await page.locator('[data-testid=sim-summary] h2').textContent()).endsWith('p3-web v2 on p3-camaro-demo v1'), 'the run title names the vehicle');
       const summary = page.locator('[data-testid=sim-summary] [data-testid=summary-table]');
       await summary.waitFor();
       const rows = await summary.locator('tbody tr.table1 th').allTextContents();
