@@ -1,8 +1,9 @@
 // The release-gate checklist (core/validation.h) on the demo Camaro, one core. Target
 // (issue 12): the six-run default checklist (eec2 from 30, 35 and 40 %, udds, hwfet, us06)
-// ≤ 100 ms without the DP gap. BM_Eec2Run is the single eec2 run of the same calibration,
-// measured in the same process, for the ratio (the checklist is about 3.5 eec2 runs of
-// work).
+// ≤ 100 ms without the DP gap. BM_DefaultChecklistWithTimeSeries is the same with every
+// run's time series kept, as the validate job (server/jobs/validate_job.cc) runs it to
+// store the runs. BM_Eec2Run is the single eec2 run of the same calibration, measured in
+// the same process, for the ratio (the checklist is about 3.5 eec2 runs of work).
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -71,6 +72,20 @@ void BM_DefaultChecklist(benchmark::State& state) {
   state.counters["runs"] = static_cast<double>(params.checklist.size());
 }
 
+void BM_DefaultChecklistWithTimeSeries(benchmark::State& state) {
+  ValidationParams params;
+  params.record_timeseries = true;
+  for (auto _ : state) {
+    auto r = RunValidation(Camaro(), Calibration3d(), params, Cached);
+    if (!r.ok()) {
+      state.SkipWithError(r.status().ToString().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(r->cases.back().run.timeseries.size());
+  }
+  state.counters["runs"] = static_cast<double>(params.checklist.size());
+}
+
 void BM_Eec2Run(benchmark::State& state) {
   auto eec2 = ResolveComposite(*BuiltInComposite("eec2"), Cached);
   auto sim = Simulator::Create(Camaro(), Calibration3d());
@@ -87,6 +102,7 @@ void BM_Eec2Run(benchmark::State& state) {
 }
 
 BENCHMARK(BM_DefaultChecklist)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DefaultChecklistWithTimeSeries)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Eec2Run)->Unit(benchmark::kMillisecond);
 
 }  // namespace
