@@ -112,6 +112,10 @@ Json Components() {
                           {"note", Text()},
                           {"profile", {{"type", {"object", "null"}}}},
                           {"key_id", Text()},
+                          {"release_gate",
+                           Object({{"validation_job_id", {{"type", {"integer", "null"}}}},
+                                   {"override_reason", TextOrNull()}},
+                                  {"validation_job_id", "override_reason"})},
                           {"files", {{"type", "object"}, {"additionalProperties", manifest_file}}}},
                          {"kind", "manifest_version", "calibration", "version", "state", "released_by",
                           "released_at", "note", "profile", "key_id", "files"});

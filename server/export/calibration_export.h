@@ -38,6 +38,7 @@
 #ifndef HEVCAL_SERVER_EXPORT_CALIBRATION_EXPORT_H_
 #define HEVCAL_SERVER_EXPORT_CALIBRATION_EXPORT_H_
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -68,6 +69,10 @@ struct ReleaseInfo {
   std::string state = "draft";  // "draft" | "released"
   std::string created_by, created_at, note;  // empty = unknown
   std::string released_by, released_at, release_note;  // for state "released"
+  // The release gate at release (service/releases.h): the validation relied on (0: none)
+  // and the override reason (empty: the gate passed). Only the signed manifest shows them.
+  std::int64_t validation_job_id = 0;
+  std::string override_reason;
   bool released() const { return state == "released"; }
 };
 

@@ -120,7 +120,9 @@ Result<ReleaseOutcome> Releases::Release(storage::Database& db, std::string_view
                           ExportProfile(*catalog_, db, info, profile.value_or(builtin), "/profile"));
   HEVCAL_ASSIGN_OR_RETURN(const std::shared_ptr<const CalibrationVersion> decoded,
                           catalog_->Calibration(db, name, version));
-  HEVCAL_ASSIGN_OR_RETURN(const exports::CalibrationExport input, ExportInput(*decoded, info));
+  HEVCAL_ASSIGN_OR_RETURN(exports::CalibrationExport input, ExportInput(*decoded, info));
+  input.release.validation_job_id = latest ? latest->job_id : 0;  // the manifest's release_gate
+  input.release.override_reason = std::string(override_reason);
   exports::ExportOptions options;
   std::optional<std::pair<std::string, std::int64_t>> profile_ref;
   if (chosen) {

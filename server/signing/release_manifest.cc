@@ -23,10 +23,13 @@ nlohmann::json ManifestToJson(const ReleaseManifest& m) {
   }
   nlohmann::json profile = nullptr;
   if (m.profile) profile = {{"name", m.profile->first}, {"version", m.profile->second}};
+  const nlohmann::json gate = {
+      {"validation_job_id", m.validation_job_id > 0 ? nlohmann::json(m.validation_job_id) : nlohmann::json(nullptr)},
+      {"override_reason", m.override_reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.override_reason)}};
   return {{"kind", kKind},       {"manifest_version", 1},       {"calibration", m.calibration},
           {"version", m.version}, {"state", m.state},           {"released_by", m.released_by},
           {"released_at", m.released_at}, {"note", m.note},     {"profile", profile},
-          {"key_id", m.key_id},  {"files", files}};
+          {"key_id", m.key_id},  {"release_gate", gate},        {"files", files}};
 }
 
 std::string CanonicalManifestBytes(const ReleaseManifest& m) { return ManifestToJson(m).dump(); }
@@ -51,6 +54,15 @@ Result<ReleaseManifest> ParseManifest(std::string_view bytes) {
   m.version = j["version"].get<std::int64_t>();
   if (j.contains("profile") && j["profile"].is_object()) {
     m.profile = {j["profile"].value("name", ""), j["profile"].value("version", std::int64_t{0})};
+  }
+  // Manifests signed before the release gate have no release_gate.
+  if (const auto gate = j.find("release_gate"); gate != j.end() && gate->is_object()) {
+    if (const auto id = gate->find("validation_job_id"); id != gate->end() && id->is_number_integer()) {
+      m.validation_job_id = id->get<std::int64_t>();
+    }
+    if (const auto why = gate->find("override_reason"); why != gate->end() && why->is_string()) {
+      m.override_reason = why->get<std::string>();
+    }
   }
   if (!j.contains("files") || !j["files"].is_object()) return Field("/files", "expected an object");
   for (const auto& [format, f] : j["files"].items()) {

@@ -7,6 +7,8 @@
 //    "released_by": WHO, "released_at": ISO 8601 UTC, "note": THE RELEASE NOTE,
 //    "profile": {"name": P, "version": N} or null (the label profile of the exports),
 //    "key_id": KID (the signing key, RFC 7638 thumbprint),
+//    "release_gate": {"validation_job_id": N or null (the validation the release relied
+//                     on), "override_reason": WHY or null (released without a passed one)},
 //    "files": {FORMAT: {"file_name": "p3-demo_v3.dcm", "sha256": HEX, "size": BYTES}, ...}}
 // Its canonical bytes are the compact serialization with sorted keys (nlohmann's dump()),
 // and the signature is Ed25519 over exactly those bytes, served as the base64 of the 64
@@ -43,6 +45,8 @@ struct ReleaseManifest {
   std::string released_by, released_at, note;
   std::optional<std::pair<std::string, std::int64_t>> profile;  // name, version
   std::string key_id;
+  std::int64_t validation_job_id = 0;  // release_gate; 0: none (null)
+  std::string override_reason;         // release_gate; empty: none (null)
   std::map<std::string, ManifestFile> files;  // by export format ("dcm", ...)
 };
 

@@ -17,6 +17,8 @@ Result<SignedRelease> SignRelease(const exports::CalibrationExport& c, const exp
   m.released_by = c.release.released_by;
   m.released_at = c.release.released_at;
   m.note = c.release.release_note;
+  m.validation_job_id = c.release.validation_job_id;
+  m.override_reason = c.release.override_reason;
   m.profile = profile_ref;
   m.key_id = keys.active().kid;
   for (exports::ExportFormat format : exports::kAllExportFormats) {

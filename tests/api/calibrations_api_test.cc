@@ -93,7 +93,7 @@ TEST_F(CalibrationApiTest, GenerateReleaseAndDownloadEveryExportAsTheVehicle) {
   const Json body = newest.Json();
   const auto text = [&](const char* key) { return body[key].is_string() ? body[key].get<std::string>() : ""; };
   input->release = {text("state"),       text("created_by"),  text("created_at"), text("note"),
-                    text("released_by"), text("released_at"), text("release_note")};
+                    text("released_by"), text("released_at"), text("release_note"), 0, ""};
   const ex::CalibrationExport& c = *input;
 
   std::map<std::string, std::string> bodies;

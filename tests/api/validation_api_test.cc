@@ -119,6 +119,8 @@ TEST_F(ValidationApiTest, AReleaseNeedsAPassedValidationOrAReason) {
   EXPECT_EQ(after["release_validation_job_id"], job["id"]);
   EXPECT_TRUE(after["release_override_reason"].is_null());
   EXPECT_EQ(server().Get("/api/v1/calibrations/gate/released").Json()["release_validation_job_id"], job["id"]);
+  const Json manifest = server().Get(Version("gate", 1) + "/manifest").Json();
+  EXPECT_EQ(manifest["release_gate"], (Json{{"validation_job_id", job["id"]}, {"override_reason", nullptr}}));
 }
 
 TEST_F(ValidationApiTest, AFailedValidationListsItsChecksAndAReasonOverridesIt) {
@@ -174,6 +176,9 @@ TEST_F(ValidationApiTest, AFailedValidationListsItsChecksAndAReasonOverridesIt) 
   EXPECT_EQ(after["state"], "released");
   EXPECT_EQ(after["release_override_reason"], reason);
   EXPECT_FALSE(after["validation"]["passed"].get<bool>());  // the evidence stays visible
+  // The signed manifest says it too.
+  const Json manifest = server().Get(Version("high", 1) + "/manifest").Json();
+  EXPECT_EQ(manifest["release_gate"], (Json{{"validation_job_id", job["id"]}, {"override_reason", reason}}));
 }
 
 TEST_F(ValidationApiTest, AValidationOnAnotherVehicleNeedsTheFlagAndOpensNoGate) {

@@ -109,7 +109,7 @@ exports::CalibrationExport Released(int version) {
                                               version);
   if (!c.ok()) throw std::runtime_error(c.status().ToString());
   c->release = {"released", "engineer", "2026-01-02T03:04:05.000Z", "generated", "releaser",
-                "2026-01-03T04:05:06.000Z", "dyno ok"};
+                "2026-01-03T04:05:06.000Z", "dyno ok", 0, ""};
   return std::move(c).value();
 }
 
