@@ -735,6 +735,28 @@ async function main() {
       await screenshot(page, 'testrun-mdf4');
     });
 
+    await run('a run on another vehicle is marked in the runs list and on its page', async () => {
+      const runId = await page.evaluate(async () => {
+        const headers = {'Content-Type': 'application/json', Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`};
+        const submitted = await (await fetch('/api/v1/jobs', {method: 'POST', headers, body: JSON.stringify({type: 'simulate',
+          calibration: {name: 'p3-web', version: 1}, vehicle: 'p3-heavy', allow_other_vehicle: true, cycle: 'udds'})})).json();
+        for (;;) {
+          const job = await (await fetch(`/api/v1/jobs/${submitted.id}`, {headers})).json();
+          if (job.status === 'succeeded') return job.result.run_id;
+          if (['failed', 'cancelled'].includes(job.status)) return `job ${job.status}: ${JSON.stringify(job.error)}`;
+          await new Promise((r) => setTimeout(r, 100));
+        }
+      });
+      check(Number.isInteger(runId), `the run on p3-heavy (${runId})`);
+      await page.goto(`${base}/#/runs`);
+      const cell = page.locator(`[data-testid=runs] tr[data-run="${runId}"] td[data-mismatch]`);
+      await cell.waitFor();
+      check((await cell.textContent()).startsWith('p3-heavy v1 ⚠'), 'the vehicle cell is marked');
+      check(await page.locator('[data-testid=runs] td[data-mismatch]').count() === 1, 'only that run is marked');
+      await page.goto(`${base}/#/runs/${runId}`);
+      await page.locator('text=Vehicle mismatch: calibration \'p3-web\' v1 was made for p3-camaro-demo v1; run on p3-heavy v1.').waitFor();
+    });
+
     await run('jobs list with status and progress; cancel a job', async () => {
       // A sweep of 6 000 runs (about 10 s; 303 runs took under half a second, a race with the
       // clicks below) is long enough to be cancelled; the page has no sweep form,

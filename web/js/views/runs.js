@@ -4,7 +4,7 @@
 // highlighted) and Table 1 summary, and the side-by-side comparison of several runs with
 // % differences.
 import {getJson, request, enc} from '../api.js';
-import {h, mount, table, fmtDate, fmt, errorBox, saveBlob} from '../dom.js';
+import {h, mount, table, fmtDate, fmt, message, errorBox, saveBlob} from '../dom.js';
 import {summaryTable} from '../summary.js';
 import {chartSignals, normaliseSeries, runCharts, defaultSignals, selectableSignals, shiftEvents} from '../timeseries.js';
 import {newPlot, purge, baseLayout, axis, PALETTE} from '../plots.js';
@@ -12,6 +12,9 @@ import {perf} from '../perf.js';
 
 const ref = (r) => (r && typeof r === 'object' ? `${r.name} v${r.version}` : String(r ?? '—'));
 const runLabel = (run) => `#${run.id}`;
+// The vehicle cell: its version, marked when it is not the calibration's own vehicle.
+const vehicleCell = (run) => h('td', run.vehicle_mismatch ? {class: 'mismatch', title: run.vehicle_mismatch, 'data-mismatch': ''} : {},
+  ref(run.vehicle), run.vehicle_mismatch ? ' ⚠ not the calibration\'s vehicle' : null);
 
 async function renderList(container) {
   const body = await getJson('/api/v1/runs?limit=100');
@@ -23,7 +26,7 @@ async function renderList(container) {
     box.addEventListener('change', () => { compare.disabled = boxes.filter((b) => b.checked).length < 2; });
     const s = run.summary || {};
     return h('tr', {'data-run': run.id}, h('td', {}, box), h('td', {}, h('a', {href: `#/runs/${run.id}`}, runLabel(run))),
-      h('td', {}, ref(run.vehicle)), h('td', {}, ref(run.calibration)), h('td', {}, ref(run.cycle)),
+      vehicleCell(run), h('td', {}, ref(run.calibration)), h('td', {}, ref(run.cycle)),
       h('td', {class: 'num'}, fmt(run.initial_soc_pct, 1)), h('td', {class: 'num'}, fmt(s.final_soc_pct, 2)),
       h('td', {class: 'num'}, fmt(s.vehicle_fuel_economy_mpgge, 2)), h('td', {}, fmtDate(run.created_at)));
   });
@@ -90,6 +93,7 @@ async function renderRun(container, {id}) {
     h('p', {class: 'crumbs'}, h('a', {href: '#/runs'}, 'Runs')),
     h('h1', {}, `Run ${id}`),
     h('p', {class: 'lead'}, `${ref(run.vehicle)} · ${ref(run.calibration)} · cycle ${ref(run.cycle)} · initial SOC ${fmt(run.initial_soc_pct, 1)} %`),
+    run.vehicle_mismatch ? message('error', `Vehicle mismatch: ${run.vehicle_mismatch}.`) : null,
     linksEl,
     h('section', {class: 'card', 'aria-labelledby': 'traces-title'}, h('h2', {id: 'traces-title'}, 'Traces'), chooserEl, chartsEl),
     h('div', {class: 'two-col'},
@@ -157,7 +161,7 @@ async function renderCompare(container, {compare}) {
     h('h1', {}, `Compare runs ${ids.map((i) => `#${i}`).join(', ')}`),
     h('section', {class: 'card', 'data-testid': 'compare'},
       table(['Run', 'Vehicle', 'Calibration', 'Cycle', 'Initial SOC %'], runs.map((r) => h('tr', {},
-        h('td', {}, h('a', {href: `#/runs/${r.id}`}, runLabel(r))), h('td', {}, ref(r.vehicle)), h('td', {}, ref(r.calibration)),
+        h('td', {}, h('a', {href: `#/runs/${r.id}`}, runLabel(r))), vehicleCell(r), h('td', {}, ref(r.calibration)),
         h('td', {}, ref(r.cycle)), h('td', {class: 'num'}, fmt(r.initial_soc_pct, 1)))), {class: 'list compact'}),
       summaryTable(runs.map((r) => ({label: runLabel(r), summary: r.summary})))),
     h('div', {class: 'plots-2'}, h('section', {class: 'card'}, socPlot), h('section', {class: 'card'}, speedPlot)));
