@@ -148,6 +148,8 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
                                             {"status", StatusSchema()},
                                             {"location", {{"type", "string"}}}}}})},
        {"400", openapi::ProblemResponse("Invalid request; `errors` names the field")},
+       {"409", openapi::ProblemResponse("validate: the deployment's checklist names a cycle that is not stored, or "
+                                        "an initial SOC outside the vehicle's battery window")},
        {"429", openapi::ProblemResponse("The queue is full; Retry-After says when to try again")}});
   Json requests = AnyOf(queue, &jobs::JobRunner::RequestSchema);
   submit["requestBody"] = {{"required", true}, {"content", {{"application/json", {{"schema", requests}}}}}};

@@ -135,12 +135,16 @@ Result<RunVehicle> ResolveRunVehicle(service::Catalog& catalog, storage::Databas
   RunVehicle out;
   HEVCAL_ASSIGN_OR_RETURN(out.vehicle, catalog.ResolveVehicle(db, requested ? *requested : *own, pointer));
   if (requested && own) {
-    // The calibration's vehicle version; a source naming no version means its latest.
-    HEVCAL_ASSIGN_OR_RETURN(const ResolvedVersion made_for, catalog.ResolveVehicle(db, *own, pointer));
-    if (made_for.name != out.vehicle.name || made_for.version != out.vehicle.version) {
+    // The calibration's vehicle version; a source naming no version means its latest. An
+    // uploaded calibration may name a vehicle this database does not hold.
+    auto made_for = catalog.ResolveVehicle(db, *own, pointer);
+    if (!made_for.ok() && made_for.status().code() != StatusCode::kInvalidArgument) return made_for.status();
+    const std::string made_for_label =
+        made_for.ok() ? codec::VersionLabel(*made_for)
+                      : own->name + (own->version > 0 ? " v" + std::to_string(own->version) : "") + " (not stored)";
+    if (!made_for.ok() || made_for->name != out.vehicle.name || made_for->version != out.vehicle.version) {
       out.mismatch = "calibration '" + calibration.name + "' v" + std::to_string(calibration.version) +
-                     " was made for " + codec::VersionLabel(made_for) + "; run on " +
-                     codec::VersionLabel(out.vehicle);
+                     " was made for " + made_for_label + "; run on " + codec::VersionLabel(out.vehicle);
       if (!allow_other) {
         return Status::FieldError(pointer, out.mismatch +
                                                ". Leave the vehicle out to run on its own vehicle, or set "

@@ -143,6 +143,23 @@ TEST_F(VehicleBindingTest, TheVersionTheCalibrationWasMadeForIsTheDefaultAfterAN
       "/api/v1/jobs", R"({"type":"sweep","calibrations":["bound","uploaded"],"cycles":["udds"]})", "application/json");
   EXPECT_EQ(sweep.status, 400) << sweep.body;
   EXPECT_EQ(sweep.Json()["errors"][0]["pointer"], "/calibrations/1") << sweep.body;
+  // A calibration made for a vehicle this database does not hold needs one, and the flag.
+  uploaded["name"] = "ghost";
+  uploaded["source"] = {{"vehicle", {{"name", "ghost-car"}, {"version", 3}}}};
+  ASSERT_EQ(server().Post("/api/v1/calibrations/ghost", uploaded.dump(), "application/json").status, 201);
+  const HttpResult none = server().Post("/api/v1/jobs", R"({"type":"simulate","calibration":"ghost","cycle":"udds"})",
+                                        "application/json");
+  EXPECT_EQ(none.status, 400) << none.body;
+  EXPECT_EQ(none.Json()["errors"][0]["pointer"], "/vehicle");
+  const HttpResult unflagged = server().Post(
+      "/api/v1/jobs", R"({"type":"simulate","calibration":"ghost","cycle":"udds","vehicle":"p3-heavy"})",
+      "application/json");
+  EXPECT_EQ(unflagged.status, 400) << unflagged.body;
+  EXPECT_NE(unflagged.body.find("was made for ghost-car v3 (not stored); run on p3-heavy v1"), std::string::npos)
+      << unflagged.body;
+  const Json ghost = Submit(
+      {{"type", "simulate"}, {"calibration", "ghost"}, {"cycle", "udds"}, {"vehicle", "p3-heavy"}, {"allow_other_vehicle", true}});
+  EXPECT_EQ(ghost["inputs"]["vehicle"]["name"], "p3-heavy");
   const Json both = Submit(
       {{"type", "sweep"}, {"calibrations", {"bound", "uploaded"}}, {"cycles", {"udds"}}, {"allow_other_vehicle", true}});
   EXPECT_NE(both["inputs"].value("vehicle_mismatch", "").find("calibration 'uploaded' v1 was made for p3-heavy v1"),
