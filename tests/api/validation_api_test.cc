@@ -17,23 +17,27 @@ namespace {
 
 using Json = nlohmann::json;
 
-// A config file whose checklist is eec2 from 35 and from 30 %, which the demo's generated
-// calibration passes (final SOC within about 0.7 % of the target, 1 % of the fuel energy
-// allowed); the limits are the defaults.
-std::string ChecklistConfig() {
-  const std::string path = ::testing::TempDir() + "hevcal-validation-" + std::to_string(::getpid()) + ".json";
-  std::ofstream(path) << R"({"validation": {"checklist": [{"cycle": "eec2", "initial_soc_pct": 35},
-                                                    {"cycle": "eec2", "initial_soc_pct": 30}]}})";
+// A config file with this "validation" object.
+std::string ConfigWith(const std::string& name, const std::string& validation) {
+  const std::string path = ::testing::TempDir() + "hevcal-" + name + "-" + std::to_string(::getpid()) + ".json";
+  std::ofstream(path) << R"({"validation": )" << validation << "}";
   return path;
 }
 
+TestServer::Options WithConfig(const std::string& path) {
+  TestServer::Options options;
+  options.extra_args = {"--config", path};
+  return options;
+}
+
+// The checklist eec2 from 35 and from 30 %, which the demo's generated calibration passes
+// (final SOC within about 0.7 % of the target, 1 % of the fuel energy allowed); the limits
+// are the defaults.
 class ValidationApiTest : public ::testing::Test {
  protected:
-  ValidationApiTest() : server_([] {
-    TestServer::Options options;
-    options.extra_args = {"--config", ChecklistConfig()};
-    return options;
-  }()) {}
+  ValidationApiTest()
+      : server_(WithConfig(ConfigWith("validation", R"({"checklist": [{"cycle": "eec2", "initial_soc_pct": 35},
+                                                                    {"cycle": "eec2", "initial_soc_pct": 30}]})"))) {}
   void SetUp() override { server_.Start(); }
   TestServer& server() { return server_; }
 
@@ -216,6 +220,28 @@ TEST_F(ValidationApiTest, AValidationOnAnotherVehicleNeedsTheFlagAndOpensNoGate)
   ASSERT_EQ(own["status"], "succeeded") << own.dump();
   EXPECT_FALSE(own["result"].contains("vehicle_mismatch"));
   EXPECT_EQ(Release("own", 1, {{"note", "own car passed"}}).status, 200);
+}
+
+TEST(ValidationGapToDp, IsReportedPerCaseWhenTheDeploymentAsksAndNeverGates) {
+  TestServer server(WithConfig(ConfigWith("gap", R"({"checklist": [{"cycle": "udds"}], "gap_to_dp": true,
+                                                    "charge_sustaining_pct": 100})")));
+  server.Start();
+  UploadDemoVehicle(server);
+  UploadCycles(server);
+  ASSERT_EQ(GenerateCalibration(server, "gap", /*soc_dependent=*/false), 1);
+  const std::int64_t id = SubmitJob(server, {{"type", "validate"}, {"calibration", "gap"}, {"timeseries", false}});
+  const Json job = WaitForJob(server, id);
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  EXPECT_TRUE(job["inputs"]["params"]["gap_to_dp"].get<bool>());
+  const Json& c = job["result"]["cases"][0];
+  ASSERT_EQ(c["checks"].size(), 5u) << c.dump();
+  const Json& gap = c["checks"][4];
+  EXPECT_EQ(gap["name"], "gap_to_dp");
+  EXPECT_FALSE(gap["gated"].get<bool>());
+  EXPECT_GT(gap["measured"].get<double>(), 0.0) << gap.dump();
+  EXPECT_EQ(gap["measured"], c["gap_to_dp_pct"]);
+  EXPECT_LT(c["dp_fuel_g"].get<double>(), server.Get(c["run"].get<std::string>()).Json()["summary"]["fuel_g"].get<double>());
+  EXPECT_TRUE(job["result"]["passed"].get<bool>()) << job["result"]["failures"];
 }
 
 }  // namespace
