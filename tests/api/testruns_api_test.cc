@@ -146,6 +146,54 @@ TEST_F(TestRunsApiTest, ComparisonJobAgainstTheSameCalibrationDiffersByAboutNoth
   EXPECT_EQ(Pointer(unknown), "/testrun");
 }
 
+// The paper's Table 2 between two measurements: the same calibration's run from 50 % (the
+// fixture's) as the baseline, one from 40 % as this run; the fuel row's values and % difference
+// are the two simulations' own (each uploaded back as a measurement). A missing baseline is a
+// 400 at /baseline.
+TEST_F(TestRunsApiTest, ComparisonJobWithABaselineGivesTheTwoMeasurementsTableTwo) {
+  const HttpResult base_csv = server_.Get(run_path_ + "/timeseries?format=csv");
+  ASSERT_EQ(Upload("cell-stock", "stock.csv", base_csv.body, Meta()).status, 201);
+  const std::int64_t sim = SubmitJob(server_, {{"type", "simulate"},
+                                               {"calibration", kCal},
+                                               {"vehicle", kDemoVehicle},
+                                               {"cycle", "udds"},
+                                               {"initial_soc_pct", 40}});
+  const Json other = WaitForJob(server_, sim);
+  ASSERT_EQ(other["status"], "succeeded") << other.dump();
+  const HttpResult csv =
+      server_.Get("/api/v1/runs/" + std::to_string(other["result"]["run_id"].get<std::int64_t>()) + "/timeseries?format=csv");
+  ASSERT_EQ(Upload("cell-new", "new.csv", csv.body, Meta()).status, 201);
+
+  const std::int64_t id =
+      SubmitJob(server_, {{"type", "testrun"}, {"testrun", "cell-new"}, {"baseline", {{"name", "cell-stock"}, {"version", 1}}}});
+  const Json job = WaitForJob(server_, id);
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  EXPECT_EQ(job["inputs"]["baseline"]["name"], "cell-stock");
+  const Json& report = job["result"]["report"];
+  EXPECT_EQ(report["baseline"]["testrun"]["name"], "cell-stock");
+  const Json& table2 = report["table2"];
+  ASSERT_EQ(table2["columns"].size(), 2u);
+  EXPECT_EQ(table2["reference_column"], 0);
+  EXPECT_EQ(table2["columns"][0]["calibration"], "cell-stock v1");  // the label adds cycle and SOC
+  const double base_fuel = summary_["fuel_g"].get<double>();
+  const double new_fuel = other["result"]["summary"]["fuel_g"].get<double>();
+  bool found = false;
+  for (const Json& row : table2["rows"]) {
+    if (row["name"] != "fuel_g") continue;
+    found = true;
+    EXPECT_NEAR(row["values"][0].get<double>(), base_fuel, 0.001 * base_fuel);
+    EXPECT_NEAR(row["values"][1].get<double>(), new_fuel, 0.001 * new_fuel);
+    EXPECT_NEAR(row["diff_pct"][1].get<double>(), (new_fuel - base_fuel) / base_fuel * 100.0, 0.2);
+  }
+  EXPECT_TRUE(found) << table2.dump();
+  EXPECT_GT(std::abs(new_fuel - base_fuel), 1.0);  // the two runs differ, so the row can tell
+
+  const HttpResult missing = server_.Post(
+      "/api/v1/jobs", Json{{"type", "testrun"}, {"testrun", "cell-new"}, {"baseline", "nope"}}.dump(), "application/json");
+  ASSERT_EQ(missing.status, 400) << missing.body;
+  EXPECT_EQ(Pointer(missing), "/baseline");
+}
+
 TEST_F(TestRunsApiTest, JsonColumnsUpload) {
   Json columns = {{"time_s", {0, 1, 2, 3}}, {"speed [km/h]", {0, 0, 0, 0}}, {"soc [%]", {50, 50, 50, 50}}};
   Json cycle = {{"name", "idle"}, {"time_s", {0, 1, 2, 3}}, {"speed_mps", {0, 0, 0, 0}}};
