@@ -1,7 +1,9 @@
 // multipart/form-data map uploads: the body split into parts (http::ParseMultipart), then
 // the grid CSVs and form fields made into a map (codec::MapJsonFromForm) and validated like a
-// JSON upload. The first line of the input is the Content-Type header; the rest the body.
+// JSON upload; and each file part read as a cycle upload reads its one file part
+// (codec::CycleFromText: JSON, CSV or EPA text by content). The first line of the input is the Content-Type header; the rest the body.
 #include "server/codec/map_form.h"
+#include "server/codec/model_json.h"
 #include "server/http/multipart.h"
 #include "server/service/catalog.h"
 #include "tests/fuzz/fuzz_check.h"
@@ -17,7 +19,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     hevcal::fuzz::CheckError(parts.status());
     return 0;
   }
-  for (const auto& part : *parts) FUZZ_CHECK(!part.name.empty());
+  for (const auto& part : *parts) {
+    FUZZ_CHECK(!part.name.empty());
+    if (!part.is_file()) continue;
+    const auto cycle = hevcal::codec::CycleFromText(part.body, "fuzz");
+    if (cycle.ok()) {
+      hevcal::fuzz::CheckDocument(hevcal::codec::CycleToJson(*cycle));
+    } else {
+      hevcal::fuzz::CheckError(cycle.status());
+    }
+  }
   for (const char* kind : {"engine", "motor", "battery"}) {
     const auto map = hevcal::codec::MapJsonFromForm(kind, "fuzz", *parts);
     if (!map.ok()) {
