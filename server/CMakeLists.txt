@@ -116,7 +116,8 @@ hevcal_layer(service SOURCES
   LINKS hevcal_storage hevcal_export hevcal_optimize hevcal_signing hevcal_testcell)
 
 hevcal_layer(jobs SOURCES
-  jobs/dp_job.cc jobs/generate_job.cc jobs/job_fields.cc jobs/job_queue.cc jobs/optimize_job.cc
+  jobs/calibrate_job.cc jobs/compare_job.cc jobs/dp_job.cc jobs/generate_job.cc jobs/job_fields.cc jobs/job_queue.cc
+  jobs/optimize_job.cc
   jobs/simulate_job.cc jobs/sweep_job.cc jobs/testrun_job.cc jobs/validate_job.cc
   LINKS hevcal_service)
 

@@ -66,16 +66,11 @@ int RunCompareCommand(const std::vector<std::string>& argv, std::ostream& out, s
   }
   const std::vector<std::string> strategies = SplitCommaList(args->GetOr("strategies", "cost,ecms,aecms"));
   const std::vector<std::string> schedules = SplitCommaList(args->GetOr("schedules", "eq12-2d,eq12-3d,dp-2d"));
-  for (const std::string& s : strategies) {
-    if (optimize::StrategyFromName(s).empty()) return Usage("--strategies: '" + s + "' is not cost, ecms or aecms", err);
+  if (const Status s = optimize::CheckStrategiesAndSchedules(strategies, schedules); !s.ok()) {
+    const std::string& pointer = s.Pointer();
+    return Usage((pointer.rfind("/strategies", 0) == 0 ? "--strategies: " : "--schedules: ") + s.Reason(), err);
   }
-  bool need_votes = false;
-  for (const std::string& s : schedules) {
-    if (!optimize::IsCandidateSchedule(s)) {
-      return Usage("--schedules: '" + s + "' is not eq12-2d, eq12-3d, dp-2d or dp-3d", err);
-    }
-    need_votes = need_votes || s.rfind("dp-", 0) == 0;
-  }
+  const bool need_votes = optimize::SchedulesNeedVotes(schedules);
 
   auto vehicle = LoadVehicle(*args->Get("vehicle"));
   if (!vehicle.ok()) return Fail(vehicle.status(), err);
@@ -88,8 +83,6 @@ int RunCompareCommand(const std::vector<std::string>& argv, std::ostream& out, s
     if (!s.ok()) return Usage("--initial-soc-pct: " + s.Reason(), err);
   }
 
-  GenerationParams generation;
-  generation.soc_target = spec.soc_target;
   std::vector<GearVote> votes;
   if (need_votes && !strategies.empty()) {
     auto dp_cycles = LoadCycles(args->GetOr("dp-cycles", "udds,hwfet,us06,eec2"), cycles_dir);
@@ -98,22 +91,9 @@ int RunCompareCommand(const std::vector<std::string>& argv, std::ostream& out, s
     if (!v.ok()) return Fail(v.status(), err);
     votes = std::move(v).value();
   }
-  for (const std::string& schedule : strategies.empty() ? std::vector<std::string>{} : schedules) {
-    auto s = optimize::CandidateSchedule(**vehicle, schedule, generation, votes);
-    if (!s.ok()) return Fail(s.status().WithContext(std::string(kWhere) + " schedule " + schedule), err);
-    for (const std::string& name : strategies) {
-      const std::string strategy = optimize::StrategyFromName(name);
-      ComparisonEntry e;
-      e.strategy = strategy;
-      e.schedule = schedule;
-      e.calibration.name = strategy + "/" + schedule;
-      e.calibration.schedule = *s;
-      e.calibration.torque_split.soc_target = spec.soc_target;
-      if (strategy == "ecms") e.calibration.torque_split.strategy = EcmsParams{};
-      if (strategy == "adaptive_ecms") e.calibration.torque_split.strategy = AdaptiveEcmsParams{};
-      spec.entries.push_back(std::move(e));
-    }
-  }
+  auto entries = optimize::StrategyScheduleEntries(**vehicle, strategies, schedules, spec.soc_target, votes);
+  if (!entries.ok()) return Fail(entries.status().WithContext(std::string(kWhere)), err);
+  spec.entries = std::move(entries).value();
   for (const std::string& item : SplitCommaList(args->GetOr("calibrations", ""))) {
     const size_t eq = item.find('=');
     const std::string path = eq == std::string::npos ? item : item.substr(eq + 1);

@@ -141,6 +141,8 @@ std::vector<std::unique_ptr<JobRunner>> DefaultRunners(const RunnerOptions& opti
   runners.push_back(MakeSweepRunner());
   runners.push_back(MakeDpRunner());
   runners.push_back(MakeOptimizeRunner());
+  runners.push_back(MakeCalibrateRunner());
+  runners.push_back(MakeCompareRunner());
   runners.push_back(MakeTestRunRunner());
   runners.push_back(MakeValidateRunner(options.validation));
   return runners;

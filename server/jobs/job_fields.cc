@@ -198,4 +198,47 @@ Result<StoredCalibration> PutJobCalibration(service::Catalog& catalog, storage::
   return StoredCalibrationOf(put);
 }
 
+Result<std::vector<ResolvedCycle>> ResolveCycleList(service::Catalog& catalog, storage::Database& db,
+                                                    const std::vector<VersionReference>& references,
+                                                    const std::string& field) {
+  std::vector<ResolvedCycle> cycles;
+  for (std::size_t i = 0; i < references.size(); ++i) {
+    const std::string pointer = field + "/" + std::to_string(i);
+    HEVCAL_ASSIGN_OR_RETURN(ResolvedCycle resolved, catalog.ResolveCycle(db, references[i], pointer));
+    for (const ResolvedCycle& earlier : cycles) {
+      if (earlier.name == resolved.name) return Status::FieldError(pointer, "names cycle '" + resolved.name + "' twice");
+    }
+    cycles.push_back(std::move(resolved));
+  }
+  return cycles;
+}
+
+Result<std::vector<ResolvedVersion>> ResolveCalibrationList(service::Catalog& catalog, storage::Database& db,
+                                                            const std::vector<VersionReference>& references,
+                                                            const std::string& field) {
+  std::vector<ResolvedVersion> calibrations;
+  for (std::size_t i = 0; i < references.size(); ++i) {
+    const std::string pointer = field + "/" + std::to_string(i);
+    HEVCAL_ASSIGN_OR_RETURN(ResolvedVersion resolved, catalog.ResolveCalibration(db, references[i], pointer));
+    for (const ResolvedVersion& earlier : calibrations) {
+      if (earlier.name == resolved.name && earlier.version == resolved.version) {
+        return Status::FieldError(pointer, "names a calibration version twice");
+      }
+    }
+    calibrations.push_back(std::move(resolved));
+  }
+  return calibrations;
+}
+
+Result<std::vector<ReadyCycle>> ReadyCycles(service::Catalog& catalog, storage::Database& db,
+                                            const std::vector<ResolvedCycle>& cycles) {
+  std::vector<ReadyCycle> ready;
+  ready.reserve(cycles.size());
+  for (const ResolvedCycle& c : cycles) {
+    HEVCAL_ASSIGN_OR_RETURN(const auto cycle, catalog.Ready(db, c));
+    ready.push_back(*cycle);
+  }
+  return ready;
+}
+
 }  // namespace hevcal::jobs

@@ -60,6 +60,19 @@ inline constexpr const char* kAllowOtherVehicleDoc =
     "run on a vehicle other than the one the calibration was made for (its source's vehicle version); the "
     "run records the mismatch. Default false: another vehicle is a 400";
 
+// The references of a request's list (`field`: "/cycles", "/calibrations"), each resolved
+// to a stored version; naming one twice is a field error at the second ("/cycles/2: names
+// cycle 'udds' twice"; a calibration version twice).
+Result<std::vector<ResolvedCycle>> ResolveCycleList(service::Catalog& catalog, storage::Database& db,
+                                                    const std::vector<VersionReference>& references,
+                                                    const std::string& field);
+Result<std::vector<ResolvedVersion>> ResolveCalibrationList(service::Catalog& catalog, storage::Database& db,
+                                                            const std::vector<VersionReference>& references,
+                                                            const std::string& field);
+// The cycles laid out to run (Catalog::Ready), in order.
+Result<std::vector<ReadyCycle>> ReadyCycles(service::Catalog& catalog, storage::Database& db,
+                                            const std::vector<ResolvedCycle>& cycles);
+
 // What a job stored as a calibration version: {"name", "version", "sha256", "state", "created"}.
 struct StoredCalibration {
   std::string name;

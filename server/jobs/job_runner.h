@@ -1,6 +1,6 @@
 // What the job queue (server/jobs/job_queue.h) runs: one JobRunner per job type
-// ("generate", "simulate", "sweep", "dp", "optimize", "testrun", "validate"), and the
-// JobContext a running job sees.
+// ("generate", "simulate", "sweep", "dp", "optimize", "calibrate", "compare", "testrun",
+// "validate"), and the JobContext a running job sees.
 //
 // A job type has typed values at every seam: a request struct (read once from the POST
 // body by one reader), an inputs struct (every reference resolved to a stored version) and
@@ -171,6 +171,8 @@ std::unique_ptr<JobRunner> MakeSimulateRunner();
 std::unique_ptr<JobRunner> MakeSweepRunner();
 std::unique_ptr<JobRunner> MakeDpRunner();
 std::unique_ptr<JobRunner> MakeOptimizeRunner();
+std::unique_ptr<JobRunner> MakeCalibrateRunner();
+std::unique_ptr<JobRunner> MakeCompareRunner();
 std::unique_ptr<JobRunner> MakeTestRunRunner();
 // `params`: the deployment's checklist and limits (the server config's "validation").
 std::unique_ptr<JobRunner> MakeValidateRunner(ValidationParams params);

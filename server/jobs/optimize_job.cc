@@ -219,10 +219,7 @@ class OptimizeRunner final : public TypedJobRunner<OptimizeRequest, OptimizeInpu
     HEVCAL_RETURN_IF_ERROR(ReadOptions(request, &spec));
     spec.initial_socs.clear();
     for (const double soc : inputs.initial_soc_pct) spec.initial_socs.push_back(units::PctToFraction(soc));
-    for (const ResolvedCycle& c : inputs.cycles) {
-      HEVCAL_ASSIGN_OR_RETURN(const auto cycle, catalog.Ready(db, c));
-      spec.cycles.push_back(*cycle);
-    }
+    HEVCAL_ASSIGN_OR_RETURN(spec.cycles, ReadyCycles(catalog, db, inputs.cycles));
     const bool gap = request.gap_to_dp;
     const double search_share = gap ? 0.8 : 0.99;
     spec.cancel = context.cancel_flag();

@@ -124,24 +124,9 @@ class SweepRunner final : public TypedJobRunner<SweepRequest, SweepInputs, Sweep
                                       "calibrations × cycles × initial_soc_pct"));
     SweepInputs inputs;
     inputs.initial_soc_pct = request.initial_soc_pct;
-    for (std::size_t i = 0; i < request.calibrations.size(); ++i) {
-      const std::string pointer = "/calibrations/" + std::to_string(i);
-      HEVCAL_ASSIGN_OR_RETURN(ResolvedVersion resolved, catalog.ResolveCalibration(db, request.calibrations[i], pointer));
-      for (const ResolvedVersion& earlier : inputs.calibrations) {
-        if (earlier.name == resolved.name && earlier.version == resolved.version) {
-          return Status::FieldError(pointer, "names a calibration version twice");
-        }
-      }
-      inputs.calibrations.push_back(std::move(resolved));
-    }
-    for (std::size_t i = 0; i < request.cycles.size(); ++i) {
-      const std::string pointer = "/cycles/" + std::to_string(i);
-      HEVCAL_ASSIGN_OR_RETURN(ResolvedCycle resolved, catalog.ResolveCycle(db, request.cycles[i], pointer));
-      for (const ResolvedCycle& earlier : inputs.cycles) {
-        if (earlier.name == resolved.name) return Status::FieldError(pointer, "names a cycle twice");
-      }
-      inputs.cycles.push_back(std::move(resolved));
-    }
+    HEVCAL_ASSIGN_OR_RETURN(inputs.calibrations,
+                            ResolveCalibrationList(catalog, db, request.calibrations, "/calibrations"));
+    HEVCAL_ASSIGN_OR_RETURN(inputs.cycles, ResolveCycleList(catalog, db, request.cycles, "/cycles"));
     const std::size_t columns = inputs.calibrations.size() * inputs.cycles.size() * inputs.initial_soc_pct.size();
     const Json& reference = request.reference;
     if (!reference.is_number_integer() || reference.get<std::int64_t>() < 0 ||
@@ -183,10 +168,7 @@ class SweepRunner final : public TypedJobRunner<SweepRequest, SweepInputs, Sweep
       HEVCAL_ASSIGN_OR_RETURN(const auto calibration, catalog.Calibration(db, c.name, c.version));
       spec.calibrations.push_back(calibration->document.calibration);
     }
-    for (const ResolvedCycle& c : inputs.cycles) {
-      HEVCAL_ASSIGN_OR_RETURN(const auto cycle, catalog.Ready(db, c));
-      spec.cycles.push_back(*cycle);
-    }
+    HEVCAL_ASSIGN_OR_RETURN(spec.cycles, ReadyCycles(catalog, db, inputs.cycles));
     for (const double soc : inputs.initial_soc_pct) spec.initial_socs.push_back(units::PctToFraction(soc));
     spec.reference_column = static_cast<int>(inputs.reference);
     spec.threads = 1;

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "core/dp_schedule.h"
+#include "core/limits.h"
 #include "core/parallel.h"
 #include "core/table.h"
 #include "server/optimize/search_parameters.h"
@@ -277,6 +278,65 @@ DpParams CoarseDpParams() {
   return p;
 }
 
+bool SchedulesNeedVotes(const std::vector<std::string>& schedules) {
+  for (const std::string& s : schedules) {
+    if (s.rfind("dp-", 0) == 0) return true;
+  }
+  return false;
+}
+
+Status CheckStrategiesAndSchedules(const std::vector<std::string>& strategies,
+                                   const std::vector<std::string>& schedules) {
+  std::vector<FieldIssue> issues;
+  std::set<std::string> seen;
+  for (size_t i = 0; i < strategies.size(); ++i) {
+    const std::string name = StrategyFromName(strategies[i]);
+    if (name.empty()) {
+      issues.push_back({"/strategies/" + std::to_string(i),
+                        "must be aecms, ecms or cost (or adaptive_ecms, cost_function), got \"" + strategies[i] + "\""});
+    } else if (!seen.insert(name).second) {
+      issues.push_back({"/strategies/" + std::to_string(i), "names strategy " + name + " twice"});
+    }
+  }
+  seen.clear();
+  for (size_t i = 0; i < schedules.size(); ++i) {
+    if (!IsCandidateSchedule(schedules[i])) {
+      issues.push_back({"/schedules/" + std::to_string(i),
+                        "must be eq12-2d, eq12-3d, dp-2d or dp-3d, got \"" + schedules[i] + "\""});
+    } else if (!seen.insert(schedules[i]).second) {
+      issues.push_back({"/schedules/" + std::to_string(i), "names schedule " + schedules[i] + " twice"});
+    }
+  }
+  return issues.empty() ? Status::Ok() : Status::FieldErrors(std::move(issues));
+}
+
+Result<std::vector<ComparisonEntry>> StrategyScheduleEntries(const Vehicle& vehicle,
+                                                             const std::vector<std::string>& strategies,
+                                                             const std::vector<std::string>& schedules,
+                                                             double soc_target, std::span<const GearVote> votes,
+                                                             const std::atomic<bool>* cancel) {
+  HEVCAL_RETURN_IF_ERROR(CheckStrategiesAndSchedules(strategies, schedules));
+  GenerationParams generation;
+  generation.soc_target = soc_target;
+  std::vector<ComparisonEntry> entries;
+  if (strategies.empty()) return entries;
+  for (const std::string& schedule : schedules) {
+    HEVCAL_ASSIGN_OR_RETURN(const ShiftSchedule s, CandidateSchedule(vehicle, schedule, generation, votes, cancel));
+    for (const std::string& name : strategies) {
+      const std::string strategy = StrategyFromName(name);
+      ComparisonEntry e;
+      e.strategy = strategy;
+      e.schedule = schedule;
+      e.calibration.name = strategy + "/" + schedule;
+      e.calibration.schedule = s;
+      e.calibration.torque_split.soc_target = soc_target;
+      e.calibration.torque_split.strategy = DefaultStrategy(strategy);
+      entries.push_back(std::move(e));
+    }
+  }
+  return entries;
+}
+
 std::string StrategyFromName(const std::string& name) {
   if (name == "aecms" || name == "adaptive_ecms") return "adaptive_ecms";
   if (name == "ecms") return "ecms";
@@ -340,15 +400,16 @@ Status ValidateCalibrateSpec(const CalibrateSpec& spec) {
   }
   const int scans = spec.strategy == "cost_function" ? 1 : std::max<int>(1, static_cast<int>(spec.s_scan_values.size()));
   const int minimum = static_cast<int>(spec.schedules.size()) * (scans + 1);
-  if (spec.max_evaluations < minimum || spec.max_evaluations > 100000) {
-    return Status::FieldError("/max_evaluations", "must be from " + std::to_string(minimum) +
-                                                      " (per schedule the scan and one search step) to 100000");
+  if (spec.max_evaluations < minimum || spec.max_evaluations > ActiveLimits().optimizer_evaluations) {
+    return ParameterOverLimit("/max_evaluations", "optimizer_evaluations", minimum);
   }
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/miss_penalty_pct_per_s", spec.miss_penalty_pct_per_s, 0, 1e6));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/penalty_per_pct", spec.penalty_per_pct, 0, 1e9));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/initial_step", spec.initial_step, 0, 1, false, true));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/xtol_rel", spec.xtol_rel, 0, 1));
-  if (spec.threads < 0) return Status::FieldError("/threads", "must be >= 0");
+  if (spec.threads < 0 || spec.threads > ActiveLimits().job_threads) {
+    return ParameterOverLimit("/threads", "job_threads", 0, "(0 = all cores)");
+  }
   return Status::Ok();
 }
 

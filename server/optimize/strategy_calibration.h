@@ -104,6 +104,21 @@ Result<std::vector<GearVote>> TargetDpVotes(const std::shared_ptr<const Vehicle>
                                             const std::vector<ReadyCycle>& cycles, double soc_target,
                                             const DpParams& dp, int threads, const std::atomic<bool>* cancel = nullptr);
 
+// The rows of `hevcal compare` and the compare job: every strategy of `strategies` (names
+// of StrategyFromName) on every candidate schedule of `schedules` (CandidateSchedule with
+// the default generation params at soc_target), each with the strategy's default
+// parameters; labelled strategy / schedule. Field errors at /strategies/i and /schedules/i
+// for unknown names; `votes` must be given when a dp-* schedule is asked for
+// (SchedulesNeedVotes).
+bool SchedulesNeedVotes(const std::vector<std::string>& schedules);
+Status CheckStrategiesAndSchedules(const std::vector<std::string>& strategies,
+                                   const std::vector<std::string>& schedules);
+Result<std::vector<ComparisonEntry>> StrategyScheduleEntries(const Vehicle& vehicle,
+                                                             const std::vector<std::string>& strategies,
+                                                             const std::vector<std::string>& schedules,
+                                                             double soc_target, std::span<const GearVote> votes,
+                                                             const std::atomic<bool>* cancel = nullptr);
+
 // DpParams with 0.2 % SOC steps and 21 motor-torque levels (the references' default).
 DpParams CoarseDpParams();
 

@@ -125,7 +125,8 @@ TEST_F(CalibrateCommands, BadInputIsOneLineWithExit2) {
   EXPECT_EQ(Calibrate({"--vehicle", compact_}), kExitBadInput);
   EXPECT_NE(OneLine().find("--out is required"), std::string::npos);
   EXPECT_EQ(Compare({"--vehicle", compact_, "--strategies", "x", "--out", Path("t.json")}), kExitBadInput);
-  EXPECT_EQ(OneLine(), "hevcal compare: --strategies: 'x' is not cost, ecms or aecms\n");
+  EXPECT_EQ(OneLine(),
+            "hevcal compare: --strategies: must be aecms, ecms or cost (or adaptive_ecms, cost_function), got \"x\"\n");
   EXPECT_EQ(Compare({"--vehicle", compact_, "--strategies", "", "--out", Path("t.json")}), kExitBadInput);
   EXPECT_NE(OneLine().find("nothing to compare"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(Path("c.json")));

@@ -12,7 +12,8 @@
 // slider; download a DCM; release; simulate eec2 and see the summary; the run's traces;
 // compare two runs; upload a test run (a simulated run's CSV), compare it with the simulation
 // (overlay, Table 2 with about 0 % fuel difference), a bad upload's errors at the fields, two test
-// runs compared, an MDF4 test run; the jobs list and cancelling a job; the layout at laptop size. Any
+// runs compared, an MDF4 test run; the jobs list and cancelling a job; the study forms (compare
+// strategies against the DP, calibrate an adaptive ECMS); the layout at laptop size. Any
 // console error not expected by a step fails the test. A screenshot of every step goes to
 // --out; the timings (performance.now() in the page) are printed and written to
 // --out/perf.json.
@@ -780,6 +781,54 @@ async function main() {
       check(await page.locator('[data-testid=jobs] tr[data-status=succeeded]').count() >= 4, 'the earlier jobs are listed as succeeded');
       await page.locator('[data-testid=jobs] a', {hasText: 'p3-web v1'}).first().waitFor();
       await screenshot(page, 'jobs');
+    });
+
+    await run('studies: compare strategies against the DP and calibrate an adaptive ECMS from the page', async () => {
+      await page.goto(`${base}/#/jobs`);
+      await page.locator('[data-testid=new-study]').click();
+      await page.waitForURL(/#\/studies$/);
+      const form = page.locator('[data-testid=compare-form]');
+      await form.waitFor();
+      // One schedule, one cycle: three rows (cost, ECMS, adaptive ECMS) against the DP.
+      for (const label of ['Eq 12, 3-D (SOC-dependent)', 'DP-derived 2-D', 'eec2 (two passes)', 'hwfet', 'us06']) {
+        await form.getByLabel(label, {exact: true}).uncheck();
+      }
+      allowedConsole = [/status of 400/];
+      await form.locator('input[name=initial_soc_pct]').fill('95');
+      await form.getByRole('button', {name: 'Start compare'}).click();
+      await form.locator('.field.has-error .field-error', {hasText: '/initial_soc_pct/0'}).waitFor();
+      await screenshot(page, 'study-refused');
+      allowedConsole = [];
+      await form.locator('input[name=initial_soc_pct]').fill('35');
+      await form.getByRole('button', {name: 'Start compare'}).click();
+      const compared = await waitJob(page, 120000);
+      check(compared.status === 'succeeded', `the compare job succeeded (${compared.status})`);
+      const gaps = page.locator('[data-testid=gap-per-cycle] tbody tr');
+      await gaps.first().waitFor();
+      check(await gaps.count() === 3, `one row per strategy (${await gaps.count()})`);
+      const gap = async (entry) => Number((await page.locator(`[data-testid=gap-per-cycle] tr[data-entry="${entry}"] td`).first().textContent()).replace(/[^\d.-]/g, ''));
+      const cost = await gap('cost_function · eq12-2d');
+      const aecms = await gap('adaptive_ecms · eq12-2d');
+      check(cost > aecms && aecms >= 0, `the paper's controller is further from the DP than the adaptive ECMS on udds (${cost} vs ${aecms} %)`);
+      await screenshot(page, 'study-compare');
+
+      await page.getByRole('link', {name: 'Calibrate a strategy'}).click();
+      const cal = page.locator('[data-testid=calibrate-form]');
+      await cal.waitFor();
+      for (const label of ['Eq 12, 3-D (SOC-dependent)', 'DP-derived 2-D', 'eec2 (two passes)', 'hwfet', 'us06']) {
+        await cal.getByLabel(label, {exact: true}).uncheck();
+      }
+      await cal.locator('input[name=initial_soc_pct]').fill('35');
+      await cal.locator('input[name=max_evaluations]').fill('12');
+      await cal.locator('input[name=target]').fill('p3-web-aecms');
+      await cal.getByRole('button', {name: 'Start calibrate'}).click();
+      const calibrated = await waitJob(page, 180000);
+      check(calibrated.status === 'succeeded', `the calibrate job succeeded (${calibrated.status})`);
+      await page.locator('[data-testid=study-result] [data-testid=gap-per-cycle]').waitFor();
+      await screenshot(page, 'study-calibrate');
+      await page.locator('[data-testid=open-calibration]').click();
+      await page.waitForURL(/#\/calibrations\/p3-web-aecms\/1$/);
+      await screenshot(page, 'study-calibrated-version');
     });
   }
 

@@ -13,6 +13,7 @@ import * as simulate from './views/simulate.js';
 import * as runs from './views/runs.js';
 import * as testruns from './views/testruns.js';
 import * as jobs from './views/jobs.js';
+import * as studies from './views/studies.js';
 
 // [pattern, view, names of the captured segments]
 const ROUTES = [
@@ -34,6 +35,7 @@ const ROUTES = [
   [/^\/testruns$/, testruns, []],
   [/^\/testruns\/([^/]+)(?:\/(\d+))?$/, testruns, ['name', 'version']],
   [/^\/jobs$/, jobs, []],
+  [/^\/studies$/, studies, []],
 ];
 
 const view = document.getElementById('view');

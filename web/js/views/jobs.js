@@ -19,6 +19,11 @@ function inputsText(job) {
   if (job.type === 'generate') return `${name(r.vehicle)} → ${r.calibration || ''}`;
   if (job.type === 'simulate') return `${name(r.calibration)} on ${name(r.cycle)}, SOC ${r.initial_soc_pct ?? '—'} %`;
   if (job.type === 'sweep') return `${(r.calibrations || []).length} calibrations × ${(r.cycles || []).length} cycles`;
+  if (job.type === 'calibrate') return `${r.strategy || 'aecms'} for ${name(r.vehicle)}${r.target ? ` → ${r.target}` : ''}`;
+  if (job.type === 'compare') {
+    const entries = (r.strategies || ['cost', 'ecms', 'aecms']).length * (r.schedules || [1, 2, 3]).length + (r.calibrations || []).length;
+    return `${entries} strategies × schedules on ${name(r.vehicle)}`;
+  }
   return '';
 }
 
@@ -33,7 +38,7 @@ function resultCell(job) {
       cell.replaceChildren(r.calibration
         ? h('a', {href: `#/calibrations/${encodeURIComponent(r.calibration.name)}/${r.calibration.version}`}, `${r.calibration.name} v${r.calibration.version}`)
         : r.run_id ? h('a', {href: `#/runs/${r.run_id}`}, `run #${r.run_id}`)
-          : r.table ? 'sweep table' : '—');
+          : r.table ? h('a', {href: `#/studies?kind=${job.type === 'compare' ? 'compare' : 'sweep'}`}, `${job.type} table`) : '—');
     });
   } else {
     cell.append('—');
@@ -81,7 +86,9 @@ export async function render(container) {
   mount(container, h('h1', {}, 'Jobs'),
     h('div', {class: 'toolbar'}, h('label', {for: 'job-filter'}, 'Status'), filter,
       h('button', {type: 'button', onclick: refresh}, 'Refresh')),
-    can('write') ? null : message('info', 'Cancelling jobs needs an engineer token.'),
+    can('write') ? h('p', {}, h('a', {href: '#/studies', 'data-testid': 'new-study'}, 'Start a study'),
+      ': compare strategies, calibrate a strategy, sweep, DP optimum, optimize')
+      : message('info', 'Cancelling jobs needs an engineer token.'),
     h('section', {class: 'card'}, list, status));
   await refresh();
   return () => { stopped = true; clearTimeout(timer); };
