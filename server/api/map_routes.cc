@@ -11,15 +11,25 @@ namespace hevcal::api {
 
 namespace {
 
-Result<Json> MapBody(const http::RequestContext& context, std::string_view kind, std::string_view name) {
+// The map JSON of an upload, and where it came from (map_sources): "JSON upload" or
+// "grid CSV upload (fuel_gps: fuel_rate_g_per_s.csv, ...)".
+Result<Json> MapBody(const http::RequestContext& context, std::string_view kind, std::string_view name,
+                     std::string* source) {
   const std::string media = http::MediaType(context.request());
   if (media == "multipart/form-data") {
     HEVCAL_ASSIGN_OR_RETURN(
         const auto parts,
         http::ParseMultipart(http::HeaderValue(context.request(), http::beast_http::field::content_type),
                              context.request().body()));
+    std::string files;
+    for (const codec::FormPart& part : parts) {
+      if (part.filename.empty()) continue;
+      files += (files.empty() ? "" : ", ") + part.name + ": " + part.filename;
+    }
+    *source = "grid CSV upload by " + context.CallerName() + (files.empty() ? "" : " (" + files + ")");
     return codec::MapJsonFromForm(kind, name, parts);
   }
+  *source = "JSON upload by " + context.CallerName();
   if (media == "application/json" || media.empty()) return ParseJsonBody(context);
   return Status::InvalidArgument("unsupported Content-Type '" + media +
                                  "' (use application/json or multipart/form-data)");
@@ -41,12 +51,59 @@ void RegisterMapRoutes(http::Router& router, const ApiServices& services) {
   service::Catalog* catalog = services.catalog;
   maps.store = [catalog](storage::Database& db, const http::RequestContext& context, std::string_view kind,
                          std::string_view name) -> Result<storage::PutOutcome> {
-    HEVCAL_ASSIGN_OR_RETURN(const Json body, MapBody(context, kind, name));
+    std::string source;
+    HEVCAL_ASSIGN_OR_RETURN(const Json body, MapBody(context, kind, name, &source));
     if (body.is_object() && body.contains("kind") && body["kind"] != kind) {
       return Status::FieldError("/kind", "must equal the kind in the URL ('" + std::string(kind) + "')");
     }
-    return catalog->StoreMap(db, kind, name, body, context.CallerName());
+    return catalog->StoreMap(db, kind, name, body, context.CallerName(), source);
   };
+  // Which is which: each version's source and the vehicle versions that pin it.
+  maps.list_extras = [](storage::Database& db, std::string_view kind) -> Result<std::map<std::string, Json>> {
+    HEVCAL_ASSIGN_OR_RETURN(const auto uses, storage::MapVersionUses(db, kind));
+    std::map<std::string, Json> extras;
+    for (const storage::MapVersionUse& use : uses) {
+      Json& item = extras[use.name];
+      if (!item.contains("used_by")) item["used_by"] = Json::array();
+      for (const auto& [vehicle, version] : use.vehicles) {
+        item["used_by"].push_back({{"name", vehicle}, {"version", version}, {"map_version", use.version}});
+      }
+      item["sources"][std::to_string(use.version)] = use.source.empty() ? Json(nullptr) : Json(use.source);
+    }
+    return extras;
+  };
+  maps.version_extras = [](storage::Database& db, std::string_view kind,
+                           std::string_view name) -> Result<std::map<std::int64_t, Json>> {
+    HEVCAL_ASSIGN_OR_RETURN(const auto uses, storage::MapVersionUses(db, kind));
+    std::map<std::int64_t, Json> extras;
+    for (const storage::MapVersionUse& use : uses) {
+      if (use.name != name) continue;
+      Json used_by = Json::array();
+      for (const auto& [vehicle, version] : use.vehicles) used_by.push_back({{"name", vehicle}, {"version", version}});
+      extras[use.version] = {{"source", use.source.empty() ? Json(nullptr) : Json(use.source)},
+                             {"used_by", std::move(used_by)}};
+    }
+    return extras;
+  };
+  const Json vehicle_ref{{"type", "object"},
+                         {"required", {"name", "version"}},
+                         {"properties", {{"name", {{"type", "string"}}}, {"version", {{"type", "integer"}}}}}};
+  const Json source_schema{{"type", {"string", "null"}},
+                           {"description", "Where the version came from (upload, import, inline in a vehicle); "
+                                           "null when stored before sources were recorded"}};
+  Json list_vehicle_ref = vehicle_ref;
+  list_vehicle_ref["required"].push_back("map_version");
+  list_vehicle_ref["properties"]["map_version"] = {{"type", "integer"}};
+  maps.list_extras_schema = {
+      {"used_by", {{"type", "array"},
+                   {"description", "The vehicle versions that pin a version of this map, with the map version"},
+                   {"items", list_vehicle_ref}}},
+      {"sources", {{"type", "object"},
+                   {"description", "Each recorded version's source, by version number"},
+                   {"additionalProperties", source_schema}}}};
+  maps.version_extras_schema = {
+      {"source", source_schema},
+      {"used_by", {{"type", "array"}, {"description", "The vehicle versions that pin this version"}, {"items", vehicle_ref}}}};
   maps.request_body = {
       {"required", true},
       {"description",

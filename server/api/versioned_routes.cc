@@ -26,7 +26,7 @@ std::string Capitalized(const std::string& noun) {
   return out;
 }
 
-Json NameListSchema(const std::string& list_key, bool has_kind) {
+Json NameListSchema(const std::string& list_key, bool has_kind, const Json& extras) {
   Json item{{"type", "object"},
             {"required", {"name", "latest_version", "versions", "sha256", "updated_at"}},
             {"properties",
@@ -36,6 +36,7 @@ Json NameListSchema(const std::string& list_key, bool has_kind) {
               {"sha256", {{"type", "string"}}},
               {"updated_at", {{"type", "string"}, {"format", "date-time"}}}}}};
   if (has_kind) item["properties"]["kind"] = Json{{"enum", {"engine", "motor", "battery"}}};
+  for (const auto& [field, field_schema] : extras.items()) item["properties"][field] = field_schema;
   Json schema{{"type", "object"},
               {"required", {list_key}},
               {"properties", {{list_key, {{"type", "array"}, {"items", std::move(item)}}}}}};
@@ -43,15 +44,19 @@ Json NameListSchema(const std::string& list_key, bool has_kind) {
   return schema;
 }
 
-Json LatestSchema(const Json& content_schema) {
+Json LatestSchema(const Json& content_schema, const Json& version_extras) {
   Json schema = openapi::Ref("VersionInfo");
+  Json version_item = openapi::Ref("VersionInfo");
+  if (!version_extras.empty()) {
+    version_item = Json{{"allOf", {version_item, Json{{"type", "object"}, {"properties", version_extras}}}}};
+  }
   return Json{{"allOf",
                {schema,
                 Json{{"type", "object"},
                      {"required", {"content", "versions"}},
                      {"properties",
                       {{"content", content_schema},
-                       {"versions", {{"type", "array"}, {"items", openapi::Ref("VersionInfo")}}}}}}}}};
+                       {"versions", {{"type", "array"}, {"items", std::move(version_item)}}}}}}}}};
 }
 
 }  // namespace
@@ -76,6 +81,10 @@ void RegisterVersionedRoutes(http::Router& router, const ApiServices& services, 
                 HEVCAL_ASSIGN_OR_RETURN(const std::string kind, kind_of(context));
                 auto db = pool->Acquire();
                 HEVCAL_ASSIGN_OR_RETURN(const auto names, resource->repository->List(*db, kind));
+                std::map<std::string, Json> extras;
+                if (resource->list_extras) {
+                  HEVCAL_ASSIGN_OR_RETURN(extras, resource->list_extras(*db, kind));
+                }
                 Json items = Json::array();
                 for (const storage::NameSummary& n : names) {
                   Json item{{"name", n.name},
@@ -84,6 +93,7 @@ void RegisterVersionedRoutes(http::Router& router, const ApiServices& services, 
                             {"sha256", n.latest_sha256},
                             {"updated_at", n.updated_at}};
                   if (!kind.empty()) item["kind"] = kind;
+                  if (const auto it = extras.find(n.name); it != extras.end()) item.update(it->second);
                   items.push_back(std::move(item));
                 }
                 Json body{{resource->list_key, std::move(items)}};
@@ -91,7 +101,7 @@ void RegisterVersionedRoutes(http::Router& router, const ApiServices& services, 
                 return http::JsonResponse(http::HttpStatus::ok, body);
               },
               openapi::Operation("list" + Noun + "s", "List " + noun + "s", "Every " + noun + " name with its latest version.",
-                                 {{"200", openapi::JsonResponse("The names", NameListSchema(resource->list_key, has_kind))},
+                                 {{"200", openapi::JsonResponse("The names", NameListSchema(resource->list_key, has_kind, resource->list_extras_schema))},
                                   {"404", openapi::ProblemResponse("Unknown kind")}})});
 
   Json post = openapi::Operation(
@@ -124,8 +134,16 @@ void RegisterVersionedRoutes(http::Router& router, const ApiServices& services, 
                 HEVCAL_ASSIGN_OR_RETURN(const auto versions, resource->repository->Versions(*db, kind, name));
                 HEVCAL_ASSIGN_OR_RETURN(const auto latest, resource->repository->Latest(*db, kind, name));
                 // The stored content goes in as the bytes it is (no decoding).
+                std::map<std::int64_t, Json> extras;
+                if (resource->version_extras) {
+                  HEVCAL_ASSIGN_OR_RETURN(extras, resource->version_extras(*db, kind, name));
+                }
                 Json list = Json::array();
-                for (const storage::VersionInfo& info : versions) list.push_back(service::VersionInfoJson(info));
+                for (const storage::VersionInfo& info : versions) {
+                  Json item = service::VersionInfoJson(info);
+                  if (const auto it = extras.find(info.version); it != extras.end()) item.update(it->second);
+                  list.push_back(std::move(item));
+                }
                 Json head = service::VersionInfoJson(latest.info);
                 head["versions"] = std::move(list);
                 std::string body = head.dump();
@@ -138,7 +156,7 @@ void RegisterVersionedRoutes(http::Router& router, const ApiServices& services, 
               openapi::Operation("get" + Noun, "Get a " + noun,
                                  "The latest version (info and `content`) and the info of every version.",
                                  {{"200", openapi::JsonResponse("The latest version and the version list",
-                                                                LatestSchema(resource->content_schema))},
+                                                                LatestSchema(resource->content_schema, resource->version_extras_schema))},
                                   {"404", openapi::ProblemResponse("No such name")}})});
 
   Json get_version = openapi::Operation(

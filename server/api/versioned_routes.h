@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -37,6 +38,15 @@ struct VersionedResource {
       store;
   // Optional: GET .../versions/{v}?resolve=true answers with this instead of the content.
   std::function<Result<nlohmann::json>(storage::Database& db, std::string_view name, std::int64_t version)> resolve;
+  // Optional (maps: source and used_by): more fields for the list's items, by name, and for
+  // GET {name}'s versions[], by version; the schemas list the fields' JSON Schemas.
+  std::function<Result<std::map<std::string, nlohmann::json>>(storage::Database& db, std::string_view kind)>
+      list_extras;
+  std::function<Result<std::map<std::int64_t, nlohmann::json>>(storage::Database& db, std::string_view kind,
+                                                               std::string_view name)>
+      version_extras;
+  nlohmann::json list_extras_schema = nlohmann::json::object();     // {"field": schema, ...}
+  nlohmann::json version_extras_schema = nlohmann::json::object();  // {"field": schema, ...}
   nlohmann::json request_body;    // the OpenAPI requestBody of the POST
   nlohmann::json content_schema;  // the JSON Schema of a stored version's content
   nlohmann::json resolved_schema = nlohmann::json::object();  // of the ?resolve=true answer (with resolve)

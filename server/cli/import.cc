@@ -14,7 +14,14 @@
 // whose data lack required fields (ADVISOR files carry no operating limits) and a CSV in
 // cycles/ without a time column are skipped with a note; any other invalid file is
 // reported as "FILE: /field: reason" and makes the exit status 2.
+// Every stored map records where it came from (map_sources: "contract JSON json/maps/x.json"
+// or "raw grid CSVs maps/engine/x", and the folder), and the output says which each line is.
+// A CSV map folder whose tables and axes equal a contract JSON map's (json/maps is read
+// first) is skipped with a note naming that map: ../shared/data holds the ADVISOR grids
+// both raw and as the contract JSON the demo vehicle uses, and one component stored under
+// two names with different limits is what issue 17 found confusing.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -151,6 +158,33 @@ Result<Json> CsvMapJson(const fs::path& dir, std::string_view kind) {
   return map;
 }
 
+// Whether every table and axis (the array fields) of a map read from grid CSVs equals the
+// same field of a contract JSON map, to 1e-6 relative (the contract JSON rounds to six
+// decimals). Scalars (idle/min/max speed, fuel) may differ: they are what the JSON adds.
+bool SameNumbers(const Json& a, const Json& b) {
+  if (a.is_array()) {
+    if (!b.is_array() || a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (!SameNumbers(a[i], b[i])) return false;
+    }
+    return true;
+  }
+  if (!a.is_number() || !b.is_number()) return a == b;
+  const double x = a.get<double>();
+  const double y = b.get<double>();
+  return std::abs(x - y) <= 1e-6 * std::max({1.0, std::abs(x), std::abs(y)});
+}
+bool SameGrid(const Json& csv_map, const Json& json_map) {
+  if (!json_map.is_object()) return false;
+  bool any = false;
+  for (const auto& [key, value] : csv_map.items()) {
+    if (!value.is_array()) continue;
+    if (!json_map.contains(key) || !SameNumbers(value, json_map[key])) return false;
+    any = true;
+  }
+  return any;
+}
+
 // Walks an import folder, storing each document and counting the outcomes.
 // Thread-compatible.
 class Importer {
@@ -162,15 +196,24 @@ class Importer {
     return !status.issues().empty() && status.issues().front().reason == "missing";
   }
 
-  void Done(const fs::path& path, const Result<storage::PutOutcome>& outcome, std::string_view what) {
+  // `origin`, when given, says what the file is ("contract JSON", "raw grid CSVs").
+  void Done(const fs::path& path, const Result<storage::PutOutcome>& outcome, std::string_view what,
+            std::string_view origin = "") {
     if (!outcome.ok()) {
       ReportError(outcome.status(), path.string());
       ++failed_;
       return;
     }
     std::cout << (outcome->created ? "stored  " : "same    ") << what << " " << outcome->info.name << " v"
-              << outcome->info.version << "  (" << path.string() << ")\n";
+              << outcome->info.version << "  (" << origin << (origin.empty() ? "" : " ") << path.string() << ")\n";
     ++stored_;
+  }
+
+  // The map_sources sentence of a file below the import folder.
+  static std::string Source(const fs::path& dir, const fs::path& path, std::string_view origin,
+                            std::string_view note = "") {
+    return std::string(origin) + " " + path.lexically_relative(dir).generic_string() + ", hevcal import " +
+           dir.generic_string() + std::string(note);
   }
 
   void Skip(const fs::path& path, const Status& why) {
@@ -186,7 +229,9 @@ class Importer {
         continue;
       }
       const std::string kind = body->is_object() ? body->value("kind", "") : "";
-      Done(path, catalog_.StoreMap(db_, kind, "", *body, "import"), kind.empty() ? "map" : kind);
+      auto stored = catalog_.StoreMap(db_, kind, "", *body, "import", Source(dir, path, "contract JSON"));
+      if (stored.ok()) json_maps_.push_back({kind, path, *body, stored->info.name});
+      Done(path, stored, kind.empty() ? "map" : kind, "contract JSON");
     }
     for (const std::string_view kind : {"engine", "motor", "battery"}) {
       for (const fs::path& map_dir : SortedEntries(dir / "maps" / std::string(kind), true)) {
@@ -195,12 +240,28 @@ class Importer {
           Done(map_dir, map.status(), kind);
           continue;
         }
-        auto stored = catalog_.StoreMap(db_, kind, "", *map, "import");
+        // The same grid as a contract JSON map is not stored again under the folder's name:
+        // the JSON is that grid with the operating limits it was chosen with, and a second
+        // map of it (limits from the speed axis) is one an engineer would pick by mistake.
+        const auto same = std::find_if(json_maps_.begin(), json_maps_.end(), [&](const JsonMap& json_map) {
+          return json_map.kind == kind && SameGrid(*map, json_map.body);
+        });
+        if (same != json_maps_.end()) {
+          Skip(map_dir, Status::InvalidArgument("raw grid CSVs with the same grid as the contract JSON " +
+                                                same->path.lexically_relative(dir).generic_string() + " (stored as " +
+                                                std::string(kind) + " " + same->name + ", which adds the operating limits)"));
+          continue;
+        }
+        const bool limits_from_axis = kind == "engine" && !fs::exists(map_dir / "fields.json");
+        auto stored = catalog_.StoreMap(
+            db_, kind, "", *map, "import",
+            Source(dir, map_dir, "raw grid CSVs",
+                   limits_from_axis ? " (min_rpm and max_rpm from the grid's speed axis: not in the data)" : ""));
         if (!stored.ok() && LacksAField(stored.status())) {
           Skip(map_dir, stored.status().WithContext("the CSV data lack a required field; add it in fields.json"));
           continue;
         }
-        Done(map_dir, stored, kind);
+        Done(map_dir, stored, kind, "raw grid CSVs");
       }
     }
     for (const fs::path& path : SortedEntries(dir / "json" / "vehicles", false, ".json")) {
@@ -230,8 +291,16 @@ class Importer {
   int skipped() const { return skipped_; }
 
  private:
+  struct JsonMap {
+    std::string kind;
+    fs::path path;
+    Json body;
+    std::string name;  // as stored
+  };
+
   storage::Database& db_;
   service::Catalog catalog_;
+  std::vector<JsonMap> json_maps_;  // the contract JSON maps stored so far
   int stored_ = 0;
   int failed_ = 0;
   int skipped_ = 0;

@@ -215,11 +215,17 @@ void Catalog::AppendMetrics(std::string& out) const {
 // --- Storing ----------------------------------------------------------------------------
 
 Result<storage::PutOutcome> Catalog::StoreMap(storage::Database& db, std::string_view kind, std::string_view name,
-                                              const Json& input, std::string_view created_by) {
+                                              const Json& input, std::string_view created_by,
+                                              std::string_view source) {
   HEVCAL_ASSIGN_OR_RETURN(const Json canonical, CanonicalMap(kind, name, input));
   const std::string stored_name = canonical.at("name").get<std::string>();
   return InWriteTransaction(db, [&]() -> Result<storage::PutOutcome> {
-    return storage::MapRepository().Put(db, kind, stored_name, CanonicalBytes(canonical), created_by);
+    HEVCAL_ASSIGN_OR_RETURN(storage::PutOutcome outcome,
+                            storage::MapRepository().Put(db, kind, stored_name, CanonicalBytes(canonical), created_by));
+    if (!source.empty()) {
+      HEVCAL_RETURN_IF_ERROR(storage::RecordMapSource(db, kind, stored_name, outcome.info.version, source));
+    }
+    return outcome;
   });
 }
 
@@ -260,7 +266,7 @@ Result<storage::PutOutcome> Catalog::StoreVehicle(storage::Database& db, std::st
           ref.version = latest->info.version;
         }
       } else {
-        auto stored = StoreMap(db, key, "", *it, created_by);
+        auto stored = StoreMap(db, key, "", *it, created_by, "inline in vehicle '" + vehicle_name + "'");
         if (!stored.ok()) return stored.status().Prefixed(pointer);
         ref.name = stored->info.name;
         ref.version = stored->info.version;

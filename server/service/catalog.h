@@ -70,8 +70,10 @@ class Catalog {
   // --- Storing ---------------------------------------------------------------------------
   // Each runs its own write transaction unless `db` is already inside one. `name`, when not
   // empty, must equal the body's "name" (which it fills in when absent).
+  // `source` says where the content came from (migrations/0007: "JSON upload", "contract
+  // JSON json/maps/x.json, hevcal import ..."); recorded with the version unless it has one.
   Result<storage::PutOutcome> StoreMap(storage::Database& db, std::string_view kind, std::string_view name,
-                                       const Json& body, std::string_view created_by);
+                                       const Json& body, std::string_view created_by, std::string_view source = "");
   Result<storage::PutOutcome> StoreVehicle(storage::Database& db, std::string_view name, const Json& body,
                                            std::string_view created_by);
   Result<storage::PutOutcome> StoreCycle(storage::Database& db, std::string_view name, const Json& body,

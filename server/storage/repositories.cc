@@ -90,4 +90,37 @@ Result<std::vector<MapRef>> VehicleMaps(Database& db, std::string_view vehicle_n
   return refs;
 }
 
+Status RecordMapSource(Database& db, std::string_view kind, std::string_view name, std::int64_t version,
+                       std::string_view source) {
+  HEVCAL_ASSIGN_OR_RETURN(Statement insert,
+                          db.Prepare("INSERT OR IGNORE INTO map_sources (kind, name, version, source) "
+                                     "VALUES (?1, ?2, ?3, ?4)"));
+  insert.BindAll(kind, name, version, source);
+  return insert.Run();
+}
+
+Result<std::vector<MapVersionUse>> MapVersionUses(Database& db, std::string_view kind) {
+  // One row per (version, vehicle) with the version's source; a version no vehicle pins has one row.
+  HEVCAL_ASSIGN_OR_RETURN(
+      Statement select,
+      db.Prepare("SELECT m.name, m.version, s.source, u.vehicle_name, u.vehicle_version FROM maps m "
+                 "LEFT JOIN map_sources s ON s.kind = m.kind AND s.name = m.name AND s.version = m.version "
+                 "LEFT JOIN vehicle_maps u ON u.kind = m.kind AND u.map_name = m.name AND u.map_version = m.version "
+                 "WHERE m.kind = ?1 "
+                 "ORDER BY m.name, m.version, u.vehicle_name, u.vehicle_version"));
+  select.BindAll(kind);
+  std::vector<MapVersionUse> uses;
+  while (true) {
+    HEVCAL_ASSIGN_OR_RETURN(const bool row, select.Step());
+    if (!row) break;
+    const std::string name = select.ColumnString(0);
+    const std::int64_t version = select.ColumnInt(1);
+    if (uses.empty() || uses.back().name != name || uses.back().version != version) {
+      uses.push_back({name, version, select.ColumnIsNull(2) ? std::string() : select.ColumnString(2), {}});
+    }
+    if (!select.ColumnIsNull(3)) uses.back().vehicles.emplace_back(select.ColumnString(3), select.ColumnInt(4));
+  }
+  return uses;
+}
+
 }  // namespace hevcal::storage

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/status.h"
@@ -44,6 +45,22 @@ Status RecordVehicleMaps(Database& db, std::string_view vehicle_name,
                          std::int64_t vehicle_version, const std::vector<MapRef>& maps);
 Result<std::vector<MapRef>> VehicleMaps(Database& db, std::string_view vehicle_name,
                                         std::int64_t vehicle_version);
+
+// Where a map version came from (migrations/0007), written with the version inside its
+// write transaction; a version that has a source keeps its first one.
+Status RecordMapSource(Database& db, std::string_view kind, std::string_view name, std::int64_t version,
+                       std::string_view source);
+
+// What the maps list says of each version of a kind: its source (empty when none was
+// recorded) and the vehicle versions that pin it.
+struct MapVersionUse {
+  std::string name;
+  std::int64_t version = 0;
+  std::string source;
+  std::vector<std::pair<std::string, std::int64_t>> vehicles;  // (name, version), sorted
+};
+// Every version of `kind`, by name and version.
+Result<std::vector<MapVersionUse>> MapVersionUses(Database& db, std::string_view kind);
 
 // The file a test-run version was decoded from (inside its write transaction; a version
 // that already has its file keeps it).

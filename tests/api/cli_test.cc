@@ -25,11 +25,47 @@ TEST(HevcalCli, ImportLoadsTheSharedDataAndIsIdempotent) {
   std::vector<std::string> engines;
   const Json maps = server.Get("/api/v1/maps/engine").Json()["maps"];
   for (const Json& map : maps) engines.push_back(map["name"]);
-  EXPECT_EQ(engines, (std::vector<std::string>{"advisor_fc_si95_saturn_1p9l", "saturn-1p9l"}));
+  // Issue 17: the raw ADVISOR grids are the contract JSON maps' grids, so they are not
+  // stored a second time under the folder's name (limits from the speed axis); the import
+  // says so, and each map says where it came from and which vehicle uses it.
+  EXPECT_EQ(engines, (std::vector<std::string>{"saturn-1p9l"}));
+  EXPECT_NE(first.out.find("stored  engine saturn-1p9l v1  (contract JSON " + shared + "/json/maps/engine-saturn-1p9l.json)"),
+            std::string::npos) << first.out;
+  EXPECT_NE(first.err.find("skipped " + shared + "/maps/engine/advisor_fc_si95_saturn_1p9l: raw grid CSVs with the same "
+                           "grid as the contract JSON json/maps/engine-saturn-1p9l.json (stored as engine saturn-1p9l"),
+            std::string::npos) << first.err;
+  EXPECT_NE(first.err.find("skipped " + shared + "/maps/motor/advisor_mc_pm100_uqm: raw grid CSVs with the same grid"),
+            std::string::npos) << first.err;
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0]["sources"]["1"], "contract JSON json/maps/engine-saturn-1p9l.json, hevcal import " + shared);
+  EXPECT_EQ(maps[0]["used_by"], Json::parse(R"([{"name":"p3-camaro-demo","version":1,"map_version":1}])"));
+  const Json motors = server.Get("/api/v1/maps/motor").Json()["maps"];
+  ASSERT_EQ(motors.size(), 1u) << motors.dump();
+  EXPECT_EQ(motors[0]["name"], "uqm-pm100");
   EXPECT_EQ(server.Get("/api/v1/vehicles/p3-camaro-demo/versions/1").status, 200);
   const Json cycles = server.Get("/api/v1/cycles").Json()["cycles"];
   EXPECT_EQ(cycles.size(), 5u);
   EXPECT_EQ(server.Get("/api/v1/cycles/udds/versions/1").Json()["time_s"].size(), 1370u);
+}
+
+// Raw grid CSVs without a contract JSON of the same grid are stored, and say so: their
+// speed limits come from the grid's speed axis.
+TEST(HevcalCli, ImportStoresRawGridCsvsThatNoContractJsonHoldsAndRecordsWhereFrom) {
+  TestServer server;
+  const std::string dir = server.dir() + "/import";
+  const std::string from = std::string(HEVCAL_SHARED_DIR) + "/data/maps/engine/advisor_fc_si95_saturn_1p9l";
+  std::filesystem::create_directories(dir + "/maps/engine");
+  std::filesystem::copy(from, dir + "/maps/engine/raw-saturn");
+  const CliResult result = server.RunCli({"import", dir, "--db", server.db_path()});
+  ASSERT_EQ(result.exit_code, 0) << result.out << result.err;
+  EXPECT_NE(result.out.find("stored  engine raw-saturn v1  (raw grid CSVs " + dir + "/maps/engine/raw-saturn)"),
+            std::string::npos) << result.out;
+  server.Start();
+  const Json maps = server.Get("/api/v1/maps/engine").Json()["maps"];
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0]["sources"]["1"], "raw grid CSVs maps/engine/raw-saturn, hevcal import " + dir +
+                                         " (min_rpm and max_rpm from the grid's speed axis: not in the data)");
+  EXPECT_EQ(maps[0]["used_by"], Json::array());
 }
 
 TEST(HevcalCli, ImportReportsABadFileWithExitCode2) {

@@ -1,5 +1,6 @@
 // Maps over HTTP: JSON and CSV uploads, read-back, idempotence, versioning.
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -205,6 +206,44 @@ TEST_F(ApiTest, CsvUploadOfTheSharedMotorFolder) {
   ASSERT_EQ(created.status, 201) << created.body;
   const Json json_map = Json::parse(ReadShared(kMotorJson));
   EXPECT_EQ(JsonDifference(json_map, server().Get("/api/v1/maps/motor/uqm-pm100/versions/1").Json(), 1e-6, 1e-6), "");
+}
+
+// Issue 17: which map is which. Each version records where it came from (a JSON upload, a
+// grid CSV upload and its files, inline in a vehicle) and the list and a name's versions
+// say which vehicle versions pin it.
+TEST_F(ApiTest, TheMapsListSaysWhereEachVersionCameFromAndWhichVehiclesUseIt) {
+  const MultipartBody form = SharedEngineForm();
+  ASSERT_EQ(server().Post("/api/v1/maps/engine/saturn-csv", form.body, form.content_type).status, 201);
+  ASSERT_EQ(server().Post("/api/v1/maps/engine/saturn-1p9l", ReadShared(kEngineJson), "application/json").status, 201);
+  // The demo vehicle holds its maps inline: its engine is the JSON map's content (v1, same
+  // content), its motor and battery become new map versions stored inline.
+  const HttpResult vehicle = server().Post("/api/v1/vehicles/p3-camaro-demo",
+                                           ReadShared("data/json/vehicles/p3-camaro-demo.json"), "application/json");
+  ASSERT_EQ(vehicle.status, 201) << vehicle.body;
+
+  const HttpResult list = server().Get("/api/v1/maps/engine");
+  ASSERT_EQ(list.status, 200) << list.body;
+  const Json maps = list.Json()["maps"];
+  std::map<std::string, Json> by_name;
+  for (const Json& item : maps) by_name[item["name"]] = item;
+  ASSERT_EQ(by_name.size(), 2u) << list.body;
+  EXPECT_EQ(by_name["saturn-1p9l"]["used_by"],
+            Json::parse(R"([{"name":"p3-camaro-demo","version":1,"map_version":1}])"));
+  EXPECT_EQ(by_name["saturn-1p9l"]["sources"]["1"], "JSON upload by engineer");
+  EXPECT_EQ(by_name["saturn-csv"]["used_by"], Json::array());
+  EXPECT_EQ(by_name["saturn-csv"]["sources"]["1"],
+            "grid CSV upload by engineer (fuel_gps: fuel_rate_g_per_s.csv, max_torque_nm: max_torque.csv)");
+
+  const Json motor = server().Get("/api/v1/maps/motor/uqm-pm100").Json();
+  ASSERT_EQ(motor["versions"].size(), 1u) << motor.dump();
+  EXPECT_EQ(motor["versions"][0]["source"], "inline in vehicle 'p3-camaro-demo'");
+  EXPECT_EQ(motor["versions"][0]["used_by"], Json::parse(R"([{"name":"p3-camaro-demo","version":1}])"));
+  const Json csv = server().Get("/api/v1/maps/engine/saturn-csv").Json();
+  EXPECT_EQ(csv["versions"][0]["used_by"], Json::array());
+
+  // A refused upload records no source (nothing is stored).
+  ASSERT_EQ(server().Post("/api/v1/maps/engine/broken", R"({"speed_rpm":[1000,900]})", "application/json").status, 400);
+  EXPECT_EQ(server().Get("/api/v1/maps/engine").Json()["maps"].size(), 2u);
 }
 
 }  // namespace

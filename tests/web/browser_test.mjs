@@ -830,6 +830,30 @@ async function main() {
       await page.waitForURL(/#\/calibrations\/p3-web-aecms\/1$/);
       await screenshot(page, 'study-calibrated-version');
     });
+
+    // opmaps (issue 17): which map is which. saturn-1p9l v1 came from the grid CSVs dropped
+    // above; the demo vehicle's inline engine (the contract JSON, fuel rounded to 6 decimals)
+    // became v2, the version the vehicles use.
+    await run('the maps list says where each map came from and which vehicles use it', async () => {
+      await page.goto(`${base}/#/maps`);
+      const row = page.locator('[data-testid=maps-engine] tr[data-name="saturn-1p9l"]');
+      await row.waitFor();
+      await page.waitForFunction(() => !document.querySelector('[data-testid=maps-engine] tr[data-name="saturn-1p9l"]').textContent.includes('…'));
+      const cells = await row.locator('td').allTextContents();
+      check(cells[1] === '2', `saturn-1p9l latest version 2 (${cells})`);
+      check(cells[3] === "inline in vehicle 'p3-camaro-demo'", `the latest version's source (${cells[3]})`);
+      check(/^p3-camaro-demo v1 \(map v2\)/.test(cells[4]) && !cells[4].includes('(map v1)'), `used by (${cells[4]})`);
+      const motor = await page.locator('[data-testid=maps-motor] tr[data-name="uqm-pm100"] td').allTextContents();
+      check(/^JSON upload by releaser$/.test(motor[3]) && motor[4].startsWith('p3-camaro-demo v1 (map v1)'), `motor provenance (${motor})`);
+      await screenshot(page, 'maps-provenance');
+      await page.goto(`${base}/#/maps/engine/saturn-1p9l/1`);
+      const v1 = await page.locator('[data-testid=map-provenance]').textContent();
+      check(v1 === 'Source: grid CSV upload by releaser (fuel_gps: fuel_rate_g_per_s.csv, max_torque_nm: max_torque.csv). '
+        + 'Used by: no vehicle.', `v1's provenance (${v1})`);
+      const options = await page.locator('#map-version option').allTextContents();
+      check(options.some((o) => o.startsWith('v2') && o.includes('used by p3-camaro-demo v1')), `the version list (${options})`);
+      await screenshot(page, 'map-provenance');
+    });
   }
 
   await run('a viewer signs in, sees the role and no upload or release controls', async () => {

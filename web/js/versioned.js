@@ -5,14 +5,15 @@ import {h, mount, table, fmtDate, errorBox} from './dom.js';
 
 // url: the list endpoint; key: the array's key in its answer; base: the page hash prefix
 // of one item ('#/cycles'); noun: for the empty text. extra: {headers: [..], cells(item) ->
-// Promise<[text..]>} adds columns filled in as each item's cells resolve.
+// Promise<[text..]>, text: false} adds columns filled in as each item's cells resolve (numbers,
+// right-aligned, unless `text`).
 export function versionedList({url, key, base, noun, extra = null}) {
   const el = h('div', {});
   const refresh = async () => {
     try {
       const items = (await getJson(url))[key];
       const rows = items.map((item) => {
-        const more = extra ? extra.headers.map(() => h('td', {class: 'num'}, '…')) : [];
+        const more = extra ? extra.headers.map(() => h('td', {class: extra.text ? 'text' : 'num'}, '…')) : [];
         if (extra) {
           extra.cells(item).then((values) => values.forEach((v, i) => { more[i].textContent = v; }),
             () => more.forEach((td) => { td.textContent = '—'; }));

@@ -1,4 +1,5 @@
-// Maps: the stored engine, motor and battery maps with their versions, the upload panel,
+// Maps: the stored engine, motor and battery maps with their versions (each with where it
+// came from and the vehicles that use it), the upload panel,
 // and one map version as a plot (engine efficiency or BSFC, motor efficiency, filled up to
 // the torque curves; battery OCV and resistance) with its scalars, and on engine and motor
 // maps a run's operating points (time-weighted, whole run or one segment; ?run=ID).
@@ -11,9 +12,19 @@ import {normaliseSeries} from '../timeseries.js';
 
 const KINDS = ['engine', 'motor', 'battery'];
 
+// Which map is which (issue 17): where the latest version came from, and the vehicle
+// versions that pin a version of the map.
+export function usedByText(usedBy) {
+  if (!usedBy || !usedBy.length) return 'no vehicle';
+  return usedBy.map((u) => `${u.name} v${u.version}${u.map_version ? ` (map v${u.map_version})` : ''}`).join(', ');
+}
+const sourceText = (source) => source || 'not recorded';
+
 async function renderList(container) {
+  const provenance = {headers: ['Source (latest version)', 'Used by'], text: true,
+    cells: async (item) => [sourceText(item.sources?.[item.latest_version]), usedByText(item.used_by)]};
   const lists = KINDS.map((kind) => versionedList({url: `/api/v1/maps/${kind}`, key: 'maps', base: `#/maps/${kind}`,
-    noun: `${kind} maps`}));
+    noun: `${kind} maps`, extra: provenance}));
   const refresh = () => Promise.all(lists.map((list) => list.refresh()));
   mount(container, h('h1', {}, 'Maps'),
     h('div', {class: 'two-col'},
@@ -93,7 +104,10 @@ async function renderMap(container, {kind, name, version}, query) {
   const map = v === info.version ? info.content : await getJson(`/api/v1/maps/${kind}/${enc(name)}/versions/${v}`);
   const versionSelect = h('select', {id: 'map-version'},
     info.versions.slice().reverse().map((x) => h('option', {value: x.version, selected: x.version === v},
-      `v${x.version} — ${fmtDate(x.created_at)} by ${x.created_by}`)));
+      `v${x.version} — ${fmtDate(x.created_at)} by ${x.created_by} — used by ${usedByText(x.used_by)}`)));
+  const shown = info.versions.find((x) => x.version === v) || {};
+  const provenance = h('p', {class: 'hint', 'data-testid': 'map-provenance'},
+    `Source: ${sourceText(shown.source)}. Used by: ${usedByText(shown.used_by)}.`);
   versionSelect.addEventListener('change', () => {
     location.hash = `#/maps/${kind}/${enc(name)}/${versionSelect.value}`;
   });
@@ -151,7 +165,8 @@ async function renderMap(container, {kind, name, version}, query) {
     h('h1', {}, `${kind} map ${name}`),
     h('div', {class: 'toolbar'}, h('label', {for: 'map-version'}, 'Version'), versionSelect,
       viewSelect ? [h('label', {for: 'map-view'}, 'Show'), viewSelect] : null,
-      h('span', {class: 'hint'}, `sha256 ${String(info.versions.find((x) => x.version === v)?.sha256 || '').slice(0, 12)}…`)),
+      h('span', {class: 'hint'}, `sha256 ${String(shown.sha256 || '').slice(0, 12)}…`)),
+    provenance,
     h('div', {class: 'two-col wide-left'},
       h('section', {class: 'card'}, controls ? [controls.el, pointsNote] : null, plot),
       h('section', {class: 'card', 'aria-labelledby': 'scalars-title'}, h('h2', {id: 'scalars-title'}, 'Parameters'),
