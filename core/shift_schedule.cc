@@ -143,10 +143,10 @@ int ShiftLookup::MapGear(double app, double v, double soc) const {
 }
 
 Status ValidateShiftLogicParams(const ShiftLogicParams& p) {
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_time_in_gear_s", p.min_time_in_gear_s, 0, 3600));
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/kickdown_horizon_s", p.kickdown_horizon_s, 0, 3600));
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/upshift_torque_reserve", p.upshift_torque_reserve, 0, 10));
-  return Status::Ok();
+  Status status = CheckScalar("/min_time_in_gear_s", p.min_time_in_gear_s, 0, 3600);  // every bad one at once
+  status.Update(CheckScalar("/kickdown_horizon_s", p.kickdown_horizon_s, 0, 3600));
+  status.Update(CheckScalar("/upshift_torque_reserve", p.upshift_torque_reserve, 0, 10));
+  return status;
 }
 
 std::vector<GearSpeedWindow> GearSpeedWindows(const Vehicle& vehicle) {

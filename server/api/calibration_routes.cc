@@ -6,8 +6,10 @@
 // diff of two versions. Vehicle tokens read released versions only.
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "server/api/calibration_diff.h"
 #include "server/api/route_util.h"
@@ -408,6 +410,20 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 // A vehicle token sees the names with a released version, and no drafts:
                 // its latest version is the newest released one.
                 const bool vehicle = IsVehicle(context);
+                // The latest version's latest validation, small (issue 17): no report.
+                std::map<std::pair<std::string, std::int64_t>, Json> validations;
+                if (!vehicle) {
+                  HEVCAL_ASSIGN_OR_RETURN(const auto overviews, storage::LatestValidationOverviews(*db));
+                  for (const storage::ValidationOverview& o : overviews) {
+                    validations[{o.name, o.version}] = {{"job_id", o.job_id},
+                                                        {"passed", o.passed},
+                                                        {"own_vehicle", o.own_vehicle},
+                                                        {"cases", o.cases},
+                                                        {"failed_cases", o.failed_cases},
+                                                        {"created_at", o.created_at},
+                                                        {"gap_to_dp", Json::parse(o.gaps, nullptr, false)}};
+                  }
+                }
                 Json items = Json::array();
                 for (const storage::CalibrationName& n : names) {
                   if (vehicle && n.released_version <= 0) continue;
@@ -420,15 +436,21 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                                    {"updated_at", n.updated_at},
                                    {"state", vehicle ? "released" : n.latest_state},
                                    {"soc_dependent", vehicle ? Json(nullptr) : Json(n.soc_dependent)},
-                                   {"vehicle", has_vehicle ? source["vehicle"] : Json(nullptr)}});
+                                   {"vehicle", has_vehicle ? source["vehicle"] : Json(nullptr)},
+                                   {"validation", Json(nullptr)}});
+                  if (const auto it = validations.find({n.name, n.latest_version}); it != validations.end()) {
+                    items.back()["validation"] = it->second;
+                  }
                 }
                 return http::JsonResponse(http::HttpStatus::ok, Json{{"calibrations", std::move(items)}});
               },
               openapi::Operation("listCalibrations", "List calibrations",
                                  "Every calibration name with its latest and newest released version, and the latest version's "
-                                 "state, vehicle (source) and whether it is SOC-dependent (3-D). Vehicle tokens: the "
-                                 "names with a released version only, latest_version = the newest released one "
-                                 "(vehicle and soc_dependent null).",
+                                 "state, vehicle (source), whether it is SOC-dependent (3-D) and its latest validation "
+                                 "(validate job, pass/fail, cases and failed cases, the gap to the DP optimum of the "
+                                 "cases that recorded one; null when never validated; the report itself is on the "
+                                 "version). Vehicle tokens: the names with a released version only, latest_version = "
+                                 "the newest released one (vehicle, soc_dependent and validation null).",
                                  {{"200", openapi::JsonResponse("The names", openapi::Ref("CalibrationList"))}})});
 
   Json upload = openapi::Operation(
@@ -438,7 +460,7 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
       "the existing version. ?note= adds a note. Generate jobs store versions the same way.",
       {{"201", openapi::JsonResponse("A new draft version", openapi::Ref("CalibrationVersion"))},
        {"200", openapi::JsonResponse("The same content was already stored", openapi::Ref("CalibrationVersion"))},
-       {"400", openapi::ProblemResponse("Invalid calibration; `errors` names the field")}});
+       {"400", openapi::ProblemResponse("Invalid calibration; `errors` lists every bad field at once (a name other than the URL's, unknown members, the schedule's, torque split's and shift logic's fields)")}});
   upload["requestBody"] = {{"required", true}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}};
   upload["parameters"] = Json::array({openapi::QueryParameter("note", "a note stored with the version", Json{{"type", "string"}})});
   router.Add({http::Verb::post, base + "/{name}", auth::Access::kWrite,
@@ -446,10 +468,16 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 const std::string name(context.Param("name"));
                 HEVCAL_RETURN_IF_ERROR(storage::ValidateResourceName(name));
                 HEVCAL_ASSIGN_OR_RETURN(const Json body, ParseJsonBody(context));
-                HEVCAL_ASSIGN_OR_RETURN(codec::CalibrationDocument document, codec::CalibrationDocumentFromJson(body));
-                if (!document.calibration.name.empty() && document.calibration.name != name) {
-                  return Status::FieldError("/name", "must equal the name in the URL ('" + name + "')");
+                // Every bad field at once: the name against the URL's, then the document's.
+                Status errors;
+                if (body.is_object() && body.contains("name") && body["name"].is_string() && body["name"] != name) {
+                  errors = Status::FieldError("/name", "the document names '" + body["name"].get<std::string>() +
+                                                          "'; must equal the name in the URL ('" + name + "')");
                 }
+                auto decoded = codec::CalibrationDocumentFromJson(body);
+                errors.Update(decoded.status());
+                HEVCAL_RETURN_IF_ERROR(errors);
+                codec::CalibrationDocument document = std::move(decoded).value();
                 document.calibration.name = name;
                 storage::NewCalibration calibration;
                 calibration.name = name;

@@ -147,18 +147,24 @@ Result<CalibrationDocument> CalibrationDocumentFromJson(const Json& j) {
     d.source = std::move(s.source);
     return d;
   }
+  // Every section is read even when another failed, so an upload lists every bad field
+  // at once (issue 17): the reader's issues, then the schedule's, the torque split's and
+  // the shift logic's.
   ObjectReader r(j, "");
   CalibrationDocument d;
+  Status sections;
   const std::string k = r.String("kind");
   if (r.ok() && k != "calibration") r.Fail("kind", "must be \"calibration\" or \"shift_schedule\", got \"" + k + "\"");
   d.calibration.name = r.StringOr("name", "");
-  if (!r.ok()) return r.Finish();
   const Json* schedule = r.Raw("schedule");
-  if (schedule == nullptr) return Status::FieldError("/schedule", "missing");
-  auto s = ScheduleDocumentFromJson(*schedule);
-  if (!s.ok()) return s.status().Prefixed("/schedule");
-  d.calibration.schedule = std::move(s->schedule);
-  d.schedule_params = std::move(s->params);
+  if (schedule == nullptr) {
+    sections.Update(Status::FieldError("/schedule", "missing"));
+  } else if (auto s = ScheduleDocumentFromJson(*schedule); !s.ok()) {
+    sections.Update(s.status().Prefixed("/schedule"));
+  } else {
+    d.calibration.schedule = std::move(s->schedule);
+    d.schedule_params = std::move(s->params);
+  }
   r.Object("shift_logic", false, [&](ObjectReader& o) {
     ShiftLogicParams& sl = d.calibration.shift_logic;
     sl.min_time_in_gear_s = o.NumberOr("min_time_in_gear_s", sl.min_time_in_gear_s);
@@ -167,15 +173,18 @@ Result<CalibrationDocument> CalibrationDocumentFromJson(const Json& j) {
   });
   if (const Json* ts = r.Raw("torque_split")) {
     auto p = TorqueSplitParamsFromJson(*ts, "/torque_split");
-    if (!p.ok()) return p.status();
-    d.calibration.torque_split = std::move(p).value();
+    if (p.ok()) d.calibration.torque_split = std::move(p).value();
+    else sections.Update(p.status());
   }
   if (const Json* src = r.Raw("source")) {
-    if (!src->is_object()) return Status::FieldError("/source", "expected an object, got " + JsonTypeName(*src));
-    d.source = *src;
+    if (src->is_object()) d.source = *src;
+    else sections.Update(Status::FieldError("/source", "expected an object, got " + JsonTypeName(*src)));
   }
-  HEVCAL_RETURN_IF_ERROR(r.Finish());
-  HEVCAL_RETURN_IF_ERROR(ValidateShiftLogicParams(d.calibration.shift_logic).Prefixed("/shift_logic"));
+  Status all = r.Finish();
+  // The shift logic's ranges, once its numbers were read.
+  if (all.ok()) sections.Update(ValidateShiftLogicParams(d.calibration.shift_logic).Prefixed("/shift_logic"));
+  all.Update(sections);
+  HEVCAL_RETURN_IF_ERROR(all);
   return d;
 }
 

@@ -66,4 +66,39 @@ Result<ValidationRecord> LatestValidation(Database& db, std::string_view name, s
   return ReadValidation(select);
 }
 
+Result<std::vector<ValidationOverview>> LatestValidationOverviews(Database& db) {
+  HEVCAL_ASSIGN_OR_RETURN(
+      Statement select,
+      db.Prepare("SELECT v.name, v.version, v.job_id, v.passed, v.vehicle_mismatch IS NULL, "
+                 "json_array_length(v.report, '$.cases'), "
+                 "(SELECT count(*) FROM json_each(v.report, '$.cases') c "
+                 " WHERE json_extract(c.value, '$.passed') = 0), "
+                 "v.created_at, "
+                 "(SELECT json_group_array(json_object('cycle', json_extract(c.value, '$.cycle'), "
+                 "   'initial_soc_pct', json_extract(c.value, '$.initial_soc_pct'), "
+                 "   'gap_to_dp_pct', json_extract(c.value, '$.gap_to_dp_pct'))) "
+                 " FROM json_each(v.report, '$.cases') c WHERE json_extract(c.value, '$.gap_to_dp_pct') IS NOT NULL) "
+                 "FROM calibration_validations v "
+                 "WHERE v.job_id = (SELECT max(w.job_id) FROM calibration_validations w "
+                 "                  WHERE w.name = v.name AND w.version = v.version) "
+                 "ORDER BY v.name, v.version"));
+  std::vector<ValidationOverview> overviews;
+  while (true) {
+    HEVCAL_ASSIGN_OR_RETURN(const bool row, select.Step());
+    if (!row) break;
+    ValidationOverview o;
+    o.name = select.ColumnString(0);
+    o.version = select.ColumnInt(1);
+    o.job_id = select.ColumnInt(2);
+    o.passed = select.ColumnInt(3) != 0;
+    o.own_vehicle = select.ColumnInt(4) != 0;
+    o.cases = select.ColumnInt(5);
+    o.failed_cases = select.ColumnInt(6);
+    o.created_at = select.ColumnString(7);
+    o.gaps = select.ColumnIsNull(8) ? "[]" : select.ColumnString(8);
+    overviews.push_back(std::move(o));
+  }
+  return overviews;
+}
+
 }  // namespace hevcal::storage

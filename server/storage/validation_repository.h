@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/status.h"
 #include "server/storage/database.h"
@@ -38,6 +39,22 @@ Result<ValidationRecord> PutValidation(Database& db, const ValidationRecord& rec
 Result<ValidationRecord> LatestValidation(Database& db, std::string_view name, std::int64_t version);
 // The validation of a job; kNotFound when it has none.
 Result<ValidationRecord> GetValidation(Database& db, std::int64_t job_id);
+
+// What the calibrations list shows of a version's latest validation (issue 17): small, read
+// from the stored report in SQL without decoding it.
+struct ValidationOverview {
+  std::string name;  // the calibration
+  std::int64_t version = 0;
+  std::int64_t job_id = 0;
+  bool passed = false;
+  bool own_vehicle = true;  // false: run on another vehicle (allow_other_vehicle)
+  std::int64_t cases = 0;
+  std::int64_t failed_cases = 0;
+  std::string created_at;
+  std::string gaps;  // JSON array [{"cycle","initial_soc_pct","gap_to_dp_pct"}] of the cases that recorded one
+};
+// The latest validation of every version that has one, by name and version.
+Result<std::vector<ValidationOverview>> LatestValidationOverviews(Database& db);
 
 }  // namespace hevcal::storage
 

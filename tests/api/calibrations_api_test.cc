@@ -377,6 +377,36 @@ TEST_F(CalibrationApiTest, UploadedVersionsAreImmutableNumberedAndDiffable) {
   EXPECT_EQ(server().Get("/api/v1/calibrations").Json()["calibrations"][0]["released_version"], 2);
 }
 
+// Issue 17: an upload lists every bad field at once (the page shows each at its field),
+// and stores nothing.
+TEST_F(CalibrationApiTest, AnUploadListsEveryBadFieldAtOnceAndStoresNothing) {
+  ASSERT_EQ(GenerateCalibration(server(), kCal, false), 1);
+  Json calibration = server().Get(Base(1)).Json()["calibration"];
+  calibration["name"] = "other";
+  calibration["schedule"]["gear_map"][0][0][0] = 42;
+  calibration["shift_logic"]["min_time_in_gear_s"] = -1;
+  calibration["shift_logic"]["upshift_torque_reserve"] = 99;
+  calibration["surplus"] = 1;
+  const HttpResult invalid = server().Post(std::string("/api/v1/calibrations/") + kCal, calibration.dump(), "application/json");
+  ASSERT_EQ(invalid.status, 400) << invalid.body;
+  std::vector<std::string> pointers;
+  const Json errors = invalid.Json()["errors"];
+  for (const Json& error : errors) pointers.push_back(error["pointer"]);
+  EXPECT_EQ(pointers, (std::vector<std::string>{"/name", "/surplus", "/schedule/gear_map/0/0/0"})) << invalid.body;
+  // Once the document reads, the shift logic's two bad ranges come together.
+  calibration["name"] = kCal;
+  calibration.erase("surplus");
+  calibration["schedule"]["gear_map"][0][0][0] = 1;
+  const HttpResult logic = server().Post(std::string("/api/v1/calibrations/") + kCal, calibration.dump(), "application/json");
+  ASSERT_EQ(logic.status, 400) << logic.body;
+  pointers.clear();
+  const Json logic_errors = logic.Json()["errors"];
+  for (const Json& error : logic_errors) pointers.push_back(error["pointer"]);
+  EXPECT_EQ(pointers, (std::vector<std::string>{"/shift_logic/min_time_in_gear_s", "/shift_logic/upshift_torque_reserve"}))
+      << logic.body;
+  EXPECT_EQ(server().Get(std::string("/api/v1/calibrations/") + kCal).Json()["versions"].size(), 1u);
+}
+
 TEST_F(CalibrationApiTest, PlotsAreSvgForAnySocLayer) {
   ASSERT_EQ(GenerateCalibration(server(), kCal, true), 1);
   for (const std::string plot : {"shift-lines.svg", "gear-map.svg"}) {

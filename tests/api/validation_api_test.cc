@@ -3,6 +3,7 @@
 // validation, and a release refused (409 listing the failing checks) unless that
 // validation passed on the calibration's own vehicle or the releaser gives a reason.
 #include <fstream>
+#include <map>
 #include <string>
 #include <unistd.h>
 
@@ -210,6 +211,15 @@ TEST_F(ValidationApiTest, AValidationOnAnotherVehicleNeedsTheFlagAndOpensNoGate)
   EXPECT_EQ(run.Json()["vehicle"]["name"], "p3-heavy");
   EXPECT_EQ(run.Json()["vehicle_mismatch"], job["result"]["vehicle_mismatch"]);
 
+  // Issue 17: the calibrations list says the latest validation ran on another vehicle.
+  const auto listed = [&]() {
+    const Json items = server().Get("/api/v1/calibrations").Json()["calibrations"];
+    return items.at(0)["validation"];
+  };
+  EXPECT_EQ(listed()["own_vehicle"], false) << listed().dump();
+  EXPECT_EQ(listed()["job_id"], job["id"]);
+  EXPECT_EQ(listed()["gap_to_dp"], Json::array());
+
   const HttpResult refused = Release("own", 1, {{"note", "heavy car passed"}});
   EXPECT_EQ(refused.status, 409) << refused.body;
   EXPECT_NE(refused.Json()["errors"][0]["detail"].get<std::string>().find("ran on another vehicle"),
@@ -219,6 +229,8 @@ TEST_F(ValidationApiTest, AValidationOnAnotherVehicleNeedsTheFlagAndOpensNoGate)
   const Json own = Validate({{"calibration", "own"}, {"vehicle", {{"name", kDemoVehicle}, {"version", 1}}}});
   ASSERT_EQ(own["status"], "succeeded") << own.dump();
   EXPECT_FALSE(own["result"].contains("vehicle_mismatch"));
+  EXPECT_EQ(listed()["own_vehicle"], true);
+  EXPECT_EQ(listed()["job_id"], own["id"]);
   EXPECT_EQ(Release("own", 1, {{"note", "own car passed"}}).status, 200);
 }
 
@@ -242,6 +254,29 @@ TEST(ValidationGapToDp, IsReportedPerCaseWhenTheDeploymentAsksAndNeverGates) {
   EXPECT_EQ(gap["measured"], c["gap_to_dp_pct"]);
   EXPECT_LT(c["dp_fuel_g"].get<double>(), server.Get(c["run"].get<std::string>()).Json()["summary"]["fuel_g"].get<double>());
   EXPECT_TRUE(job["result"]["passed"].get<bool>()) << job["result"]["failures"];
+
+  // Issue 17: the calibrations list shows the latest validation and its gap, small (no
+  // report); a version never validated has null.
+  ASSERT_EQ(GenerateCalibration(server, "unvalidated", /*soc_dependent=*/true), 1);
+  const HttpResult list = server.Get("/api/v1/calibrations");
+  ASSERT_EQ(list.status, 200);
+  EXPECT_LT(list.body.size(), 1500u) << list.body;
+  std::map<std::string, Json> by_name;
+  const Json items = list.Json()["calibrations"];
+  for (const Json& item : items) by_name[item["name"]] = item;
+  EXPECT_TRUE(by_name["unvalidated"]["validation"].is_null()) << list.body;
+  const Json& v = by_name["gap"]["validation"];
+  EXPECT_EQ(v["job_id"], id);
+  EXPECT_EQ(v["passed"], true);
+  EXPECT_EQ(v["own_vehicle"], true);
+  EXPECT_EQ(v["cases"], 1);
+  EXPECT_EQ(v["failed_cases"], 0);
+  ASSERT_EQ(v["gap_to_dp"].size(), 1u) << v.dump();
+  EXPECT_EQ(v["gap_to_dp"][0]["cycle"], c["cycle"]);
+  EXPECT_EQ(v["gap_to_dp"][0]["initial_soc_pct"], c["initial_soc_pct"]);
+  EXPECT_DOUBLE_EQ(v["gap_to_dp"][0]["gap_to_dp_pct"].get<double>(), c["gap_to_dp_pct"].get<double>());
+  // A vehicle token lists no validations (nothing of the drafts it may not read).
+  EXPECT_EQ(server.Get("/api/v1/calibrations", "vehicle").Json()["calibrations"].size(), 0u);
 }
 
 }  // namespace

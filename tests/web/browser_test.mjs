@@ -854,6 +854,127 @@ async function main() {
       check(options.some((o) => o.startsWith('v2') && o.includes('used by p3-camaro-demo v1')), `the version list (${options})`);
       await screenshot(page, 'map-provenance');
     });
+
+    // opmaps (issue 17): a calibration upload in the page. p3-web v1 exported as JSON, broken
+    // in three places: every error at its field, nothing stored; then uploaded as p3-upload,
+    // which opens the new version.
+    await run('upload a calibration JSON on the calibrations list: errors at their fields, then the new version opens', async () => {
+      allowedConsole = [/status of 400/];
+      const exported = await page.evaluate(async () => {
+        const response = await fetch('/api/v1/calibrations/p3-web/versions/1/export?format=json',
+          {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}});
+        return response.json();
+      });
+      const dir = mkdtempSync(join(tmpdir(), 'hevcal-cal-'));
+      const broken = structuredClone(exported);
+      broken.name = 'other';
+      broken.shift_logic = {...broken.shift_logic, min_time_in_gear_s: -1, upshift_torque_reserve: 99};
+      writeFileSync(join(dir, 'broken.json'), JSON.stringify(broken));
+      await page.goto(`${base}/#/calibrations`);
+      await page.locator('[data-testid=calibration-upload]').waitFor();
+      await page.locator('[data-testid=calibration-upload-file]').setInputFiles(join(dir, 'broken.json'));
+      await page.locator('[data-testid=calibration-sections] .file-row[data-field="/shift_logic"]').waitFor();
+      check(await page.getByLabel('Name', {exact: true}).inputValue() === 'other', 'the name comes from the file');
+      await page.getByLabel('Name', {exact: true}).fill('p3-upload');
+      await page.getByLabel('Note').fill('from the page');
+      await page.getByRole('button', {name: 'Upload calibration'}).click();
+      const logic = page.locator('[data-testid=calibration-sections] .file-row[data-field="/shift_logic"]');
+      await logic.locator('.field-error').filter({hasText: '/shift_logic/min_time_in_gear_s'}).waitFor();
+      const logicText = await logic.locator('.field-error').textContent();
+      check(logicText.includes('/shift_logic/upshift_torque_reserve'), `both shift-logic errors at the row (${logicText})`);
+      const nameError = await page.getByLabel('Name', {exact: true}).evaluate((el) => el.closest('.field').querySelector('.field-error').textContent);
+      check(/the document names 'other'; must equal the name in the URL \('p3-upload'\)/.test(nameError), `the name error at the name (${nameError})`);
+      check(await page.locator('[data-testid=calibration-upload] .has-error').count() === 2, 'two fields marked (name, shift_logic)');
+      await screenshot(page, 'calibration-upload-errors');
+      const names = await page.evaluate(async () => (await (await fetch('/api/v1/calibrations',
+        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).calibrations.map((c) => c.name));
+      check(!names.includes('p3-upload'), `nothing stored (${names})`);
+      const good = structuredClone(exported);
+      good.name = 'p3-upload';
+      good.shift_logic = {...good.shift_logic, min_time_in_gear_s: 3};
+      writeFileSync(join(dir, 'p3-upload.json'), JSON.stringify(good));
+      await dropFiles(page, '[data-testid=calibration-drop]', [fileOf(join(dir, 'p3-upload.json'))]);
+      await page.locator('[data-testid=calibration-upload] .chosen', {hasText: 'p3-upload.json'}).waitFor();
+      check(await page.locator('[data-testid=calibration-upload] .has-error').count() === 0, 'a new file clears the errors');
+      await page.getByRole('button', {name: 'Upload calibration'}).click();
+      await page.waitForURL(/#\/calibrations\/p3-upload\/1$/);
+      await page.locator('h1', {hasText: 'Calibration p3-upload v1'}).waitFor();
+      await screenshot(page, 'calibration-uploaded');
+      rmSync(dir, {recursive: true, force: true});
+    });
+
+    // opmaps (issue 17): the calibrations overview's latest validation and gap to DP. Here
+    // p3-web was validated (the default checklist, 6 cases); p3-upload never was. The gap
+    // needs a deployment that sets gap_to_dp: a second server with a one-case checklist.
+    await run('the calibrations list shows each version\'s latest validation and the gap to the DP optimum', async () => {
+      await page.goto(`${base}/#/calibrations`);
+      const web = page.locator('[data-testid=calibrations] tr[data-name="p3-web"]');
+      await web.waitFor();
+      const listed = await page.evaluate(async () => (await (await fetch('/api/v1/calibrations',
+        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).calibrations);
+      const p3web = listed.find((c) => c.name === 'p3-web');
+      const cell = web.locator('td[data-validation]');
+      if (p3web.validation) {
+        const text = await cell.textContent();
+        const want = p3web.validation.passed ? 'passed (6 cases)' : `failed (${p3web.validation.failed_cases} of 6 cases)`;
+        check(text.startsWith(want), `p3-web's validation (${text}; API ${JSON.stringify(p3web.validation)})`);
+      } else {
+        check(await cell.getAttribute('data-validation') === 'none', 'p3-web v2 never validated');
+      }
+      check(await page.locator('[data-testid=calibrations] tr[data-name="p3-upload"] td[data-validation]').textContent() === 'never validated',
+        'p3-upload never validated');
+      check(await web.locator('td[data-gap]').textContent() === '—', 'no gap without gap_to_dp');
+
+      const dir = mkdtempSync(join(tmpdir(), 'hevcal-gap-'));
+      writeFileSync(join(dir, 'config.json'), JSON.stringify({validation: {checklist: [{cycle: 'udds'}], gap_to_dp: true,
+        charge_sustaining_pct: 100}}));
+      const gapServer = await startServer({binary: opt.binary, web: opt.web, extraArgs: ['--config', join(dir, 'config.json')]});
+      const tab = await context.newPage();
+      try {
+        const api = async (method, path, body, type = 'application/json') => {
+          const response = await fetch(`${gapServer.base}${path}`, {method, body,
+            headers: {Authorization: `Bearer ${gapServer.tokens.engineer}`, ...(body ? {'Content-Type': type} : {})}});
+          return {status: response.status, body: await response.json()};
+        };
+        const waitFor = async (id) => {
+          for (let i = 0; i < 600; i += 1) {
+            const job = (await api('GET', `/api/v1/jobs/${id}`)).body;
+            if (!['queued', 'running'].includes(job.status)) return job;
+            await new Promise((r) => setTimeout(r, 100));
+          }
+          throw new Error(`job ${id} did not end`);
+        };
+        check((await api('POST', '/api/v1/vehicles/p3-camaro-demo', readFileSync(join(data, 'json/vehicles/p3-camaro-demo.json')))).status === 201, 'vehicle');
+        check((await api('POST', '/api/v1/cycles/udds', readFileSync(join(data, 'cycles/udds.csv')), 'text/csv')).status === 201, 'udds');
+        const generate = await api('POST', '/api/v1/jobs', JSON.stringify({type: 'generate', vehicle: 'p3-camaro-demo', calibration: 'gapcal'}));
+        check((await waitFor(generate.body.id)).status === 'succeeded', 'generated gapcal');
+        const validate = await api('POST', '/api/v1/jobs', JSON.stringify({type: 'validate', calibration: 'gapcal', timeseries: false}));
+        const job = await waitFor(validate.body.id);
+        check(job.status === 'succeeded', `validated (${JSON.stringify(job.error)})`);
+        const gap = job.result.cases[0].gap_to_dp_pct;
+        check(gap > 0, `a gap to DP (${gap})`);
+        await tab.goto(`${gapServer.base}/`);
+        await tab.getByLabel('API token').fill(gapServer.tokens.engineer);
+        await tab.keyboard.press('Enter');
+        await tab.locator('[data-testid=role]').filter({hasText: 'engineer'}).waitFor();
+        await tab.goto(`${gapServer.base}/#/calibrations`);
+        const row = tab.locator('[data-testid=calibrations] tr[data-name="gapcal"]');
+        await row.waitFor();
+        const validation = await row.locator('td[data-validation]').textContent();
+        check(validation.startsWith(job.result.passed ? 'passed (1 case)' : 'failed (1 of 1 case)'), `gapcal's validation (${validation})`);
+        check(await row.locator('td[data-gap]').getAttribute('data-gap') === String(gap), 'the gap cell holds the API\'s gap');
+        const gapText = await row.locator('td[data-gap]').textContent();
+        check(gapText === `udds from 35 %: ${gap.toFixed(1)} %`, `the gap in words (${gapText})`);
+        await row.locator('td[data-validation] a').click();
+        await tab.waitForURL(/#\/calibrations\/gapcal\/1$/);
+        await tab.locator('[data-testid=checklist] tbody tr').first().waitFor();
+        await screenshot(tab, 'calibrations-gap-to-dp');
+      } finally {
+        await tab.close();
+        await gapServer.stop();
+        rmSync(dir, {recursive: true, force: true});
+      }
+    });
   }
 
   await run('a viewer signs in, sees the role and no upload or release controls', async () => {
@@ -878,6 +999,7 @@ async function main() {
     const cells = await listed.locator('td').allTextContents();
     check(cells.includes('p3-camaro-demo v1') && cells.includes('3-D (SOC)') && cells.includes('released'),
       `the list shows vehicle, 3-D and state (${cells})`);
+    check(await page.getByRole('button', {name: 'Upload calibration'}).count() === 0, 'no calibration upload for a viewer');
     {
       await page.goto(`${base}/#/calibrations/p3-web/1`);
       await page.locator('#shift-lines .scatterlayer .trace').first().waitFor({state: 'attached'});

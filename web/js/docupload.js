@@ -17,6 +17,16 @@ export function wireDropZone(dropZone, fileInput, take) {
   fileInput.addEventListener('change', () => { if (fileInput.files.length) take(fileInput.files[0]); });
 }
 
+// The resource name typed in `nameInput`, or null after marking it (a name is a URL path
+// segment: letters, digits, dot, underscore, dash).
+export function nameOrMark(nameInput) {
+  const name = nameInput.value.trim();
+  if (/^[A-Za-z0-9._-]+$/.test(name)) return name;
+  setFieldError(nameInput, 'A name of letters, digits, dot, underscore or dash is needed.');
+  nameInput.focus();
+  return null;
+}
+
 // {title, what ('vehicle'), accept ('.json'), url(name) -> POST target, onStored(info)}
 export function docUploader({title, what, accept, url, onStored, testid}) {
   let file = null;
@@ -60,12 +70,8 @@ export function docUploader({title, what, accept, url, onStored, testid}) {
     status.replaceChildren();
     setFieldError(nameInput, '');
     setFieldError(dropZone, '');
-    const name = nameInput.value.trim();
-    if (!/^[A-Za-z0-9._-]+$/.test(name)) {
-      setFieldError(nameInput, 'A name of letters, digits, dot, underscore or dash is needed.');
-      nameInput.focus();
-      return;
-    }
+    const name = nameOrMark(nameInput);
+    if (!name) return;
     const ext = (file.name.match(/\.([^.]+)$/) || [])[1] || 'txt';
     submit.disabled = true;
     try {

@@ -7,10 +7,30 @@ import {loadPlotly, CONFIG, shiftLineTraces, shiftLineLayout, shiftLegend, gearM
 import {perf} from '../perf.js';
 import {jobPanel} from '../jobwatch.js';
 import {paramDoc} from '../paramdocs.js';
+import {calibrationUploader} from '../calupload.js';
 
 const FORMATS = [
   ['json', 'JSON'], ['csv', 'CSV'], ['m', 'MATLAB .m'], ['h', 'C header .h'], ['dcm', 'DCM (INCA/CANape)'], ['cdfx', 'CDFX (ASAM)'],
 ];
+
+// The latest version's latest validation (issue 17): passed or failed (how many cases), on
+// another vehicle, linked to the version's checklist.
+function validationCell(c) {
+  const v = c.validation;
+  if (!v) return h('td', {'data-validation': 'none'}, 'never validated');
+  const cases = `${v.cases} case${v.cases === 1 ? '' : 's'}`;
+  const text = v.passed ? `passed (${cases})` : `failed (${v.failed_cases} of ${cases})`;
+  return h('td', {'data-validation': v.passed ? 'passed' : 'failed'},
+    h('a', {href: `#/calibrations/${enc(c.name)}/${c.latest_version}`, class: v.passed ? 'ok' : 'bad'}, text),
+    v.own_vehicle ? '' : ' ⚠ on another vehicle', h('span', {class: 'hint'}, ` ${fmtDate(v.created_at)}`));
+}
+
+// The gap to the DP optimum of the cases that recorded one ("udds from 35 %: 2.4 %").
+function gapCell(v) {
+  const gaps = v ? v.gap_to_dp : [];
+  return h('td', {'data-gap': gaps.length ? gaps.map((g) => g.gap_to_dp_pct).join(' ') : ''},
+    gaps.length ? gaps.map((g) => `${g.cycle} from ${fmt(g.initial_soc_pct, 0)} %: ${fmt(g.gap_to_dp_pct, 1)} %`).join('; ') : '—');
+}
 
 async function renderList(container) {
   const body = await getJson('/api/v1/calibrations');
@@ -21,11 +41,18 @@ async function renderList(container) {
     h('td', {class: 'num'}, c.latest_version),
     h('td', {}, c.state ? h('span', {class: `state state-${c.state}`}, c.state) : '—'),
     h('td', {class: 'num'}, c.released_version ?? '—'),
+    validationCell(c), gapCell(c.validation),
     h('td', {}, fmtDate(c.updated_at))));
-  mount(container, h('h1', {}, 'Calibrations'),
-    h('section', {class: 'card', 'data-testid': 'calibrations'},
-      rows.length ? table(['Name', 'Vehicle', 'Schedule', 'Latest version', 'State', 'Released version', 'Updated'], rows, {class: 'list'})
-        : h('p', {class: 'empty'}, 'No calibrations yet. ', can('write') ? h('a', {href: '#/generate'}, 'Generate one.') : '')));
+  const list = h('section', {class: 'card', 'data-testid': 'calibrations'},
+    rows.length ? table(['Name', 'Vehicle', 'Schedule', 'Latest version', 'State', 'Released version', 'Latest validation',
+      'Gap to DP', 'Updated'], rows, {class: 'list'})
+      : h('p', {class: 'empty'}, 'No calibrations yet. ', can('write') ? h('a', {href: '#/generate'}, 'Generate one.') : ''));
+  // The upload opens the stored version (calupload.js).
+  mount(container, h('h1', {}, 'Calibrations'), can('write')
+    ? h('div', {class: 'two-col wide-left'}, list, calibrationUploader({onStored: (info) => {
+      location.hash = `#/calibrations/${enc(info.name)}/${info.version}`;
+    }}))
+    : list);
 }
 
 // The parameters panel: each parameter with its value, what it means in words, its unit

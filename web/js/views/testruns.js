@@ -12,7 +12,7 @@ import {jobForm, jobPanel} from '../jobwatch.js';
 import {normaliseSeries} from '../timeseries.js';
 import {newPlot, purge, baseLayout, axis, PALETTE} from '../plots.js';
 import {SIGNALS, readHeader, guessChannels, unitOf} from '../testcell.js';
-import {wireDropZone} from '../docupload.js';
+import {wireDropZone, nameOrMark} from '../docupload.js';
 
 const ref = (r) => (r && typeof r === 'object' && r.name ? `${r.name}${r.version ? ` v${r.version}` : ''}` : String(r || '—'));
 const GUESS = '';       // mapping: the server guesses
@@ -161,12 +161,8 @@ function uploader({vehicles, cycles, calibrations, onStored}) {
     event.preventDefault();
     status.replaceChildren();
     clearFieldErrors(form);
-    const name = nameInput.value.trim();
-    if (!/^[A-Za-z0-9._-]+$/.test(name)) {
-      setFieldError(nameInput, 'A name of letters, digits, dot, underscore or dash is needed.');
-      nameInput.focus();
-      return;
-    }
+    const name = nameOrMark(nameInput);
+    if (!name) return;
     const body = new FormData();
     body.append('file', file, file.name);
     body.append('meta', JSON.stringify(meta()));
