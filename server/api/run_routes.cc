@@ -1,5 +1,7 @@
 // /api/v1/runs: the runs stored by simulate jobs: summary (the paper's Table 1 rows and
 // more), time series as CSV, column JSON or MDF4, and an SVG of the speed, gear and SOC traces.
+// Also /api/v1/jobs/{id}/timeseries and .../plots/operating-points.svg: a dp job's optimal
+// trajectory, served as a run's series is.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +15,7 @@
 #include "server/codec/timeseries_mdf4.h"
 #include "server/export/svg_plots.h"
 #include "server/service/catalog.h"
+#include "server/storage/job_repository.h"
 #include "server/storage/run_repository.h"
 
 namespace hevcal::api {
@@ -71,6 +74,35 @@ std::vector<double> Column(const Json& series, std::string_view name) {
   return values;
 }
 
+// A stored time series (column JSON, or CSV when `format` is csv) as json, csv or mf4.
+Result<Response> SeriesResponse(const RequestContext& context, std::string_view format, std::string bytes,
+                                const std::string& file, const std::string& acquisition, const std::string& comment) {
+  if (format == "mf4") {
+    codec::TimeSeriesMdf4Options options;
+    options.acquisition_name = acquisition;
+    options.comment = comment;
+    HEVCAL_ASSIGN_OR_RETURN(std::string mf4, codec::TimeSeriesColumnsToMdf4(Json::parse(bytes, nullptr, false), options));
+    Response response = http::MakeResponse(http::HttpStatus::ok, std::move(mf4), "application/octet-stream");
+    response.set(field::content_disposition, "attachment; filename=\"" + file + ".mf4\"");
+    response.set(field::cache_control, "private, max-age=31536000, immutable");
+    return response;
+  }
+  const bool csv = format == "csv";
+  Response response =
+      http::MakeResponse(http::HttpStatus::ok, std::move(bytes), csv ? "text/csv; charset=utf-8" : "application/json");
+  if (!context.HasQuery("format")) response.set(field::vary, "Accept");
+  if (csv) response.set(field::content_disposition, "attachment; filename=\"" + file + ".csv\"");
+  response.set(field::cache_control, "private, max-age=31536000, immutable");
+  return response;
+}
+
+// The ?format= of a time-series request (json, csv, mf4; without it Accept chooses).
+Result<std::string> SeriesFormat(const RequestContext& context) {
+  const std::string format(context.HasQuery("format") ? context.Query("format") : NegotiatedFormat(context, {"json", "csv"}));
+  if (format != "json" && format != "csv" && format != "mf4") return Status::FieldError("format", "must be json, csv or mf4");
+  return format;
+}
+
 // The engine's (efficiency or BSFC) or the motor's efficiency field on a 60 × 48 grid over
 // its speed range and torque limits, NaN beyond the limits, and the limit curves.
 void MachineField(const Vehicle& vehicle, bool engine, bool bsfc, exports::MapField& out,
@@ -118,6 +150,55 @@ void MachineField(const Vehicle& vehicle, bool engine, bool bsfc, exports::MapFi
   limits.push_back(std::move(upper));
   if (!engine) limits.push_back(std::move(lower));
 }
+
+// Where a stored series drove the engine (steps with the engine on) or the motor (steps
+// with torque): ?machine=engine|motor, ?view=efficiency|bsfc, as the SVG of
+// exports::OperatingPointsSvg. `subject` names the series in errors, `title` in the plot.
+Result<Response> OperatingPointsResponse(const RequestContext& context, const Vehicle& vehicle, const std::string& text,
+                                         const std::string& subject, const std::string& title) {
+  const std::string_view machine = context.HasQuery("machine") ? context.Query("machine") : "engine";
+  const std::string_view view = context.HasQuery("view") ? context.Query("view") : "efficiency";
+  if (machine != "engine" && machine != "motor") return Status::FieldError("machine", "must be engine or motor");
+  if (view != "efficiency" && !(view == "bsfc" && machine == "engine")) {
+    return Status::FieldError("view", machine == "engine" ? "must be efficiency or bsfc" : "must be efficiency");
+  }
+  const bool engine = machine == "engine";
+  const Json series = Json::parse(text, nullptr, false);
+  if (!series.is_object() || !series.contains("signals")) {
+    return Status::DataLoss(subject + ": stored time series is unreadable");
+  }
+  const std::vector<double> time_s = Column(series, "time_s");
+  const std::vector<double> speed = Column(series, engine ? "engine_speed_rpm" : "motor_speed_rpm");
+  const std::vector<double> torque = Column(series, engine ? "engine_torque_nm" : "motor_torque_nm");
+  const std::vector<double> on = Column(series, "engine_on");
+  if (time_s.empty() || speed.size() != time_s.size() || torque.size() != time_s.size()) {
+    return Status::NotFound(subject + " was stored without a time series");
+  }
+  std::vector<exports::OperatingPoint> points;
+  for (size_t k = 0; k < time_s.size(); ++k) {
+    const double dt = k + 1 < time_s.size() ? time_s[k + 1] - time_s[k] : (k > 0 ? time_s[k] - time_s[k - 1] : 1.0);
+    const bool turning = engine ? (k < on.size() && on[k] == 1.0) : std::abs(torque[k]) > 1e-6;
+    if (!turning || !std::isfinite(speed[k]) || !std::isfinite(torque[k])) continue;
+    points.push_back({speed[k], torque[k], dt});
+  }
+  exports::MapField map_field;
+  std::vector<exports::LimitCurve> limits;
+  MachineField(vehicle, engine, view == "bsfc", map_field, limits);
+  exports::OperatingPointsOptions options;
+  options.title = std::string(engine ? "Engine" : "Motor") + " operating points: " + title;
+  HEVCAL_ASSIGN_OR_RETURN(std::string svg, exports::OperatingPointsSvg(map_field, limits, points, options));
+  Response response = http::MakeResponse(http::HttpStatus::ok, std::move(svg), "image/svg+xml");
+  response.set(field::cache_control, "private, max-age=31536000, immutable");
+  return response;
+}
+
+// A dp job whose optimal trajectory is served: its id, vehicle version and plot title.
+struct DpSeriesJob {
+  std::int64_t id = 0;
+  std::string vehicle_name;
+  std::int64_t vehicle_version = 0;
+  std::string title;  // "DP optimum, eec2 from 35 % (job 4)"
+};
 
 }  // namespace
 
@@ -189,37 +270,18 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
   router.Add({http::Verb::get, base + "/{id}/timeseries", auth::Access::kRead,
               [pool](const RequestContext& context) -> Result<Response> {
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t id, IdParam(context));
-                const std::string_view format =
-                    context.HasQuery("format") ? context.Query("format") : NegotiatedFormat(context, {"json", "csv"});
-                if (format != "json" && format != "csv" && format != "mf4") {
-                  return Status::FieldError("format", "must be json, csv or mf4");
-                }
+                HEVCAL_ASSIGN_OR_RETURN(const std::string format, SeriesFormat(context));
                 const bool csv = format == "csv";
                 auto db = pool->Acquire();
                 HEVCAL_ASSIGN_OR_RETURN(const storage::RunRecord run, storage::GetRun(*db, id));
                 HEVCAL_ASSIGN_OR_RETURN(
                     std::string bytes,
                     storage::GetRunTimeSeries(*db, id, csv ? storage::TimeSeriesFormat::kCsv : storage::TimeSeriesFormat::kJson));
-                const std::string file = "run-" + std::to_string(id) + "-timeseries";
-                if (format == "mf4") {
-                  codec::TimeSeriesMdf4Options options;
-                  options.acquisition_name = "run " + std::to_string(id) + " time series";
-                  options.comment = "hevcal run " + std::to_string(id) + ": " + run.cycle + ", " +
-                                    run.calibration_name + " v" + std::to_string(run.calibration_version) + ", " +
-                                    run.vehicle_name + " v" + std::to_string(run.vehicle_version);
-                  HEVCAL_ASSIGN_OR_RETURN(std::string mf4,
-                                          codec::TimeSeriesColumnsToMdf4(Json::parse(bytes, nullptr, false), options));
-                  Response response = http::MakeResponse(http::HttpStatus::ok, std::move(mf4), "application/octet-stream");
-                  response.set(field::content_disposition, "attachment; filename=\"" + file + ".mf4\"");
-                  response.set(field::cache_control, "private, max-age=31536000, immutable");
-                  return response;
-                }
-                Response response = http::MakeResponse(http::HttpStatus::ok, std::move(bytes),
-                                                       csv ? "text/csv; charset=utf-8" : "application/json");
-                if (!context.HasQuery("format")) response.set(field::vary, "Accept");
-                if (csv) response.set(field::content_disposition, "attachment; filename=\"" + file + ".csv\"");
-                response.set(field::cache_control, "private, max-age=31536000, immutable");
-                return response;
+                const std::string comment = "hevcal run " + std::to_string(id) + ": " + run.cycle + ", " +
+                                            run.calibration_name + " v" + std::to_string(run.calibration_version) +
+                                            ", " + run.vehicle_name + " v" + std::to_string(run.vehicle_version);
+                return SeriesResponse(context, format, std::move(bytes), "run-" + std::to_string(id) + "-timeseries",
+                                      "run " + std::to_string(id) + " time series", comment);
               },
               std::move(timeseries)});
 
@@ -266,56 +328,85 @@ void RegisterRunRoutes(http::Router& router, const ApiServices& services) {
       {{"200", {{"description", "SVG"}, {"content", {{"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}},
        {"400", openapi::ProblemResponse("Bad machine or view")},
        {"404", openapi::ProblemResponse("No such run, or no time series")}});
-  points_operation["parameters"] = Json::array(
+  const Json points_parameters = Json::array(
       {openapi::QueryParameter("machine", "engine (default) or motor", Json{{"enum", {"engine", "motor"}}}),
        openapi::QueryParameter("view", "efficiency (default) or bsfc (engine only)", Json{{"enum", {"efficiency", "bsfc"}}})});
+  points_operation["parameters"] = points_parameters;
   service::Catalog* catalog = services.catalog;
   router.Add({http::Verb::get, base + "/{id}/plots/operating-points.svg", auth::Access::kRead,
               [pool, catalog](const RequestContext& context) -> Result<Response> {
                 HEVCAL_ASSIGN_OR_RETURN(const std::int64_t id, IdParam(context));
-                const std::string_view machine = context.HasQuery("machine") ? context.Query("machine") : "engine";
-                const std::string_view view = context.HasQuery("view") ? context.Query("view") : "efficiency";
-                if (machine != "engine" && machine != "motor") return Status::FieldError("machine", "must be engine or motor");
-                if (view != "efficiency" && !(view == "bsfc" && machine == "engine")) {
-                  return Status::FieldError("view", machine == "engine" ? "must be efficiency or bsfc" : "must be efficiency");
-                }
-                const bool engine = machine == "engine";
                 auto db = pool->Acquire();
                 HEVCAL_ASSIGN_OR_RETURN(const storage::RunRecord run, storage::GetRun(*db, id));
                 HEVCAL_ASSIGN_OR_RETURN(const std::string text,
                                         storage::GetRunTimeSeries(*db, id, storage::TimeSeriesFormat::kJson));
                 HEVCAL_ASSIGN_OR_RETURN(const auto vehicle, catalog->Vehicle(*db, run.vehicle_name, run.vehicle_version));
-                const Json series = Json::parse(text, nullptr, false);
-                if (!series.is_object() || !series.contains("signals")) {
-                  return Status::DataLoss("run " + std::to_string(id) + ": stored time series is unreadable");
-                }
-                const std::vector<double> time_s = Column(series, "time_s");
-                const std::vector<double> speed = Column(series, engine ? "engine_speed_rpm" : "motor_speed_rpm");
-                const std::vector<double> torque = Column(series, engine ? "engine_torque_nm" : "motor_torque_nm");
-                const std::vector<double> on = Column(series, "engine_on");
-                if (time_s.empty() || speed.size() != time_s.size() || torque.size() != time_s.size()) {
-                  return Status::NotFound("run " + std::to_string(id) + " was stored without a time series");
-                }
-                std::vector<exports::OperatingPoint> points;
-                for (size_t k = 0; k < time_s.size(); ++k) {
-                  const double dt = k + 1 < time_s.size() ? time_s[k + 1] - time_s[k] : (k > 0 ? time_s[k] - time_s[k - 1] : 1.0);
-                  const bool turning = engine ? (k < on.size() && on[k] == 1.0) : std::abs(torque[k]) > 1e-6;
-                  if (!turning || !std::isfinite(speed[k]) || !std::isfinite(torque[k])) continue;
-                  points.push_back({speed[k], torque[k], dt});
-                }
-                exports::MapField map_field;
-                std::vector<exports::LimitCurve> limits;
-                MachineField(*vehicle->model, engine, view == "bsfc", map_field, limits);
-                exports::OperatingPointsOptions options;
-                options.title = std::string(engine ? "Engine" : "Motor") + " operating points: run " + std::to_string(id) +
-                                ", " + run.calibration_name + " v" + std::to_string(run.calibration_version) + " on " +
-                                run.cycle;
-                HEVCAL_ASSIGN_OR_RETURN(std::string svg, exports::OperatingPointsSvg(map_field, limits, points, options));
-                Response response = http::MakeResponse(http::HttpStatus::ok, std::move(svg), "image/svg+xml");
-                response.set(field::cache_control, "private, max-age=31536000, immutable");
-                return response;
+                return OperatingPointsResponse(context, *vehicle->model, text, "run " + std::to_string(id),
+                                               "run " + std::to_string(id) + ", " + run.calibration_name + " v" +
+                                                   std::to_string(run.calibration_version) + " on " + run.cycle);
               },
               std::move(points_operation)});
+
+  // The DP optimum's trajectory (issue 17): a dp job keeps its time series (dp_timeseries),
+  // served like a run's, and its operating points on the same maps.
+  const auto dp_job = [](storage::Database& db, const RequestContext& context) -> Result<DpSeriesJob> {
+    const std::optional<std::int64_t> id = PositiveIntegerParam(context, "id");
+    if (!id) return Status::NotFound("no job '" + std::string(context.Param("id")) + "'");
+    HEVCAL_ASSIGN_OR_RETURN(const storage::JobRecord job, storage::GetJob(db, *id));
+    if (job.type != "dp") return Status::NotFound("job " + std::to_string(*id) + " is a " + job.type + " job, not a dp job");
+    const Json inputs = Json::parse(job.inputs, nullptr, false);
+    DpSeriesJob out;
+    out.id = *id;
+    out.vehicle_name = inputs.value("/vehicle/name"_json_pointer, std::string());
+    out.vehicle_version = inputs.value("/vehicle/version"_json_pointer, std::int64_t{0});
+    out.title = "DP optimum, " + inputs.value("/cycle/name"_json_pointer, std::string("?")) + " from " +
+                FormatNumber(inputs.value("initial_soc_pct", 0.0)) + " % (job " + std::to_string(*id) + ")";
+    return out;
+  };
+  Json dp_timeseries = openapi::Operation(
+      "getDpTimeSeries", "Get a dp job's optimal trajectory",
+      "The DP optimum's time series (one row per step: time, speeds, torques, gear, SOC, engine on, mode, ...) "
+      "in a run's formats (json, csv, mf4; without format, Accept chooses). 404 for other jobs and for a "
+      "dp job that has not finished.",
+      {{"200", openapi::TimeSeriesResponse()},
+       {"400", openapi::ProblemResponse("Unknown format")},
+       {"404", openapi::ProblemResponse("No such dp job, or no trajectory stored (yet)")}});
+  dp_timeseries["parameters"] = Json::array({openapi::TimeSeriesFormatParameter()});
+  router.Add({http::Verb::get, "/api/v1/jobs/{id}/timeseries", auth::Access::kRead,
+              [pool, dp_job](const RequestContext& context) -> Result<Response> {
+                HEVCAL_ASSIGN_OR_RETURN(const std::string format, SeriesFormat(context));
+                auto db = pool->Acquire();
+                HEVCAL_ASSIGN_OR_RETURN(const DpSeriesJob job, dp_job(*db, context));
+                HEVCAL_ASSIGN_OR_RETURN(
+                    std::string bytes,
+                    storage::GetDpTimeSeries(*db, job.id, format == "csv" ? storage::TimeSeriesFormat::kCsv
+                                                                          : storage::TimeSeriesFormat::kJson));
+                return SeriesResponse(context, format, std::move(bytes), "dp-job-" + std::to_string(job.id) + "-timeseries",
+                                      "dp job " + std::to_string(job.id) + " optimal trajectory",
+                                      "hevcal " + job.title + ", " + job.vehicle_name + " v" +
+                                          std::to_string(job.vehicle_version));
+              },
+              std::move(dp_timeseries)});
+  Json dp_points = openapi::Operation(
+      "plotDpOperatingPoints", "DP optimum operating points on a map",
+      "Where the DP optimum drove the engine or the motor, as for a run's operating points (SVG; "
+      "machine and view as there), on the dp job's vehicle's map.",
+      {{"200", {{"description", "SVG"}, {"content", {{"image/svg+xml", {{"schema", {{"type", "string"}}}}}}}}},
+       {"400", openapi::ProblemResponse("Bad machine or view")},
+       {"404", openapi::ProblemResponse("No such dp job, or no trajectory stored (yet)")}});
+  dp_points["parameters"] = points_parameters;
+  router.Add({http::Verb::get, "/api/v1/jobs/{id}/plots/operating-points.svg", auth::Access::kRead,
+              [pool, catalog, dp_job](const RequestContext& context) -> Result<Response> {
+                auto db = pool->Acquire();
+                HEVCAL_ASSIGN_OR_RETURN(const DpSeriesJob job, dp_job(*db, context));
+                HEVCAL_ASSIGN_OR_RETURN(const std::string text,
+                                        storage::GetDpTimeSeries(*db, job.id, storage::TimeSeriesFormat::kJson));
+                HEVCAL_ASSIGN_OR_RETURN(const auto vehicle, catalog->Vehicle(*db, job.vehicle_name, job.vehicle_version));
+                return OperatingPointsResponse(context, *vehicle->model, text, "dp job " + std::to_string(job.id),
+                                               job.title + ", " + job.vehicle_name + " v" +
+                                                   std::to_string(job.vehicle_version));
+              },
+              std::move(dp_points)});
 }
 
 }  // namespace hevcal::api

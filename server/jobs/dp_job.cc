@@ -11,6 +11,8 @@
 //           "derived_calibration": "NAME" (optional), "note": "..."}
 // Inputs:  {"vehicle", "cycle", "calibration"?, "initial_soc_pct"}
 // Result:  {"summary": {DP result JSON: the optimal run's summary and "dp"},
+//           "timeseries": "/api/v1/jobs/{id}/timeseries" (the optimal trajectory, stored in
+//                         dp_timeseries like a run's series),
 //           "calibration": {"name", "version", "fuel_g", "final_soc_pct",
 //                           "soc_corrected_fuel_g", "gap_to_dp_pct"}          (with "calibration"),
 //           "derived": {"calibration": {"name", "version", "sha256", "state", "created"},
@@ -30,8 +32,10 @@
 #include "server/codec/calibration_json.h"
 #include "server/codec/dp_json.h"
 #include "server/codec/model_json.h"
+#include "server/codec/run_json.h"
 #include "server/jobs/job_fields.h"
 #include "server/jobs/job_runner.h"
+#include "server/storage/run_repository.h"
 
 namespace hevcal::jobs {
 namespace {
@@ -61,6 +65,7 @@ struct DpInputs : JobInputs {
 
 struct DpJobResult {
   Json summary;
+  std::string timeseries;  // the optimal trajectory's series: /api/v1/jobs/{id}/timeseries
   std::optional<Json> calibration;
   std::optional<Json> derived;
 };
@@ -134,6 +139,9 @@ const StructCodec<DpJobResult>& ResultFields() {
     auto* c = new StructCodec<DpJobResult>();
     c->Member("summary", &DpJobResult::summary, codec::JsonType(codec::DpResultSchema()), Required(),
               "the optimal run's summary with \"dp\"")
+        .Member("timeseries", &DpJobResult::timeseries, codec::StringType(), Required(),
+                "the optimal trajectory's time series (/api/v1/jobs/{id}/timeseries; operating points: "
+                "/api/v1/jobs/{id}/plots/operating-points.svg)")
         .Member("calibration", &DpJobResult::calibration, codec::JsonType(GapFiguresSchema()),
                 "the calibration's figures and gap to the optimum")
         .Member("derived", &DpJobResult::derived, codec::JsonType(GapFiguresSchema()),
@@ -280,6 +288,11 @@ class DpRunner final : public TypedJobRunner<DpRequest, DpInputs, DpJobResult> {
       figures["calibration"] = StoredCalibrationCodec().Write(stored);
       result.derived = std::move(figures);
     }
+    // The optimum's time series, kept like a run's (issue 17: its operating points on the
+    // maps), once everything else succeeded.
+    HEVCAL_RETURN_IF_ERROR(storage::PutDpTimeSeries(db, context.job_id(), codec::TimeSeriesToCsv(dp.run.timeseries),
+                                                    codec::TimeSeriesColumnsJson(dp.run.timeseries).dump()));
+    result.timeseries = "/api/v1/jobs/" + std::to_string(context.job_id()) + "/timeseries";
     return result;
   }
 };

@@ -89,15 +89,37 @@ Result<std::vector<RunRecord>> ListRuns(Database& db, const RunFilter& filter) {
   return runs;
 }
 
-Result<std::string> GetRunTimeSeries(Database& db, std::int64_t run_id, TimeSeriesFormat format) {
-  HEVCAL_ASSIGN_OR_RETURN(Statement select,
-                          db.Prepare(format == TimeSeriesFormat::kCsv
-                                         ? "SELECT csv FROM run_timeseries WHERE run_id = ?1"
-                                         : "SELECT json FROM run_timeseries WHERE run_id = ?1"));
-  select.Bind(1, run_id);
+namespace {
+
+// The csv or json column of the row `id` of a time-series table (run_timeseries by run_id,
+// dp_timeseries by job_id); kNotFound with `missing` when there is none.
+Result<std::string> SeriesColumn(Database& db, const std::string& table, const std::string& key, std::int64_t id,
+                                 TimeSeriesFormat format, const std::string& missing) {
+  HEVCAL_ASSIGN_OR_RETURN(Statement select, db.Prepare(std::string("SELECT ") +
+                                                       (format == TimeSeriesFormat::kCsv ? "csv" : "json") + " FROM " +
+                                                       table + " WHERE " + key + " = ?1"));
+  select.Bind(1, id);
   HEVCAL_ASSIGN_OR_RETURN(const bool row, select.Step());
-  if (!row) return Status::NotFound("run " + std::to_string(run_id) + " has no time series");
+  if (!row) return Status::NotFound(missing);
   return select.ColumnString(0);
+}
+
+}  // namespace
+
+Result<std::string> GetRunTimeSeries(Database& db, std::int64_t run_id, TimeSeriesFormat format) {
+  return SeriesColumn(db, "run_timeseries", "run_id", run_id, format, "run " + std::to_string(run_id) + " has no time series");
+}
+
+Status PutDpTimeSeries(Database& db, std::int64_t job_id, std::string_view csv, std::string_view json) {
+  HEVCAL_ASSIGN_OR_RETURN(Statement insert,
+                          db.Prepare("INSERT OR IGNORE INTO dp_timeseries (job_id, csv, json) VALUES (?1, ?2, ?3)"));
+  insert.BindAll(job_id, csv, json);
+  return insert.Run();
+}
+
+Result<std::string> GetDpTimeSeries(Database& db, std::int64_t job_id, TimeSeriesFormat format) {
+  return SeriesColumn(db, "dp_timeseries", "job_id", job_id, format,
+                      "job " + std::to_string(job_id) + " has no DP time series (not a finished dp job)");
 }
 
 }  // namespace hevcal::storage

@@ -57,6 +57,12 @@ Result<std::vector<RunRecord>> ListRuns(Database& db, const RunFilter& filter);
 enum class TimeSeriesFormat { kCsv, kJson };
 Result<std::string> GetRunTimeSeries(Database& db, std::int64_t run_id, TimeSeriesFormat format);
 
+// The optimal trajectory of a dp job (table dp_timeseries, migrations/0008), in the run
+// time series' formats. Put keeps a job's first one (an attempt before a crash stored it).
+Status PutDpTimeSeries(Database& db, std::int64_t job_id, std::string_view csv, std::string_view json);
+// kNotFound when the job stored none (not a dp job, not finished, or before 0008).
+Result<std::string> GetDpTimeSeries(Database& db, std::int64_t job_id, TimeSeriesFormat format);
+
 }  // namespace hevcal::storage
 
 #endif  // HEVCAL_SERVER_STORAGE_RUN_REPOSITORY_H_

@@ -3,6 +3,7 @@
 // progress, and cancel within a second. Reduced DP grids (0.2 % over ±6 %) and short
 // searches keep the suite fast; the long jobs for the cancel tests use fine grids.
 #include <chrono>
+#include <map>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -91,6 +92,56 @@ TEST_F(DpOptimizeApiTest, DpJobReportsTheOptimumTheGapOfACalibrationAndStoresThe
                                                 {"calibration", {{"name", "dp-cal"}, {"version", 1}}},
                                                 {"cycle", "udds"}});
   EXPECT_EQ(WaitForJob(server(), sim)["status"], "succeeded");
+}
+
+// Issue 17: a dp job keeps its optimal trajectory's time series like a run's, and its
+// operating points are an SVG on the engine (efficiency, BSFC) and motor maps whose
+// time-weighted shares sum to 100 %.
+TEST_F(DpOptimizeApiTest, ADpJobKeepsItsOptimalTrajectoryAndItsOperatingPoints) {
+  const std::int64_t id =
+      SubmitJob(server(), {{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "udds"}, {"params", kSmallDp}});
+  const Json job = WaitForJob(server(), id);
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  const std::string series = "/api/v1/jobs/" + std::to_string(id) + "/timeseries";
+  EXPECT_EQ(job["result"]["timeseries"], series);
+  const HttpResult json = server().Get(series + "?format=json");
+  ASSERT_EQ(json.status, 200) << json.body;
+  const Json columns = json.Json();
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < columns["signals"].size(); ++i) index[columns["signals"][i]["name"]] = i;
+  for (const char* signal : {"time_s", "engine_speed_rpm", "engine_torque_nm", "motor_speed_rpm", "motor_torque_nm",
+                             "gear", "soc_pct", "engine_on"}) {
+    ASSERT_TRUE(index.count(signal)) << signal << ": " << columns["signals"].dump();
+  }
+  const Json& time = columns["data"][index["time_s"]];
+  EXPECT_EQ(time.size(), 1370u);  // udds: one row per 1 s step and the initial state
+  EXPECT_EQ(time.back(), 1369);
+  // The series ends where the optimum's summary does.
+  EXPECT_NEAR(columns["data"][index["soc_pct"]].back().get<double>(),
+              job["result"]["summary"]["final_soc_pct"].get<double>(), 1e-3);
+  const HttpResult csv = server().Get(series + "?format=csv");
+  ASSERT_EQ(csv.status, 200);
+  EXPECT_EQ(csv.body.rfind("time_s,", 0), 0u) << csv.body.substr(0, 80);
+  EXPECT_EQ(server().Get(series + "?format=mf4").status, 200);
+
+  const std::string plot = "/api/v1/jobs/" + std::to_string(id) + "/plots/operating-points.svg";
+  for (const std::string query : {"", "?view=bsfc", "?machine=motor"}) {
+    const HttpResult svg = server().Get(plot + query);
+    ASSERT_EQ(svg.status, 200) << query << ": " << svg.body;
+    EXPECT_EQ(svg.Header("content-type"), "image/svg+xml");
+    EXPECT_NE(svg.body.find("DP optimum, udds from 35 % (job " + std::to_string(id) + ")"), std::string::npos) << query;
+    const std::vector<double> shares = PointShares(svg.body);
+    EXPECT_GT(shares.size(), 5u) << query;
+    double total = 0;
+    for (const double share : shares) total += share;
+    EXPECT_NEAR(total, 100, 0.05) << query;
+  }
+  EXPECT_EQ(server().Get(plot + "?machine=motor&view=bsfc").status, 400);
+  // Not a dp job, no such job: 404.
+  const std::int64_t simulate = SubmitJob(server(), {{"type", "simulate"}, {"calibration", "cal"}, {"cycle", "udds"}});
+  ASSERT_EQ(WaitForJob(server(), simulate)["status"], "succeeded");
+  EXPECT_EQ(server().Get("/api/v1/jobs/" + std::to_string(simulate) + "/timeseries").status, 404);
+  EXPECT_EQ(server().Get("/api/v1/jobs/999/plots/operating-points.svg").status, 404);
 }
 
 TEST_F(DpOptimizeApiTest, DpAndOptimizeRequestsAreValidatedAtSubmit) {

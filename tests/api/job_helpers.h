@@ -7,6 +7,7 @@
 #include <chrono>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -101,6 +102,16 @@ inline nlohmann::json LongSweep(const std::string& calibration, int columns) {
           {"calibrations", {{{"name", calibration}, {"version", 1}}}},
           {"cycles", {"eec2"}},
           {"initial_soc_pct", socs}};
+}
+
+// The shares of the <circle class="point" data-share-pct="..."> of an operating-point SVG.
+inline std::vector<double> PointShares(const std::string& svg) {
+  std::vector<double> shares;
+  const std::string key = "class=\"point\" data-share-pct=\"";
+  for (std::size_t at = svg.find(key); at != std::string::npos; at = svg.find(key, at + 1)) {
+    shares.push_back(std::stod(svg.substr(at + key.size())));
+  }
+  return shares;
 }
 
 }  // namespace hevcal::testing

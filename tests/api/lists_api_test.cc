@@ -141,15 +141,6 @@ TEST_F(ApiTest, ListsPageWithANextLinkAndLinkEachItem) {
   EXPECT_EQ(server().Get(export_url).body, server().Get(export_url + "?format=json").body);
 }
 
-// The shares of the <circle class="point" data-share-pct="..."> of an operating-point SVG.
-std::vector<double> PointShares(const std::string& svg) {
-  std::vector<double> shares;
-  const std::string key = "class=\"point\" data-share-pct=\"";
-  for (std::size_t at = svg.find(key); at != std::string::npos; at = svg.find(key, at + 1)) {
-    shares.push_back(std::stod(svg.substr(at + key.size())));
-  }
-  return shares;
-}
 
 TEST_F(ApiTest, ARunsOperatingPointsAreAnSvgOnItsEngineAndMotorMaps) {
   ASSERT_GT(QuickCalibration(server()), 0);

@@ -975,6 +975,70 @@ async function main() {
         rmSync(dir, {recursive: true, force: true});
       }
     });
+
+    // opmaps (issue 17): the DP optimum's operating points on the maps, selectable beside
+    // the runs, as a run's are (whole cycle and one segment, efficiency and BSFC, motor).
+    await run('see where the DP optimum operates on the engine and motor maps, beside the runs', async () => {
+      const dp = await page.evaluate(async () => {
+        const headers = {'Content-Type': 'application/json', Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`};
+        const submitted = await (await fetch('/api/v1/jobs', {method: 'POST', headers, body: JSON.stringify({type: 'dp',
+          vehicle: 'p3-camaro-demo', cycle: 'eec2', initial_soc_pct: 35, params: {soc_step_pct: 0.2, soc_window_pct: 6}})})).json();
+        for (let i = 0; i < 1200; i += 1) {
+          const job = await (await fetch(`/api/v1/jobs/${submitted.id}`, {headers})).json();
+          if (!['queued', 'running'].includes(job.status)) return job;
+          await new Promise((r) => setTimeout(r, 100));
+        }
+        return submitted;
+      });
+      check(dp.status === 'succeeded', `the dp job succeeded (${dp.status} ${JSON.stringify(dp.error)})`);
+      const label = `DP optimum, eec2 from 35 % (job ${dp.id})`;
+      await page.goto(`${base}/#/maps/engine/saturn-1p9l`);
+      await page.locator('#points-run').waitFor();
+      const groups = await page.locator('#points-run optgroup').evaluateAll((gs) => gs.map((g) => `${g.label}:${g.children.length}`));
+      check(groups[0] === 'DP optimum:1' && /^Runs:[1-9]/.test(groups[1]), `the optimum listed beside the runs (${groups})`);
+      await page.locator('#points-run').selectOption(`dp:${dp.id}`);
+      const traceOf = (name) => page.evaluate((n) => {
+        const gd = document.getElementById('map-plot');
+        const t = gd && gd.data && gd.data.find((x) => x.name === n);
+        return t ? {meta: t.meta, share: t.customdata.reduce((a, b) => a + b, 0), segments: Number(gd.dataset.segments)} : null;
+      }, name);
+      await page.waitForFunction((n) => document.getElementById('map-plot').data.some((t) => t.name === n), label);
+      const engine = await traceOf(label);
+      check(engine.meta.points > 100 && engine.meta.cells > 5, `the optimum's engine points (${JSON.stringify(engine.meta)})`);
+      check(Math.abs(engine.share - 100) < 1e-6, `time shares add up to 100 % (${engine.share})`);
+      check(engine.segments > 1, `the optimum's segments (${engine.segments})`);
+      const note = await page.locator('[data-testid=points-note]').textContent();
+      check(note.startsWith(`${label} (the optimum of p3-camaro-demo)`), `the note names the optimum (${note})`);
+      await screenshot(page, 'engine-map-dp-points');
+      await page.getByLabel('segment', {exact: true}).selectOption({index: 1});
+      await page.waitForFunction((n) => document.getElementById('map-plot').data.some((t) => t.name === `${n}, segment 1`), label);
+      const part = await traceOf(`${label}, segment 1`);
+      check(part.meta.time_s < engine.meta.time_s, `one segment of the optimum (${part.meta.time_s} of ${engine.meta.time_s} s)`);
+      await page.getByLabel('Show', {exact: true}).selectOption('bsfc');
+      await page.waitForFunction(() => document.getElementById('map-plot').data.some((t) => t.type === 'contour' && t.name === 'BSFC'));
+      check(Boolean(await traceOf(`${label}, segment 1`)), 'the BSFC view keeps the optimum\'s points');
+      // Switching to a run and back: the run's points replace the optimum's.
+      const runValue = await page.locator('#points-run optgroup[label=Runs] option').first().getAttribute('value');
+      await page.locator('#points-run').selectOption(runValue);
+      await page.waitForFunction((id) => document.getElementById('map-plot').data.some((t) => t.name === `run #${id}`), runValue);
+      check(!(await traceOf(label)), 'the optimum\'s points are gone with a run chosen');
+      await page.goto(`${base}/#/maps/motor/uqm-pm100?dp=${dp.id}`);
+      await page.waitForFunction((n) => {
+        const gd = document.getElementById('map-plot');
+        return gd && gd.data && gd.data.some((t) => t.name === n);
+      }, label);
+      const motor = await traceOf(label);
+      check(motor.meta.points > 100 && Math.abs(motor.share - 100) < 1e-6, `the optimum's motor points (${JSON.stringify(motor.meta)})`);
+      await screenshot(page, 'motor-map-dp-points');
+      // The same as server-side SVG, for reports.
+      const svg = await page.evaluate(async (id) => {
+        const response = await fetch(`/api/v1/jobs/${id}/plots/operating-points.svg?view=bsfc`,
+          {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}});
+        const text = await response.text();
+        return {status: response.status, share: [...text.matchAll(/data-share-pct="([^"]+)"/g)].reduce((a, m) => a + Number(m[1]), 0)};
+      }, dp.id);
+      check(svg.status === 200 && Math.abs(svg.share - 100) < 0.05, `the optimum's SVG (${JSON.stringify(svg)})`);
+    });
   }
 
   await run('a viewer signs in, sees the role and no upload or release controls', async () => {

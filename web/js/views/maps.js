@@ -2,7 +2,8 @@
 // came from and the vehicles that use it), the upload panel,
 // and one map version as a plot (engine efficiency or BSFC, motor efficiency, filled up to
 // the torque curves; battery OCV and resistance) with its scalars, and on engine and motor
-// maps a run's operating points (time-weighted, whole run or one segment; ?run=ID).
+// maps a run's or a DP optimum's operating points (time-weighted, whole run or one segment;
+// ?run=ID, ?dp=JOB_ID).
 import {getJson, can, enc} from '../api.js';
 import {h, mount, fmtDate, fmt, message} from '../dom.js';
 import {versionedList} from '../versioned.js';
@@ -77,18 +78,22 @@ export function operatingPoints(series, kind, {from = -Infinity, to = Infinity} 
   return out;
 }
 
-// The operating-point controls of an engine or motor map: a run (the newest 100) and one
-// of its segments; onChange({runId, segment}) redraws.
-function pointsControls(runs, query, onChange) {
+// The operating-point controls of an engine or motor map: a run (the newest 100) or a DP
+// optimum (the newest 50 succeeded dp jobs), and one of its segments; onChange({source,
+// segment}) redraws. A source is "RUN_ID" or "dp:JOB_ID".
+function pointsControls(runs, dps, query, onChange) {
+  const selected = query.get('dp') ? `dp:${query.get('dp')}` : query.get('run');
   const runSelect = h('select', {id: 'points-run'}, h('option', {value: ''}, '— none —'),
-    runs.map((r) => h('option', {value: r.id, selected: String(r.id) === query.get('run')},
-      `#${r.id} ${r.calibration.name} v${r.calibration.version} · ${r.cycle} · ${fmtDate(r.created_at)}`)));
+    dps.length ? h('optgroup', {label: 'DP optimum'}, dps.map((d) => h('option', {value: `dp:${d.id}`,
+      selected: `dp:${d.id}` === selected}, dpLabel(d)))) : null,
+    h('optgroup', {label: 'Runs'}, runs.map((r) => h('option', {value: r.id, selected: String(r.id) === selected},
+      `#${r.id} ${r.calibration.name} v${r.calibration.version} · ${r.cycle} · ${fmtDate(r.created_at)}`))));
   const segmentSelect = h('select', {id: 'points-segment', disabled: true}, h('option', {value: ''}, 'the whole run'));
-  const fire = () => onChange({runId: runSelect.value, segment: segmentSelect.value});
+  const fire = () => onChange({source: runSelect.value, segment: segmentSelect.value});
   runSelect.addEventListener('change', () => { segmentSelect.value = ''; fire(); });
   segmentSelect.addEventListener('change', fire);
   return {
-    el: h('div', {class: 'toolbar'}, h('label', {for: 'points-run'}, 'Operating points of run'), runSelect,
+    el: h('div', {class: 'toolbar'}, h('label', {for: 'points-run'}, 'Operating points of'), runSelect,
       h('label', {for: 'points-segment'}, 'segment'), segmentSelect),
     setSegments(segments) {
       segmentSelect.replaceChildren(h('option', {value: ''}, 'the whole run'),
@@ -96,6 +101,28 @@ function pointsControls(runs, query, onChange) {
       segmentSelect.disabled = !segments.length;
     },
   };
+}
+
+// "DP optimum, eec2 from 35 % (job 12)" of a dp job in the jobs list.
+export function dpLabel(job) {
+  const cycle = job.inputs?.cycle?.name || '?';
+  return `DP optimum, ${cycle} from ${fmt(job.inputs?.initial_soc_pct, 0)} % (job ${job.id})`;
+}
+
+// A points source's series, segments and words: a stored run or a dp job's optimum.
+async function loadSource(source, runs, dps) {
+  if (source.startsWith('dp:')) {
+    const id = source.slice(3);
+    const job = await getJson(`/api/v1/jobs/${id}`);
+    const d = dps.find((x) => String(x.id) === id) || job;
+    return {series: normaliseSeries(await getJson(`/api/v1/jobs/${id}/timeseries?format=json`)),
+      segments: job.result?.summary?.segments || [], label: dpLabel(d), what: `the optimum of ${d.inputs?.vehicle?.name || 'its vehicle'}`};
+  }
+  const run = runs.find((r) => String(r.id) === source);
+  const full = await getJson(`/api/v1/runs/${source}`);
+  return {series: normaliseSeries(await getJson(`/api/v1/runs/${source}/timeseries?format=json`)),
+    segments: full.summary?.segments || [], label: `run #${source}`,
+    what: run ? `${run.calibration.name} v${run.calibration.version}, ${run.cycle}` : ''};
 }
 
 async function renderMap(container, {kind, name, version}, query) {
@@ -120,45 +147,43 @@ async function renderMap(container, {kind, name, version}, query) {
     h('option', {value: 'bsfc', selected: view === 'bsfc'}, 'BSFC (g/kWh)')) : null;
   const pointsNote = h('p', {class: 'hint', 'data-testid': 'points-note', 'aria-live': 'polite'});
   const runs = machine ? (await getJson('/api/v1/runs?limit=100').catch(() => ({runs: []}))).runs : [];
+  const dps = machine ? (await getJson('/api/v1/jobs?type=dp&status=succeeded&limit=50').catch(() => ({jobs: []}))).jobs : [];
   let overlays = [];
-  let series = null;
-  let loadedRun = '';
+  let loaded = null;  // {source, series, segments, label, what}
   const draw = () => newPlot(plot, kind === 'engine' ? engineMapFigure(map, {view, overlays})
     : kind === 'motor' ? motorMapFigure(map, {overlays}) : batteryFigure(map));
   let controls = null;
-  const showPoints = async ({runId, segment}) => {
+  const showPoints = async ({source, segment}) => {
     overlays = [];
     pointsNote.textContent = '';
-    if (runId) {
-      const run = runs.find((r) => String(r.id) === runId);
-      if (loadedRun !== runId) {
-        series = normaliseSeries(await getJson(`/api/v1/runs/${runId}/timeseries?format=json`));
-        const full = await getJson(`/api/v1/runs/${runId}`);
-        controls.setSegments(full.summary?.segments || []);
-        loadedRun = runId;
-        plot.dataset.segments = String((full.summary?.segments || []).length);
+    if (source) {
+      if (!loaded || loaded.source !== source) {
+        loaded = {source, ...await loadSource(source, runs, dps)};
+        controls.setSegments(loaded.segments);
+        plot.dataset.segments = String(loaded.segments.length);
       }
       let window = {};
-      if (segment !== '' && segment !== undefined) {
-        const segments = (await getJson(`/api/v1/runs/${runId}`)).summary?.segments || [];
-        const start = series.time[0] + segments.slice(0, Number(segment)).reduce((t, s) => t + (s.duration_s || 0), 0);
-        window = {from: start, to: start + (segments[Number(segment)]?.duration_s || 0)};
+      const one = segment !== '' && segment !== undefined;
+      if (one) {
+        const start = loaded.series.time[0] + loaded.segments.slice(0, Number(segment)).reduce((t, s) => t + (s.duration_s || 0), 0);
+        window = {from: start, to: start + (loaded.segments[Number(segment)]?.duration_s || 0)};
       }
-      const points = operatingPoints(series, kind, window);
+      const points = operatingPoints(loaded.series, kind, window);
+      const label = `${loaded.label}${one ? `, segment ${Number(segment) + 1}` : ''}`;
       if (points.dt_s.length) {
-        const label = `run #${runId}${segment !== '' && segment !== undefined ? `, segment ${Number(segment) + 1}` : ''}`;
         overlays = [operatingPointTrace(points, {name: label})];
         const total = points.dt_s.reduce((a, b) => a + b, 0);
-        pointsNote.textContent = `${label} (${run ? `${run.calibration.name} v${run.calibration.version}, ${run.cycle}` : ''}): `
+        pointsNote.textContent = `${label}${loaded.what ? ` (${loaded.what})` : ''}: `
           + `${fmt(total, 0)} s ${kind === 'engine' ? 'with the engine on' : 'with motor torque'}, one circle per cell, its area the share of that time.`;
       } else {
-        pointsNote.textContent = `Run #${runId} never ${kind === 'engine' ? 'ran the engine' : 'used the motor'} here.`;
+        pointsNote.textContent = `${label[0].toUpperCase()}${label.slice(1)} never ${kind === 'engine' ? 'ran the engine' : 'used the motor'} here.`;
       }
     }
-    plot.dataset.run = runId || '';
+    plot.dataset.run = source && !source.startsWith('dp:') ? source : '';
+    plot.dataset.dp = source && source.startsWith('dp:') ? source.slice(3) : '';
     await draw();
   };
-  controls = machine ? pointsControls(runs, query, showPoints) : null;
+  controls = machine ? pointsControls(runs, dps, query, showPoints) : null;
   if (viewSelect) viewSelect.addEventListener('change', async () => { view = viewSelect.value; await draw(); });
   mount(container,
     h('p', {class: 'crumbs'}, h('a', {href: '#/maps'}, 'Maps'), ' / ', kind),
@@ -171,8 +196,10 @@ async function renderMap(container, {kind, name, version}, query) {
       h('section', {class: 'card'}, controls ? [controls.el, pointsNote] : null, plot),
       h('section', {class: 'card', 'aria-labelledby': 'scalars-title'}, h('h2', {id: 'scalars-title'}, 'Parameters'),
         scalarsTable(map))));
-  if (controls && query.get('run') && runs.some((r) => String(r.id) === query.get('run'))) {
-    await showPoints({runId: query.get('run'), segment: ''});
+  if (controls && query.get('dp') && dps.some((d) => String(d.id) === query.get('dp'))) {
+    await showPoints({source: `dp:${query.get('dp')}`, segment: ''});
+  } else if (controls && query.get('run') && runs.some((r) => String(r.id) === query.get('run'))) {
+    await showPoints({source: query.get('run'), segment: ''});
   } else {
     await draw();
   }
