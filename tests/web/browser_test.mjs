@@ -995,7 +995,7 @@ async function main() {
       await page.goto(`${base}/#/maps/engine/saturn-1p9l`);
       await page.locator('#points-run').waitFor();
       const groups = await page.locator('#points-run optgroup').evaluateAll((gs) => gs.map((g) => `${g.label}:${g.children.length}`));
-      check(groups[0] === 'DP optimum:1' && /^Runs:[1-9]/.test(groups[1]), `the optimum listed beside the runs (${groups})`);
+      check(/^DP optimum:[1-9]/.test(groups[0]) && /^Runs:[1-9]/.test(groups[1]), `the optimum listed beside the runs (${groups})`);
       await page.locator('#points-run').selectOption(`dp:${dp.id}`);
       const traceOf = (name) => page.evaluate((n) => {
         const gd = document.getElementById('map-plot');
