@@ -530,8 +530,11 @@ Result<ShiftSchedule> GenerateSchedule(const Vehicle& vehicle, const GenerationP
   return s;
 }
 
-Status CheckShapedSchedule(const ShiftSchedule& s, const Vehicle& vehicle, const ShapingParams& shaping) {
+std::vector<ShapingViolation> FindShapingViolations(const ShiftSchedule& s, const Vehicle* vehicle,
+                                                   const ShapingParams& shaping) {
   constexpr double kTol = 1e-9;
+  using Of = SchedulePoint::Of;
+  using Kind = ShapingViolation::Kind;
   auto kph = [](double v) { return std::isnan(v) ? std::string("never") : FormatNumber(units::MpsToKph(v)) + " kph"; };
   auto app = [&](size_t j) { return FormatNumber(units::FractionToPct(s.app[j])) + " % APP"; };
   auto pair = [](size_t k) { return std::to_string(k + 1) + "→" + std::to_string(k + 2); };
@@ -539,58 +542,65 @@ Status CheckShapedSchedule(const ShiftSchedule& s, const Vehicle& vehicle, const
     if (std::isnan(b)) return false;
     return std::isnan(a) || b < a - kTol;
   };
-  if (s.gears != vehicle.gear_count()) {
-    return Status::FieldError("/gears", "the schedule has " + std::to_string(s.gears) + " gears, the vehicle " +
-                                            std::to_string(vehicle.gear_count()));
-  }
-  const double lo = vehicle.engine().min_radps() * (1 - 1e-9);  // survives the JSON round trip
-  const double hi = vehicle.engine().max_radps() * (1 + 1e-9);
+  auto at = [](std::string_view field, size_t l, size_t a, size_t b) {
+    return std::string(field) + std::to_string(l) + "/" + std::to_string(a) + "/" + std::to_string(b);
+  };
+  std::vector<ShapingViolation> out;
+  auto add = [&](Kind kind, std::string pointer, std::string message, std::vector<SchedulePoint> points) {
+    out.push_back({kind, std::move(pointer), std::move(message), std::move(points), 0.0});
+  };
+  const double lo = vehicle ? vehicle->engine().min_radps() * (1 - 1e-9) : 0.0;  // survives the JSON round trip
+  const double hi = vehicle ? vehicle->engine().max_radps() * (1 + 1e-9) : 0.0;
   for (size_t l = 0; l < s.soc.size(); ++l) {
-    for (size_t j = 0; j < s.app.size(); ++j) {
+    for (size_t j = 0; j < s.app.size() && vehicle != nullptr; ++j) {
       for (size_t i = 0; i < s.speed_mps.size(); ++i) {
         const int g = s.gear_map[l][j][i];
-        const double w = vehicle.EngineSpeed(s.speed_mps[i], g);
+        const double w = vehicle->EngineSpeed(s.speed_mps[i], g);
         if (w > hi || (g > 1 && w < lo)) {
-          return Status::FieldError("/gear_map/" + std::to_string(l) + "/" + std::to_string(j) + "/" + std::to_string(i),
-                                    "gear " + std::to_string(g) + " at " + app(j) + ", " + kph(s.speed_mps[i]) +
-                                        " turns the engine at " + FormatNumber(units::RadpsToRpm(w)) +
-                                        " rpm, outside its speed range");
+          add(Kind::kCellEngineSpeed, at("/gear_map/", l, j, i),
+              "gear " + std::to_string(g) + " at " + app(j) + ", " + kph(s.speed_mps[i]) + " turns the engine at " +
+                  FormatNumber(units::RadpsToRpm(w)) + " rpm, outside its speed range",
+              {{Of::kGearMap, l, j, i}});
+          out.back().engine_rpm = units::RadpsToRpm(w);
         }
       }
       for (size_t k = 0; k < s.upshift_mps[l].size(); ++k) {
-        const double up = s.upshift_mps[l][k][j];
-        const double dn = s.downshift_mps[l][k][j];
         const int gear = static_cast<int>(k) + 1;
-        if (!std::isnan(up) && (vehicle.EngineSpeed(up, gear) > hi || vehicle.EngineSpeed(up, gear + 1) < lo)) {
-          return Status::FieldError("/upshift_kph/" + std::to_string(l) + "/" + std::to_string(k) + "/" + std::to_string(j),
-                                    "upshift " + pair(k) + " at " + kph(up) + " (" + app(j) +
-                                        ") leaves the engine's speed range in gear " + std::to_string(gear) + " or " +
-                                        std::to_string(gear + 1));
-        }
-        if (!std::isnan(dn) && (vehicle.EngineSpeed(dn, gear) > hi || vehicle.EngineSpeed(dn, gear + 1) < lo)) {
-          return Status::FieldError("/downshift_kph/" + std::to_string(l) + "/" + std::to_string(k) + "/" +
-                                        std::to_string(j),
-                                    "downshift " + pair(k) + " at " + kph(dn) + " (" + app(j) +
-                                        ") leaves the engine's speed range in gear " + std::to_string(gear) + " or " +
-                                        std::to_string(gear + 1));
+        for (const bool is_up : {true, false}) {
+          const double v = (is_up ? s.upshift_mps : s.downshift_mps)[l][k][j];
+          if (std::isnan(v)) continue;
+          const double w_low = vehicle->EngineSpeed(v, gear);
+          const double w_high = vehicle->EngineSpeed(v, gear + 1);
+          if (w_low > hi || w_high < lo) {
+            add(Kind::kLineEngineSpeed, at(is_up ? "/upshift_kph/" : "/downshift_kph/", l, k, j),
+                std::string(is_up ? "upshift " : "downshift ") + pair(k) + " at " + kph(v) + " (" + app(j) +
+                    ") leaves the engine's speed range in gear " + std::to_string(gear) + " or " +
+                    std::to_string(gear + 1),
+                {{is_up ? Of::kUpshift : Of::kDownshift, l, k, j}});
+            out.back().engine_rpm = units::RadpsToRpm(w_low > hi ? w_low : w_high);
+          }
         }
       }
     }
     for (const auto* lines : {&s.upshift_mps, &s.downshift_mps}) {
       const bool is_up = lines == &s.upshift_mps;
+      const Of of = is_up ? Of::kUpshift : Of::kDownshift;
       const std::string field = is_up ? "/upshift_kph/" : "/downshift_kph/";
       const std::string what = is_up ? "upshift " : "downshift ";
       const LayerLines& layer = (*lines)[l];
       for (size_t k = 0; k < layer.size(); ++k) {
         for (size_t j = 0; j < s.app.size(); ++j) {
-          const std::string at = field + std::to_string(l) + "/" + std::to_string(k) + "/" + std::to_string(j);
           if (shaping.monotone_in_app && j > 0 && later(layer[k][j - 1], layer[k][j])) {
-            return Status::FieldError(at, what + pair(k) + " falls from " + kph(layer[k][j - 1]) + " at " + app(j - 1) +
-                                              " to " + kph(layer[k][j]) + " at " + app(j));
+            add(Kind::kFallsInApp, at(field, l, k, j),
+                what + pair(k) + " falls from " + kph(layer[k][j - 1]) + " at " + app(j - 1) + " to " +
+                    kph(layer[k][j]) + " at " + app(j),
+                {{of, l, k, j}, {of, l, k, j - 1}});
           }
           if (shaping.ordered_pairs && k > 0 && later(layer[k - 1][j], layer[k][j])) {
-            return Status::FieldError(at, what + pair(k) + " at " + kph(layer[k][j]) + " comes before " + what +
-                                              pair(k - 1) + " at " + kph(layer[k - 1][j]) + " (" + app(j) + ")");
+            add(Kind::kPairsOutOfOrder, at(field, l, k, j),
+                what + pair(k) + " at " + kph(layer[k][j]) + " comes before " + what + pair(k - 1) + " at " +
+                    kph(layer[k - 1][j]) + " (" + app(j) + ")",
+                {{of, l, k, j}, {of, l, k - 1, j}});
           }
         }
       }
@@ -599,18 +609,16 @@ Status CheckShapedSchedule(const ShiftSchedule& s, const Vehicle& vehicle, const
       for (size_t j = 0; j < s.app.size(); ++j) {
         const double up = s.upshift_mps[l][k][j];
         const double dn = s.downshift_mps[l][k][j];
+        const std::vector<SchedulePoint> both = {{Of::kDownshift, l, k, j}, {Of::kUpshift, l, k, j}};
         if (std::isnan(up) != std::isnan(dn)) {
-          return Status::FieldError("/downshift_kph/" + std::to_string(l) + "/" + std::to_string(k) + "/" +
-                                        std::to_string(j),
-                                    "pair " + pair(k) + " at " + app(j) + ": upshift " + kph(up) + " but downshift " +
-                                        kph(dn));
-        }
-        if (!std::isnan(up) && up - dn < shaping.min_gap_mps - kTol) {
-          return Status::FieldError("/downshift_kph/" + std::to_string(l) + "/" + std::to_string(k) + "/" +
-                                        std::to_string(j),
-                                    "pair " + pair(k) + " at " + app(j) + ": downshift " + kph(dn) + " is only " +
-                                        FormatNumber(units::MpsToKph(up - dn)) + " kph below the upshift " + kph(up) +
-                                        " (min_gap_kph " + FormatNumber(units::MpsToKph(shaping.min_gap_mps)) + ")");
+          add(Kind::kNeverMismatch, at("/downshift_kph/", l, k, j),
+              "pair " + pair(k) + " at " + app(j) + ": upshift " + kph(up) + " but downshift " + kph(dn), both);
+        } else if (!std::isnan(up) && up - dn < shaping.min_gap_mps - kTol) {
+          add(Kind::kGapTooSmall, at("/downshift_kph/", l, k, j),
+              "pair " + pair(k) + " at " + app(j) + ": downshift " + kph(dn) + " is only " +
+                  FormatNumber(units::MpsToKph(up - dn)) + " kph below the upshift " + kph(up) + " (min_gap_kph " +
+                  FormatNumber(units::MpsToKph(shaping.min_gap_mps)) + ")",
+              both);
         }
       }
     }
@@ -622,17 +630,28 @@ Status CheckShapedSchedule(const ShiftSchedule& s, const Vehicle& vehicle, const
         if (!changed[j]) continue;
         for (size_t i = 0; i < copy[j].size(); ++i) {
           if (copy[j][i] != s.gear_map[l][j][i]) {
-            return Status::FieldError("/gear_map/" + std::to_string(l) + "/" + std::to_string(j) + "/" + std::to_string(i),
-                                      "gear " + std::to_string(s.gear_map[l][j][i]) + " at " + app(j) + ", " +
-                                          kph(s.speed_mps[i]) + " is an island of at most " +
-                                          std::to_string(shaping.max_island_cells) + " cells inside gear " +
-                                          std::to_string(copy[j][i]));
+            add(Kind::kIsland, at("/gear_map/", l, j, i),
+                "gear " + std::to_string(s.gear_map[l][j][i]) + " at " + app(j) + ", " + kph(s.speed_mps[i]) +
+                    " is an island of at most " + std::to_string(shaping.max_island_cells) + " cells inside gear " +
+                    std::to_string(copy[j][i]),
+                {{Of::kGearMap, l, j, i}});
+            out.back().island_of = copy[j][i];
           }
         }
       }
     }
   }
-  return Status::Ok();
+  return out;
+}
+
+Status CheckShapedSchedule(const ShiftSchedule& s, const Vehicle& vehicle, const ShapingParams& shaping) {
+  if (s.gears != vehicle.gear_count()) {
+    return Status::FieldError("/gears", "the schedule has " + std::to_string(s.gears) + " gears, the vehicle " +
+                                            std::to_string(vehicle.gear_count()));
+  }
+  const std::vector<ShapingViolation> found = FindShapingViolations(s, &vehicle, shaping);
+  if (found.empty()) return Status::Ok();
+  return Status::FieldError(found.front().pointer, found.front().message);
 }
 
 }  // namespace hevcal

@@ -93,7 +93,10 @@
 #define HEVCAL_CORE_SCHEDULE_GENERATOR_H_
 
 #include <atomic>
+#include <compare>
+#include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "core/shift_schedule.h"
@@ -180,6 +183,43 @@ Result<ShiftSchedule> GenerateSchedule(const Vehicle& vehicle, const GenerationP
 // with a tolerance of 1e-9 m/s and engine speeds with 1e-9 relative, so a schedule read
 // back from its JSON (12 significant digits) passes.
 Status CheckShapedSchedule(const ShiftSchedule& schedule, const Vehicle& vehicle, const ShapingParams& shaping);
+
+// A value of a schedule: a gear-map cell (a = APP index, b = speed index) or a point of a
+// shift line (a = pair index k-1 of the pair k ↔ k+1, b = APP index), in SOC layer `layer`.
+struct SchedulePoint {
+  enum class Of { kGearMap, kUpshift, kDownshift };
+  Of of = Of::kGearMap;
+  size_t layer = 0;
+  size_t a = 0;
+  size_t b = 0;
+  friend auto operator<=>(const SchedulePoint&, const SchedulePoint&) = default;
+};
+
+// One failure of a shaping property (what CheckShapedSchedule reports, as data).
+struct ShapingViolation {
+  enum class Kind {
+    kCellEngineSpeed,  // a gear-map cell outside the engine's speed range
+    kLineEngineSpeed,  // a line point where gear k or k+1 leaves it
+    kFallsInApp,       // points: {this APP, the APP below}
+    kPairsOutOfOrder,  // points: {pair k, pair k-1}, same APP
+    kNeverMismatch,    // points: {downshift, upshift}: one is never, the other not
+    kGapTooSmall,      // points: {downshift, upshift}: closer than min_gap
+    kIsland,           // an island cell
+  };
+  Kind kind = Kind::kCellEngineSpeed;
+  std::string pointer;                // into the schedule JSON ("/upshift_kph/0/1/20")
+  std::string message;                // CheckShapedSchedule's words
+  std::vector<SchedulePoint> points;  // the values involved; the first is the pointer's
+  double engine_rpm = 0.0;            // engine-speed kinds: the speed out of range
+  int island_of = 0;                  // kIsland: the gear around it
+};
+
+// Every failure CheckShapedSchedule would find, in the order it looks (per layer: engine
+// speeds per APP row, then lines falling in APP and out of order, then up/down pairs,
+// then islands). `vehicle` null skips the engine-speed checks; its gear count must be the
+// schedule's.
+std::vector<ShapingViolation> FindShapingViolations(const ShiftSchedule& schedule, const Vehicle* vehicle,
+                                                   const ShapingParams& shaping);
 
 // The raw Eq 12 gear map of one layer, [app][speed] (before rows are made monotone), at
 // battery SOC `soc` (fraction; soc == params.soc_target gives the 2-D search). For

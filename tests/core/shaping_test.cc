@@ -65,12 +65,8 @@ TEST_P(ShapingOnSyntheticVehicles, TargetLayerEqualsTheTwoDimensionalScheduleBit
 
 INSTANTIATE_TEST_SUITE_P(
     Variants, ShapingOnSyntheticVehicles,
-    ::testing::Values(SyntheticVariant{4}, SyntheticVariant{5, 1, 0.30, 0.70}, SyntheticVariant{6},
-                      SyntheticVariant{7, 3, 0.10, 0.90, 900}, SyntheticVariant{8}, SyntheticVariant{9, 1},
-                      SyntheticVariant{10, 2, 0.25, 0.75, 300}),
-    [](const ::testing::TestParamInfo<SyntheticVariant>& info) {
-      return "Gears" + std::to_string(info.param.gears) + "_" + std::to_string(info.index);
-    });
+    ::testing::ValuesIn(testing::FourToTenGearVariants()),
+    [](const ::testing::TestParamInfo<SyntheticVariant>& info) { return testing::VariantTestName(info.param, info.index); });
 
 TEST(Shaping, DisabledGivesTheUnshapedScheduleAndKeepsItAsRaw) {
   const Vehicle v = testing::SyntheticDemo();

@@ -6,6 +6,7 @@
 #define HEVCAL_TESTS_TESTING_SYNTHETIC_VEHICLES_H_
 
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,6 +60,18 @@ inline Vehicle SyntheticVariantVehicle(const SyntheticVariant& variant) {
   auto v = Vehicle::Create(SyntheticVariantSpec(variant));
   if (!v.ok()) throw std::runtime_error(v.status().ToString());
   return std::move(v).value();
+}
+
+// The variants the schedule property tests run on: 4 to 10 gears with other packs, SOC
+// windows and accessory loads.
+inline std::vector<SyntheticVariant> FourToTenGearVariants() {
+  return {SyntheticVariant{4}, SyntheticVariant{5, 1, 0.30, 0.70}, SyntheticVariant{6},
+          SyntheticVariant{7, 3, 0.10, 0.90, 900}, SyntheticVariant{8}, SyntheticVariant{9, 1},
+          SyntheticVariant{10, 2, 0.25, 0.75, 300}};
+}
+// A test name for variant `index` ("Gears7_3").
+inline std::string VariantTestName(const SyntheticVariant& variant, std::size_t index) {
+  return "Gears" + std::to_string(variant.gears) + "_" + std::to_string(index);
 }
 
 // The product's synthetic demo vehicle itself.
