@@ -57,7 +57,7 @@ hevcal_layer(codec SOURCES
   codec/calibration_json.cc codec/csv.cc codec/cycle_text.cc codec/delimited_text.cc codec/dp_json.cc
   codec/json_parse.cc codec/json_reader.cc codec/label_profile.cc codec/label_profile_json.cc codec/map_form.cc
   codec/model_json.cc codec/problem_json.cc codec/reference_json.cc codec/run_json.cc codec/schedule_json.cc
-  codec/schemas.cc codec/timeseries_mdf4.cc codec/unit_text.cc codec/validation_json.cc
+  codec/schedule_edit_json.cc codec/schemas.cc codec/timeseries_mdf4.cc codec/unit_text.cc codec/validation_json.cc
   LINKS hevcal_util hevcal_mdf4 nlohmann_json::nlohmann_json)
 
 # server/testcell: measured test-cell runs (CSV/TSV and MDF4 files, their meta) against

@@ -3,7 +3,8 @@
 // version, exports (server/export; ?profile= through a stored label profile) with ETag =
 // SHA-256 of the bytes (gzip when Accept-Encoding allows it, ETag "<sha256>-gzip"), the signed
 // manifest of a release and its signature (server/service/releases.h), SVG plots and the
-// diff of two versions. Vehicle tokens read released versions only.
+// diff of two versions, and hand edits of a version into the next draft. Vehicle tokens
+// read released versions only.
 #include <cmath>
 #include <limits>
 #include <map>
@@ -14,7 +15,9 @@
 #include "server/api/calibration_diff.h"
 #include "server/api/route_util.h"
 #include "server/api/routes.h"
+#include "core/schedule_edit.h"
 #include "server/codec/calibration_json.h"
+#include "server/codec/schedule_edit_json.h"
 #include "server/export/calibration_export.h"
 #include "server/export/export_input.h"
 #include "server/export/svg_plots.h"
@@ -314,6 +317,77 @@ Result<Response> PlotResponse(const RequestContext& context, Shared& shared, con
   return BytesResponse(context, *entry, version, kImmutable);
 }
 
+// 412 unless If-Match (when given) lists the version's ETag "<sha256>" (or *); nullopt
+// when the request may go on.
+std::optional<Response> IfMatchFails(const RequestContext& context, const std::string& sha256, std::int64_t version) {
+  const std::string_view if_match = http::HeaderValue(context.request(), field::if_match);
+  if (if_match.empty()) return std::nullopt;
+  const std::string etag = "\"" + sha256 + "\"";
+  if (util::EtagListMatches(if_match, etag, util::EtagComparison::kStrong)) return std::nullopt;
+  return http::ProblemResponse(Status::FailedPrecondition("If-Match " + std::string(if_match) +
+                                                          " does not match version " + std::to_string(version) +
+                                                          ", whose ETag is " + etag),
+                               http::HttpStatus::precondition_failed, "precondition-failed");
+}
+
+// A stored version's answer: 201 with Location when new, 200 when the content existed.
+Response StoredVersionResponse(const storage::CalibrationPut& put) {
+  Response response =
+      http::JsonResponse(put.created ? http::HttpStatus::created : http::HttpStatus::ok, VersionJson(put.info));
+  response.set(field::location,
+               "/api/v1/calibrations/" + put.info.name + "/versions/" + std::to_string(put.info.version));
+  return response;
+}
+
+// The vehicle a calibration was made for (its source.vehicle), when stored and of the
+// schedule's gear count; nullptr otherwise (the edit check then leaves engine speeds out).
+std::shared_ptr<const Vehicle> CalibrationVehicle(storage::Database& db, service::Catalog& catalog,
+                                                  const codec::CalibrationDocument& document) {
+  const Json& source = document.source;
+  const auto vehicle = source.find("vehicle");
+  if (vehicle == source.end() || !vehicle->is_object()) return nullptr;
+  const auto name = vehicle->find("name");
+  const auto version = vehicle->find("version");
+  if (name == vehicle->end() || !name->is_string() || version == vehicle->end() || !version->is_number_integer()) {
+    return nullptr;
+  }
+  auto stored = catalog.Vehicle(db, name->get<std::string>(), version->get<std::int64_t>());
+  if (!stored.ok() || (*stored)->model->gear_count() != document.calibration.schedule.gears) return nullptr;
+  return (*stored)->model;
+}
+
+// The next version made by the edit request `body` on `base` (server/codec/schedule_edit_json.h),
+// or the field errors that refuse it.
+Result<storage::NewCalibration> EditedCalibration(storage::Database& db, service::Catalog& catalog,
+                                                  const service::CalibrationVersion& base, const Json& body,
+                                                  const std::string& caller) {
+  const codec::CalibrationDocument& document = base.document;
+  HEVCAL_ASSIGN_OR_RETURN(const codec::EditRequest request,
+                          codec::EditRequestFromJson(body, document.calibration.schedule));
+  const std::shared_ptr<const Vehicle> vehicle = CalibrationVehicle(db, catalog, document);
+  // The properties the calibration's shaping asks for, checked even when its generation
+  // ran without shaping: only values an edit changed are judged.
+  const ShapingParams shaping = codec::ScheduleShapingParams(document);
+  HEVCAL_ASSIGN_OR_RETURN(EditedSchedule edited, ApplyScheduleEdits(document.calibration.schedule, request.edits,
+                                                                    vehicle.get(), shaping));
+  Calibration calibration = document.calibration;
+  calibration.name = base.name;
+  calibration.schedule = std::move(edited.schedule);
+  Json source = document.source.is_object() ? document.source : Json::object();
+  source["edit"] = {{"from_version", base.version},
+                    {"from_sha256", base.sha256},
+                    {"by", caller},
+                    {"note", request.note},
+                    {"edits", codec::AppliedEditsToJson(request.edits, edited.applied, document.calibration.schedule)}};
+  storage::NewCalibration out;
+  out.name = base.name;
+  out.content = codec::CalibrationToJson(calibration, source, document.schedule_params).dump();
+  out.source = source.dump();
+  out.note = request.note;
+  out.created_by = caller;
+  return out;
+}
+
 Json ExportOperationParameters() {
   return Json::array(
       {openapi::QueryParameter("format",
@@ -488,10 +562,7 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 calibration.created_by = context.CallerName();
                 auto db = pool->Acquire();
                 HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationPut put, catalog->StoreCalibration(*db, calibration));
-                Response response = http::JsonResponse(put.created ? http::HttpStatus::created : http::HttpStatus::ok,
-                                                       VersionJson(put.info));
-                response.set(field::location, "/api/v1/calibrations/" + name + "/versions/" + std::to_string(put.info.version));
-                return response;
+                return StoredVersionResponse(put);
               },
               std::move(upload)});
 
@@ -549,6 +620,43 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                                  "vehicle downloads.",
                                  {{"200", openapi::JsonResponse("The version", openapi::Ref("CalibrationVersionWithContent"))},
                                   {"404", openapi::ProblemResponse("No such calibration, or none released")}})});
+
+  Json edit = openapi::Operation(
+      "editCalibrationVersion", "Edit a version into a new draft",
+      "Hand edits of the version's schedule (core/schedule_edit.h): `shift_point` moves one point of an "
+      "upshift or downshift line (the gear map's cells in that APP row follow an upshift), `gear_cells` sets "
+      "a range of gear-map cells of a SOC layer to a gear (the upshift lines follow the row, the downshifts "
+      "keep their distance). Edits apply in order; the result must keep the driveability shaping "
+      "properties of the calibration's generation params (lines non-decreasing in APP, pairs ordered, the "
+      "minimum up/down gap, no islands, the engine within its speed range on the calibration's vehicle) "
+      "wherever an edit changed a value. The new version is the next draft of the same name; its `source` "
+      "is the edited version's plus `edit`: {from_version, from_sha256, by, note, edits[]} with each edit's "
+      "old and new values. A refused edit stores nothing: 400 whose `errors` name every failing field "
+      "(\"/edits/0/speed_kph\": \"upshift 2→3 at 40 % APP would fall below the 38 % APP point (52 km/h): 45 "
+      "km/h\"). With If-Match, only when it lists the edited version's ETag \"<sha256>\" (or *): otherwise "
+      "412.",
+      {{"201", openapi::JsonResponse("The new draft version; Location names it", openapi::Ref("CalibrationVersion"))},
+       {"200", openapi::JsonResponse("The same edited content was already stored", openapi::Ref("CalibrationVersion"))},
+       {"400", openapi::ProblemResponse("A bad edit or a broken shaping property; `errors` names every field")},
+       {"404", openapi::ProblemResponse("No such calibration or version")},
+       {"412", openapi::ProblemResponse("If-Match does not list the version's ETag")}});
+  edit["requestBody"] = {{"required", true},
+                         {"content", {{"application/json", {{"schema", codec::EditRequestSchema()}}}}}};
+  router.Add({http::Verb::post, base + "/{name}/versions/{version}/edits", auth::Access::kWrite,
+              [pool, catalog](const RequestContext& context) -> Result<Response> {
+                const std::string name(context.Param("name"));
+                HEVCAL_ASSIGN_OR_RETURN(const std::int64_t version, VersionParam(context));
+                HEVCAL_ASSIGN_OR_RETURN(const Json body, ParseJsonBody(context));
+                auto db = pool->Acquire();
+                HEVCAL_ASSIGN_OR_RETURN(const auto base_version, catalog->Calibration(*db, name, version));
+                // If-Match: edit only the content the caller saw.
+                if (auto failed = IfMatchFails(context, base_version->sha256, version)) return *std::move(failed);
+                HEVCAL_ASSIGN_OR_RETURN(storage::NewCalibration calibration,
+                                        EditedCalibration(*db, *catalog, *base_version, body, context.CallerName()));
+                HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationPut put, catalog->StoreCalibration(*db, calibration));
+                return StoredVersionResponse(put);
+              },
+              std::move(edit)});
 
   Json release = openapi::Operation(
       "releaseCalibrationVersion", "Release a version",
@@ -610,17 +718,10 @@ void RegisterCalibrationRoutes(http::Router& router, const ApiServices& services
                 if (releases == nullptr) return Status::Unavailable("this server has no signing key; releases are off");
                 auto db = pool->Acquire();
                 // If-Match (RFC 9110 section 13.1.1): release only the content the caller saw.
-                const std::string_view if_match = http::HeaderValue(context.request(), field::if_match);
-                if (!if_match.empty()) {
+                if (!http::HeaderValue(context.request(), field::if_match).empty()) {
                   HEVCAL_ASSIGN_OR_RETURN(const storage::CalibrationInfo current,
                                           storage::GetCalibrationInfo(*db, name, version));
-                  const std::string etag = "\"" + current.sha256 + "\"";
-                  if (!util::EtagListMatches(if_match, etag, util::EtagComparison::kStrong)) {
-                    return http::ProblemResponse(
-                        Status::FailedPrecondition("If-Match " + std::string(if_match) + " does not match version " +
-                                                   std::to_string(version) + ", whose ETag is " + etag),
-                        http::HttpStatus::precondition_failed, "precondition-failed");
-                  }
+                  if (auto failed = IfMatchFails(context, current.sha256, version)) return *std::move(failed);
                 }
                 HEVCAL_ASSIGN_OR_RETURN(const service::ReleaseOutcome outcome,
                                         releases->Release(*db, name, version, context.CallerName(),
