@@ -2,7 +2,7 @@
 // (@seriousme/openapi-schema-validator, the OpenAPI 3.1 schema), every operation with an
 // operationId, every 2xx JSON response with a non-empty schema; then live answers of the
 // real server (a map, a vehicle, a cycle, a generate and a simulate job, a calibration
-// version, a run, a token, whoami, the version info of an upload, a label profile, a release,
+// version, a run, a token, whoami, the version info of an upload, a label profile, a release, an edit,
 // its signed manifest, the signing keys) checked against the
 // schemas of their operations with ajv (JSON Schema draft 2020-12).
 //
@@ -146,6 +146,11 @@ try {
   await expect('GET', '/api/v1/profiles', '/api/v1/profiles', 200);
   await expect('POST', '/api/v1/calibrations/{name}/versions/{version}/release', '/api/v1/calibrations/cal/versions/1/release', 200,
     {body: {note: 'schema check', profile: 'tcu', override_reason: 'schema check'}});
+  // A hand edit (a cell set to the gear it has: always allowed) makes the next draft (issue 12 item 6).
+  const generated = await call('GET', '/api/v1/calibrations/cal/versions/1');
+  await expect('POST', '/api/v1/calibrations/{name}/versions/{version}/edits', '/api/v1/calibrations/cal/versions/1/edits', 201,
+    {body: {note: 'schema check', edits: [{kind: 'gear_cells', soc_pct: generated.json.calibration.schedule.soc_pct[0],
+      app_pct: [0, 0], speed_kph: [0, 0], gear: generated.json.calibration.schedule.gear_map[0][0][0]}]}});
   await expect('GET', '/api/v1/calibrations/{name}/released/manifest', '/api/v1/calibrations/cal/released/manifest', 200,
     {token: server.tokens.vehicle});
   await expect('GET', '/api/v1/calibrations/{name}/versions/{version}/manifest', '/api/v1/calibrations/cal/versions/1/manifest', 200);

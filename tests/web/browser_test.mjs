@@ -1143,6 +1143,137 @@ async function main() {
     });
   }
 
+  await run('edit a calibration: drag a shift-line point, set a range of gear-map cells, save a draft; a refused edit shows its message at its field', async () => {
+    await page.goto(`${base}/#/maps`);
+    await page.getByRole('button', {name: 'Sign out'}).click();
+    await page.waitForURL(/#\/signin$/);
+    await page.getByLabel('API token').fill(server.tokens.engineer);
+    await page.getByRole('button', {name: 'Sign in'}).click();
+    await page.locator('[data-testid=role]').filter({hasText: 'engineer'}).waitFor();
+    await page.goto(`${base}/#/calibrations/p3-web/2`);
+    await page.locator('#shift-lines .scatterlayer .trace').first().waitFor({state: 'attached'});
+    await page.locator('[data-testid=edit]').waitFor();
+    const before = (await (await page.request.get(`${base}/api/v1/calibrations/p3-web`,
+      {headers: {Authorization: `Bearer ${server.tokens.engineer}`}})).json()).versions.length;
+    // A downshift point with room below it (the APP point below, the pair below and its
+    // upshift clear of the line's lowest point by 5 km/h), and a cell where 2nd gear starts
+    // that can go to 1st (the next APP row's 1→2 upshift not below the new crossing), in the
+    // layer on the slider (35 %).
+    const doc = await (await page.request.get(`${base}/api/v1/calibrations/p3-web/versions/2`,
+      {headers: {Authorization: `Bearer ${server.tokens.engineer}`}})).json();
+    const s = doc.calibration.schedule;
+    const layer = s.soc_pct.indexOf(35);
+    const dn = s.downshift_kph[layer];
+    const up = s.upshift_kph[layer];
+    let point = null;
+    for (let k = 0; k < dn.length && !point; k += 1) {
+      for (let j = 1; j < dn[k].length && !point; j += 1) {
+        const x = dn[k][j];
+        if (x === null || dn[k][j - 1] === null || dn[k][j - 1] > x - 5) continue;
+        if (k > 0 && dn[k - 1][j] !== null && dn[k - 1][j] > x - 5) continue;
+        if (!(up[k][j] > up[k][0] + 6)) continue;
+        point = {k, j, x};
+      }
+    }
+    check(point, 'a downshift point with room to move');
+    let cell = null;
+    for (let j = 1; j + 1 < s.app_pct.length && !cell; j += 1) {
+      const row = s.gear_map[layer][j];
+      const c = row.findIndex((g) => g >= 2);
+      if (c < 0 || c + 1 >= row.length || row[c] !== 2 || row[c + 1] !== 2) continue;
+      const next = up[0][j + 1];
+      if (next !== null && next < s.speed_kph[c + 1]) continue;
+      if (point.k === 0 && point.j === j) continue;
+      cell = {j, c};
+    }
+    check(cell, 'a cell where 2nd gear starts');
+    // Pick the point in the chooser, then drag its ring to the left with the mouse.
+    await page.getByLabel('Line', {exact: true}).selectOption('down');
+    await page.getByLabel('Pair', {exact: true}).selectOption(String(point.k));
+    await page.getByLabel('At', {exact: true}).selectOption(String(point.j));
+    await page.getByRole('button', {name: 'Pick this point'}).click();
+    await page.waitForFunction(() => (document.getElementById('shift-lines').layout.shapes || []).length === 1);
+    // The ring's centre in viewport pixels (the plot scrolled into view), and the speed
+    // axis' scale.
+    const ringCentre = async () => {
+      await page.locator('#shift-lines').scrollIntoViewIfNeeded();
+      return page.evaluate(() => {
+        const gd = document.getElementById('shift-lines');
+        const sh = gd.layout.shapes[0];
+        const xa = gd._fullLayout.xaxis;
+        const ya = gd._fullLayout.yaxis;
+        const box = gd.getBoundingClientRect();
+        return {x: box.left + xa._offset + xa.l2p((sh.x0 + sh.x1) / 2), y: box.top + ya._offset + ya.l2p((sh.y0 + sh.y1) / 2),
+          kphPerPx: 1 / (xa.l2p(1) - xa.l2p(0))};
+      });
+    };
+    const ring = await ringCentre();
+    // Grab the ring in its middle and move it 8 px left.
+    const grabY = ring.y;
+    await page.mouse.move(ring.x, grabY);
+    await page.mouse.down();
+    for (let i = 1; i <= 8; i += 1) await page.mouse.move(ring.x - i, grabY);
+    await page.mouse.up();
+    const dragged = page.locator('input[name="edits.0.speed_kph"]');
+    await dragged.waitFor();
+    const draggedKph = Number(await dragged.inputValue());
+    check(draggedKph < point.x && draggedKph > point.x - 4, `the drag moved the point lower (${point.x} -> ${draggedKph} km/h, ${ring.kphPerPx} km/h per px)`);
+    await screenshot(page, 'edit-dragged');
+    // A range of cells: the one cell where 2nd gear starts, to 1st.
+    await page.getByLabel('APP from').selectOption(String(cell.j));
+    await page.getByLabel('APP to').selectOption(String(cell.j));
+    await page.getByLabel('Speed from').selectOption(String(cell.c));
+    await page.getByLabel('Speed to').selectOption(String(cell.c));
+    await page.getByLabel('Gear', {exact: true}).fill('1');
+    await page.getByRole('button', {name: 'Add cell edit'}).click();
+    await page.locator('input[name="edits.1.gear"]').waitFor();
+    await page.getByLabel('Edit note').fill('browser test edit');
+    await page.getByRole('button', {name: 'Save as new draft'}).click();
+    const next = before + 1;
+    await page.waitForURL(new RegExp(`#/calibrations/p3-web/${next}$`));
+    await page.locator('h1', {hasText: `Calibration p3-web v${next}`}).waitFor();
+    check((await page.locator('[data-testid=cal-state]').textContent()) === 'draft', 'the new version is a draft');
+    const listed = await page.locator('[data-testid=edited] [data-testid=edit-list] tbody tr').allTextContents();
+    check(listed.length === 2 && /downshift/.test(listed[0]) && /gears 2 → 1/.test(listed[1]), `the edits are listed (${listed})`);
+    // The diff against the edited-from version opens by itself and lists the edits.
+    await page.locator('h3', {hasText: `v${next} against v2`}).waitFor();
+    const diffEdits = await page.locator('[data-testid=diff-edits] tbody tr').count();
+    check(diffEdits === 2, `the diff lists the 2 edits (${diffEdits})`);
+    const marks = await page.evaluate(() => ({
+      points: document.getElementById('shift-lines').data.filter((t) => t.meta && t.meta.direction === 'edited').map((t) => t.x.length),
+      cells: (document.getElementById('gear-map').layout.shapes || []).length}));
+    check(marks.points.length === 1 && marks.points[0] >= 2 && marks.cells === 1, `edited points and cells highlighted (${JSON.stringify(marks)})`);
+    await screenshot(page, 'edit-saved-diff');
+
+    // A refused edit: the picked downshift typed above its upshift; the message appears at
+    // that edit's field, and nothing is stored.
+    allowedConsole = [/status of 400/];
+    await page.getByLabel('Line', {exact: true}).selectOption('down');
+    await page.getByLabel('Pair', {exact: true}).selectOption(String(point.k));
+    await page.getByLabel('At', {exact: true}).selectOption(String(point.j));
+    await page.getByRole('button', {name: 'Pick this point'}).click();
+    await page.waitForFunction(() => (document.getElementById('shift-lines').layout.shapes || []).length === 1);
+    const ringNow = await ringCentre();
+    await page.mouse.move(ringNow.x, ringNow.y);
+    await page.mouse.down();
+    for (let i = 1; i <= 8; i += 1) await page.mouse.move(ringNow.x + i, ringNow.y);
+    await page.mouse.up();
+    const refusedInput = page.locator('input[name="edits.0.speed_kph"]');
+    await refusedInput.waitFor();
+    await refusedInput.fill(String(up[point.k][point.j] + 1));
+    await refusedInput.dispatchEvent('change');
+    await page.getByRole('button', {name: 'Save as new draft'}).click();
+    const error = page.locator('.field.has-error .field-error', {hasText: 'would be only'});
+    await error.waitFor();
+    const text = await error.textContent();
+    check(text.includes('/edits/0/speed_kph') && /downshift \d→\d at \d+ % APP/.test(text), `the message names the line and APP at its field (${text})`);
+    check(await page.locator('text=nothing was stored').count() === 1, 'the page says nothing was stored');
+    const after = (await (await page.request.get(`${base}/api/v1/calibrations/p3-web`,
+      {headers: {Authorization: `Bearer ${server.tokens.engineer}`}})).json()).versions.length;
+    check(after === next, `no version stored by the refused edit (${after})`);
+    await screenshot(page, 'edit-refused');
+  });
+
   await run('the page works under its Content-Security-Policy', async () => {
     const response = await page.request.get(`${base}/`);
     const csp = response.headers()['content-security-policy'] || '';

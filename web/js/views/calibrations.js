@@ -1,6 +1,8 @@
 // Calibrations: the list, and one version: shift lines over APP × speed (upshift solid,
 // downshift dashed) with a SOC slider across the 3-D layers, the gear map as a heat map,
-// a diff against another version, release (releaser role) and downloads in every format.
+// a diff against another version, editing into a new draft (engineer role, the edits and
+// their highlights: calibration_edit.js), release (releaser role) and downloads in every
+// format.
 import {getJson, postJson, request, can, enc, session} from '../api.js';
 import {h, mount, table, fmtDate, fmt, field, message, errorBox, saveBlob, setFieldError} from '../dom.js';
 import {loadPlotly, CONFIG, shiftLineTraces, shiftLineLayout, shiftLegend, gearMapTrace, gearMapLayout, purge} from '../plots.js';
@@ -8,6 +10,7 @@ import {perf} from '../perf.js';
 import {jobPanel} from '../jobwatch.js';
 import {paramDoc} from '../paramdocs.js';
 import {calibrationUploader} from '../calupload.js';
+import {editSection, editedCard, editsTable, editHighlights} from './calibration_edit.js';
 
 const FORMATS = [
   ['json', 'JSON'], ['csv', 'CSV'], ['m', 'MATLAB .m'], ['h', 'C header .h'], ['dcm', 'DCM (INCA/CANape)'], ['cdfx', 'CDFX (ASAM)'],
@@ -82,8 +85,10 @@ function paramsTable(calibration) {
 
 // The diff against another version: gear-map cells changed per SOC layer, the shift-line
 // changes of the layer on the slider (update() follows the slider), changed parameters;
-// optionally the other version's shift lines drawn in grey (onGhost).
-function diffSection(name, v, versions, currentSoc, onGhost) {
+// optionally the other version's shift lines drawn in grey (onGhost). For an edited version
+// (`edit`: its source.edit) the version it was edited from is chosen first and the diff
+// lists the edits.
+function diffSection(name, v, versions, currentSoc, onGhost, edit = null) {
   const others = versions.filter((x) => x.version !== v);
   const out = h('div', {'aria-live': 'polite'});
   const lineBox = h('div', {});
@@ -92,7 +97,7 @@ function diffSection(name, v, versions, currentSoc, onGhost) {
   const section = h('section', {class: 'card', 'aria-labelledby': 'diff-title'}, h('h2', {id: 'diff-title'}, 'Diff against another version'));
   if (!others.length) {
     section.append(h('p', {class: 'empty'}, 'There is no other version to compare with.'));
-    return {el: section, update() {}};
+    return {el: section, update() {}, preselect() {}};
   }
   const select = h('select', {id: 'diff-against'}, h('option', {value: ''}, '— choose a version —'),
     others.map((x) => h('option', {value: x.version}, `v${x.version} (${x.state})`)));
@@ -123,7 +128,9 @@ function diffSection(name, v, versions, currentSoc, onGhost) {
         h('h3', {}, `v${v} against v${against}`),
         params.length ? table(['Parameter', `v${against}`, `v${v}`], params, {class: 'list compact'}) : h('p', {}, 'Same parameters.'),
         cells.length ? table(['SOC %', 'Gear-map cells changed'], cells, {class: 'list compact'}) : h('p', {}, 'Gear maps identical.'),
-        lineBox);
+        lineBox,
+        edit && against === edit.from_version ? h('div', {'data-testid': 'diff-edits'},
+          h('h3', {}, `The edits that made v${v} from v${against}`), editsTable(edit)) : null);
       renderLines();
     } catch (err) {
       out.append(errorBox(err));
@@ -133,7 +140,12 @@ function diffSection(name, v, versions, currentSoc, onGhost) {
   overlay.addEventListener('change', show);
   section.append(h('div', {class: 'toolbar'}, h('label', {for: 'diff-against'}, 'Against'), select,
     h('label', {class: 'check', for: 'diff-overlay'}, overlay, ' draw its shift lines in grey')), out);
-  return {el: section, update: renderLines};
+  const preselect = () => {
+    if (!edit || !others.some((x) => x.version === edit.from_version)) return;
+    select.value = String(edit.from_version);
+    show();
+  };
+  return {el: section, update: renderLines, preselect};
 }
 
 // The release gate's evidence: the latest validation's checklist (each case with its checks
@@ -323,10 +335,13 @@ async function renderVersion(container, {name, version}) {
     pending = {start: performance.now(), value: layer, silent: true};
     if (!busy) redraw();
   };
+  const edited = doc.source && typeof doc.source === 'object' && doc.source.edit ? doc.source.edit : null;
   const diff = diffSection(name, v, versions, () => schedule.soc_pct[layer], (other) => {
     ghost = other;
     redrawSilently();
-  });
+  }, edited);
+  const editor = can('write') && !vehicleRole ? editSection({name, version: v, schedule, layer: () => layer,
+    redraw: redrawSilently, onSaved: (n) => { location.hash = `#/calibrations/${enc(name)}/${n}`; }}) : null;
   const legend = shiftLegend(schedule.gears, (pair, shown) => {
     if (shown) hiddenPairs.delete(pair);
     else hiddenPairs.add(pair);
@@ -346,6 +361,8 @@ async function renderVersion(container, {name, version}) {
       h('div', {class: 'plots-2'}, h('div', {}, shiftPlot,
         h('p', {class: 'hint'}, 'Upshift solid, downshift dashed, one colour per gear pair (buttons show or hide a pair; '
           + 'a compared version is grey):'), legend), gearPlot)),
+    edited ? editedCard(name, edited) : null,
+    editor ? editor.el : null,
     h('div', {class: 'two-col'},
       vehicleRole ? null : diff.el,
       h('div', {}, validationSection(name, doc, rerender), releaseSection(name, doc, rerender), downloadsSection(name, v))),
@@ -353,10 +370,15 @@ async function renderVersion(container, {name, version}) {
       h('details', {}, h('summary', {}, 'Every parameter, what it does and where it comes from'), paramsTable(calibration))));
 
   const Plotly = await loadPlotly();
+  // The ring of the point being edited can be dragged (shape positions editable).
+  const shiftConfig = editor ? {...CONFIG, edits: {shapePosition: true}} : CONFIG;
   async function draw() {
+    const marks = editHighlights(edited, schedule, layer);
+    const traces = shiftLineTraces(schedule, layer, {ghost, hidden: hiddenPairs});
+    if (marks.trace) traces.push(marks.trace);
     await Promise.all([
-      Plotly.react(shiftPlot, shiftLineTraces(schedule, layer, {ghost, hidden: hiddenPairs}), shiftLayout, CONFIG),
-      Plotly.react(gearPlot, [gearMapTrace(schedule, layer)], gearLayout, CONFIG)]);
+      Plotly.react(shiftPlot, traces, {...shiftLayout, shapes: editor ? editor.shapes(layer) : []}, shiftConfig),
+      Plotly.react(gearPlot, [gearMapTrace(schedule, layer)], {...gearLayout, shapes: marks.shapes}, CONFIG)]);
     shiftPlot.dataset.layer = String(layer);
     shiftPlot.dataset.socPct = String(schedule.soc_pct[layer]);
   }
@@ -365,6 +387,11 @@ async function renderVersion(container, {name, version}) {
   await draw();
   await new Promise(requestAnimationFrame);
   ready = true;
+  if (editor) {
+    shiftPlot.on('plotly_click', (e) => editor.click(e));
+    shiftPlot.on('plotly_relayout', (e) => editor.relayout(e));
+  }
+  diff.preselect();
   perf.record('calibration_first_render_ms', performance.now() - t0);
 
   // Slider moves are coalesced: while a redraw runs, only the newest position is kept, and
