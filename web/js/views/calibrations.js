@@ -77,7 +77,9 @@ function paramsTable(calibration) {
   walk('generation', calibration.schedule.params);
   walk('torque_split', calibration.torque_split);
   walk('shift_logic', calibration.shift_logic);
-  walk('source', calibration.source || calibration.schedule.source);
+  // The edits of an edited version have their own card (calibration_edit.js).
+  const {edit, ...source} = calibration.source || calibration.schedule.source || {};
+  walk('source', edit ? {...source, 'edit.from_version': edit.from_version} : source);
   return h('div', {class: 'table-scroll'}, h('table', {class: 'list compact params', 'data-testid': 'params'},
     h('thead', {}, h('tr', {}, ['Parameter', 'Value', 'Unit', 'What it does', 'From'].map((t) => h('th', {scope: 'col'}, t)))),
     h('tbody', {}, rows)));
