@@ -123,7 +123,7 @@ TEST_F(RouterTest, ParametersAndQueriesMustBeUtf8) {
                              "/api/v1/things/a/b?%fe=1"}) {
     const Response response = router_.Handle(MakeRequest(Verb::get, target, "Bearer viewer"));
     EXPECT_EQ(response.result(), HttpStatus::bad_request) << target;
-    EXPECT_NO_THROW(Json::parse(response.body().view())) << target;
+    EXPECT_TRUE(Json::accept(response.body().view())) << target;
   }
   EXPECT_EQ(router_.Handle(MakeRequest(Verb::get, "/api/v1/things/%c3%a9/b", "Bearer viewer")).result(), HttpStatus::ok);
   // Authentication comes first: no token, no detail.
