@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,14 +43,21 @@ std::string Lower(std::string text) {
 }
 
 // fork + exec of the hevcal binary with stdout/stderr sent to the given descriptors.
+// The child dies with the test: PR_SET_PDEATHSIG has the kernel SIGKILL it when the
+// thread that forked it ends — a test binary killed by ctest's timeout or crashing
+// leaves no `hevcal serve` holding a port and a database (the destructor's SIGTERM never
+// runs then). Servers and CLI runs are started, waited for and stopped by the same thread.
 pid_t Spawn(const std::vector<std::string>& args, int out_fd, int err_fd) {
   std::vector<char*> argv;
   const std::string binary = TestServer::BinaryPath();
   argv.push_back(const_cast<char*>(binary.c_str()));
   for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
+    // The parent may have died between fork and prctl: then there is no one to wait.
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(127);
     dup2(out_fd, STDOUT_FILENO);
     dup2(err_fd, STDERR_FILENO);
     const int null_fd = open("/dev/null", O_RDONLY);

@@ -27,7 +27,8 @@
 //  - Get/Post/Put/Delete send the role's bearer token; Request() sends exactly what it is
 //    given (no token), for the 401 tests. Each call opens a new connection.
 //  - Stop() sends SIGTERM and waits; Kill9() sends SIGKILL; the destructor stops the server
-//    and deletes dir() (unless HEVCAL_KEEP_TEST_DIRS is set).
+//    and deletes dir() (unless HEVCAL_KEEP_TEST_DIRS is set). A server (or CLI run) whose
+//    test process dies without that (ctest's timeout, a crash) is killed by the kernel.
 //  - RunCli({"import", dir, "--db", db_path()}) runs the binary and returns its exit code,
 //    stdout and stderr (optionally killed after a timeout).
 //
@@ -99,6 +100,7 @@ class TestServer {
   int Stop();
   void Kill9();
   bool running() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
 
   std::uint16_t port() const { return port_; }
   const std::string& dir() const { return dir_; }

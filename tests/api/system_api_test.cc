@@ -1,6 +1,14 @@
 // /healthz, /metrics, the OpenAPI document, static files, HEAD, graceful shutdown.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +75,58 @@ TEST_F(ApiTest, OpenApiDocumentsEveryRoute) {
   EXPECT_TRUE(post_map.contains("requestBody"));
   EXPECT_EQ(post_map["parameters"].size(), 2u);
   EXPECT_EQ(post_map["x-hevcal-roles"], "engineer, releaser, admin");
+}
+
+// Whether `pid` is a live process (a zombie, dead but not yet reaped, is not).
+bool Alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const size_t paren = line.rfind(')');
+  return paren != std::string::npos && paren + 2 < line.size() && line[paren + 2] != 'Z';
+}
+
+// The fixture's own guarantee: a test process that dies without stopping its server (ctest's
+// timeout, a crash) takes the server with it, so no orphaned `hevcal serve` keeps a port,
+// a database and a core after the test run.
+TEST(TestServerFixture, AServerDiesWithTheTestProcessThatStartedIt) {
+  int fds[2];
+  ASSERT_EQ(pipe2(fds, O_CLOEXEC), 0);  // the server the child execs must not hold the write end
+  const pid_t test_process = fork();
+  ASSERT_GE(test_process, 0);
+  if (test_process == 0) {
+    close(fds[0]);
+    try {
+      auto* server = new TestServer();  // never destroyed: the process is killed
+      server->Start();
+      const pid_t pid = server->pid();
+      const std::string dir = server->dir();
+      if (write(fds[1], &pid, sizeof pid) != sizeof pid) _exit(1);
+      if (write(fds[1], dir.data(), dir.size()) != static_cast<ssize_t>(dir.size())) _exit(1);
+      close(fds[1]);
+      pause();
+    } catch (...) {
+    }
+    _exit(1);
+  }
+  close(fds[1]);
+  pid_t server_pid = 0;
+  const bool got_pid = read(fds[0], &server_pid, sizeof server_pid) == sizeof server_pid;
+  std::string dir;
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) dir.append(buf, static_cast<size_t>(n));
+  close(fds[0]);
+  kill(test_process, SIGKILL);
+  waitpid(test_process, nullptr, 0);
+  ASSERT_TRUE(got_pid && server_pid > 0) << "the forked test process did not start its server";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (Alive(server_pid) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const bool orphan = Alive(server_pid);
+  if (orphan) kill(server_pid, SIGKILL);
+  if (!dir.empty()) std::filesystem::remove_all(dir);
+  EXPECT_FALSE(orphan) << "hevcal serve (pid " << server_pid << ") outlived the test process that started it";
 }
 
 TEST(StaticFilesApi, ServesTheWebFolderByExactPathOnly) {
