@@ -1,9 +1,11 @@
 #include "server/codec/schedule_json.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "core/units.h"
 #include "server/codec/json_reader.h"
@@ -15,6 +17,52 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string At(const std::string& pointer, size_t i) { return pointer + "/" + std::to_string(i); }
+
+// Every number and boolean of a schedule's params becomes an export parameter whose label
+// is the path of its key, nested objects joined with '_' (gen_shaping_min_gap_kph): a key
+// that cannot be part of a label, or two paths that make the same one, would store a
+// calibration no export can write (found by the calibration_json fuzz target). So a key
+// has letters, digits and single '_' between them, and a path at most kMaxParamPath
+// characters (an export label holds 128 with its prefixes); each failing key is named.
+constexpr size_t kMaxParamPath = 64;
+
+std::string ParamKeyProblem(const std::string& key) {
+  if (key.empty()) return "a parameter name must not be empty";
+  for (char c : key) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') {
+      return std::string("a parameter name has only letters, digits and '_' (it is part of an export label), "
+                         "got '") + c + "'";
+    }
+  }
+  if (key.front() == '_' || key.back() == '_' || key.find("__") != std::string::npos) {
+    return "a parameter name has single '_' between letters or digits (it is part of an export label)";
+  }
+  return "";
+}
+
+void CheckParamKeys(const Json& params, const std::string& path, const std::string& pointer,
+                    std::vector<std::string>& paths, Status& status) {
+  for (const auto& [key, value] : params.items()) {
+    const std::string where = pointer + "/" + PointerEscape(key);
+    if (const std::string problem = ParamKeyProblem(key); !problem.empty()) {
+      status.Update(Status::FieldError(where, problem));
+      continue;
+    }
+    const std::string name = path.empty() ? key : path + "_" + key;
+    if (value.is_object()) {
+      CheckParamKeys(value, name, where, paths, status);
+    } else if (value.is_number() || value.is_boolean()) {
+      if (name.size() > kMaxParamPath) {
+        status.Update(Status::FieldError(where, "the parameter's path " + name + " is longer than " +
+                                                    std::to_string(kMaxParamPath) + " characters"));
+      } else if (std::find(paths.begin(), paths.end(), name) != paths.end()) {
+        status.Update(Status::FieldError(where, "the parameter's path " + name + " is another parameter's too"));
+      } else {
+        paths.push_back(name);
+      }
+    }
+  }
+}
 
 Json Scaled(const std::vector<double>& v, double factor) {
   Json a = Json::array();
@@ -160,7 +208,12 @@ Result<ScheduleDocument> ScheduleDocumentFromJson(const Json& j) {
       (std::string(key) == "params" ? doc.params : doc.source) = *e;
     }
   }
-  HEVCAL_RETURN_IF_ERROR(r.Finish());
+  Status params_status;
+  std::vector<std::string> param_paths;
+  CheckParamKeys(doc.params, "", "/params", param_paths, params_status);
+  Status read = r.Finish();
+  read.Update(params_status);
+  HEVCAL_RETURN_IF_ERROR(read);
   HEVCAL_RETURN_IF_ERROR(ValidateShiftSchedule(s));
   return doc;
 }

@@ -96,6 +96,29 @@ TEST(ScheduleJson, RejectsBadSchedulesWithPointers) {
   EXPECT_EQ(ScheduleFromJson(j).status().message(), "/colour: unknown field");
 }
 
+// A params key becomes part of an export label (gen_<path>): one that cannot be, or two
+// paths that make the same label, would store a schedule no export writes. Every failing
+// key is named at once; the generator's own params pass.
+TEST(ScheduleJson, ParamsKeysMustBeExportLabelParts) {
+  const Json generated = ScheduleToJson(ToySchedule(false), GenerationParamsToJson(GenerationParams{}));
+  ASSERT_TRUE(ScheduleDocumentFromJson(generated).ok());
+  Json j = generated;
+  j["params"] = Json::parse(R"({"sp_pctso#_target_pct": 35, "a__b": 1, "shaping": {"gap_": true}, "x_y": 1,
+                                "x": {"y": 2}, "note": "free text is not exported", "ok_1": 2})");
+  const Status st = ScheduleDocumentFromJson(j).status();
+  ASSERT_FALSE(st.ok());
+  std::vector<std::string> pointers;
+  for (const FieldIssue& issue : st.issues()) pointers.push_back(issue.pointer);
+  EXPECT_EQ(pointers, (std::vector<std::string>{"/params/a__b", "/params/shaping/gap_", "/params/sp_pctso#_target_pct",
+                                                 "/params/x_y"}))
+      << st.message();
+  ASSERT_EQ(st.issues().size(), 4u);
+  EXPECT_NE(st.issues()[2].reason.find("only letters, digits and '_'"), std::string::npos) << st.issues()[2].reason;
+  EXPECT_NE(st.issues()[3].reason.find("x_y is another parameter's too"), std::string::npos) << st.issues()[3].reason;
+  j["params"] = Json{{"k" + std::string(70, 'x'), 1}};
+  EXPECT_EQ(ScheduleDocumentFromJson(j).status().Pointer(), "/params/k" + std::string(70, 'x'));
+}
+
 TEST(ScheduleJson, KeepsTheRawScheduleBesideTheShapedOneAndReadsOldDocuments) {
   const ShiftSchedule s = ToySchedule(true);
   ASSERT_TRUE(s.raw.has_value());
