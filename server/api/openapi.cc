@@ -226,6 +226,21 @@ Json Components() {
         {"Health", Object({{"status", {{"const", "ok"}}}, {"schema_version", Integer()}}, {"status", "schema_version"})}}}};
 }
 
+// Whether a Host header is one to put in a URL: RFC 9110's uri-host [":" port] by its
+// characters (reg-name, IPv4 or a bracketed IPv6 literal), at most 255 of them. Anything
+// else — invalid UTF-8 would make the document unwritable (a 500, found by the
+// http_request fuzz target), spaces or quotes a broken URL — leaves the document with
+// the relative server only.
+bool IsHostHeader(std::string_view host) {
+  if (host.empty() || host.size() > 255) return false;
+  for (char c : host) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) ||
+                    std::string_view("-._~!$&'()*+,;=:%[]").find(c) != std::string_view::npos;
+    if (!ok) return false;
+  }
+  return true;
+}
+
 std::string LowerMethod(http::Verb verb) {
   std::string method(http::beast_http::to_string(verb));
   std::transform(method.begin(), method.end(), method.begin(),
@@ -262,7 +277,7 @@ Json BuildOpenApiDocument(const http::Router& router, std::string_view host) {
     paths[route.path][LowerMethod(route.method)] = std::move(operation);
   }
   Json servers = Json::array();
-  if (!host.empty()) servers.push_back({{"url", "http://" + std::string(host)}, {"description", "this server"}});
+  if (IsHostHeader(host)) servers.push_back({{"url", "http://" + std::string(host)}, {"description", "this server"}});
   servers.push_back({{"url", "/"}, {"description", "relative to where this document was read"}});
   return Json{{"openapi", "3.1.0"},
               {"servers", std::move(servers)},

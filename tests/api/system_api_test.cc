@@ -57,6 +57,30 @@ TEST_F(ApiTest, MetricsCountRequestsByRouteTemplateAndStatus) {
   EXPECT_NE(text.find("hevcal_http_request_duration_seconds_count{route=\"/healthz\"}"), std::string::npos);
 }
 
+// The document names the server by the request's Host header when that is a host[:port];
+// any other Host (invalid UTF-8 was a 500: the http_request fuzz target) leaves only the
+// relative server.
+TEST_F(ApiTest, OpenApiServersTakeOnlyAValidHostHeader) {
+  const HttpResult normal = Public(server(), "/api/v1/openapi.json");
+  ASSERT_EQ(normal.status, 200);
+  EXPECT_EQ(normal.Json()["servers"][0]["url"], "http://127.0.0.1:" + std::to_string(server().port()));
+  for (const std::string& host : {std::string("\xe1\x87"), std::string("a b"), std::string("x\"y"), std::string(300, 'h')}) {
+    for (const char* method : {"GET", "HEAD"}) {
+      HttpRequestSpec spec;
+      spec.method = method;
+      spec.target = "/api/v1/openapi.json";
+      spec.headers.emplace_back("Host", host);
+      const HttpResult r = server().Request(spec);
+      ASSERT_EQ(r.status, 200) << method << " with Host " << host << ": " << r.body;
+      if (std::string(method) == "HEAD") continue;
+      const Json servers = r.Json()["servers"];
+      ASSERT_EQ(servers.size(), 1u) << host;
+      EXPECT_EQ(servers[0]["url"], "/");
+    }
+  }
+  EXPECT_EQ(server().Log().find("handler threw"), std::string::npos) << server().Log();
+}
+
 TEST_F(ApiTest, OpenApiDocumentsEveryRoute) {
   const HttpResult document = Public(server(), "/api/v1/openapi.json");
   ASSERT_EQ(document.status, 200);
