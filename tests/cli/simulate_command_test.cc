@@ -198,7 +198,8 @@ TEST_F(SimulateCommand, AnInvalidRunIsWrittenAndWarnedAbout) {
   ASSERT_EQ(Sweep({"--vehicle", vehicle_, "--calibrations", Schedule(false), "--cycles", "udds," + cycle, "--cycles-dir",
                    cycles_, "--reference", "1", "--out", Path("t.json")}),
             0);
-  for (const Json& row : Read(Path("t.json"))["rows"]) {
+  const Json table = Read(Path("t.json"));  // not in the loop header: the temporary would die before the loop
+  for (const Json& row : table["rows"]) {
     EXPECT_TRUE(row["diff_pct"][0].is_null() && row["diff_pct"][1].is_null()) << row["name"];
   }
 }
