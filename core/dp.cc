@@ -594,7 +594,7 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
     const StepDemand d = pt.Demand(s.v_start_mps, s.v_end_mps, s.dt_s);
     return Status::FailedPrecondition(StepContext(t, s) + ": no gear, engine state and motor torque meets the " +
                                       FormatNumber(d.wheel_torque_nm) + " N·m the trace needs at the wheels at " +
-                                      FormatNumber(d.v_mps * 3.6) + " kph (the DP follows the trace exactly)");
+                                      FormatNumber(d.v_mps * 3.6) + " km/h (the DP follows the trace exactly)");
   }
   // Phase 2: backward over the steps, each worker its share of the SOC grid, one barrier
   // per step. Worker 0 also computes step t's boundaries (from V_{t+1}, complete since the

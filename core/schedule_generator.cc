@@ -535,7 +535,7 @@ std::vector<ShapingViolation> FindShapingViolations(const ShiftSchedule& s, cons
   constexpr double kTol = 1e-9;
   using Of = SchedulePoint::Of;
   using Kind = ShapingViolation::Kind;
-  auto kph = [](double v) { return std::isnan(v) ? std::string("never") : FormatNumber(units::MpsToKph(v)) + " kph"; };
+  auto kph = [](double v) { return std::isnan(v) ? std::string("never") : FormatNumber(units::MpsToKph(v)) + " km/h"; };
   auto app = [&](size_t j) { return FormatNumber(units::FractionToPct(s.app[j])) + " % APP"; };
   auto pair = [](size_t k) { return std::to_string(k + 1) + "→" + std::to_string(k + 2); };
   auto later = [](double a, double b) {  // b < a, NaN = +∞
@@ -616,7 +616,7 @@ std::vector<ShapingViolation> FindShapingViolations(const ShiftSchedule& s, cons
         } else if (!std::isnan(up) && up - dn < shaping.min_gap_mps - kTol) {
           add(Kind::kGapTooSmall, at("/downshift_kph/", l, k, j),
               "pair " + pair(k) + " at " + app(j) + ": downshift " + kph(dn) + " is only " +
-                  FormatNumber(units::MpsToKph(up - dn)) + " kph below the upshift " + kph(up) + " (min_gap_kph " +
+                  FormatNumber(units::MpsToKph(up - dn)) + " km/h below the upshift " + kph(up) + " (min_gap_kph " +
                   FormatNumber(units::MpsToKph(shaping.min_gap_mps)) + ")",
               both);
         }

@@ -124,7 +124,7 @@ TEST(CheckShapedSchedule, NamesTheFallingLineTheTooSmallGapAndTheIsland) {
   const ShiftSchedule falling = HandSchedule({80, 70, 90}, {70, 60, 80});
   const Status f = CheckShapedSchedule(falling, v, p);
   EXPECT_EQ(f.Pointer(), "/upshift_kph/0/0/1") << f.ToString();
-  EXPECT_NE(f.message().find("upshift 1→2 falls from 80 kph at 0 % APP to 70 kph at 50 %"), std::string::npos)
+  EXPECT_NE(f.message().find("upshift 1→2 falls from 80 km/h at 0 % APP to 70 km/h at 50 %"), std::string::npos)
       << f.ToString();
   ShapingParams lenient = p;
   lenient.monotone_in_app = false;
@@ -133,7 +133,7 @@ TEST(CheckShapedSchedule, NamesTheFallingLineTheTooSmallGapAndTheIsland) {
   const ShiftSchedule narrow = HandSchedule({70, 80, 90}, {60, 77, 80});
   const Status g = CheckShapedSchedule(narrow, v, p);
   EXPECT_EQ(g.Pointer(), "/downshift_kph/0/0/1") << g.ToString();
-  EXPECT_NE(g.message().find("only 3 kph below"), std::string::npos) << g.ToString();
+  EXPECT_NE(g.message().find("only 3 km/h below"), std::string::npos) << g.ToString();
 
   ShiftSchedule island = ok;
   island.gear_map[0][1][5] = 2;  // 2nd at 50 kph, 50 % APP: one cell inside 1st
