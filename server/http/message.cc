@@ -40,7 +40,11 @@ Response MakeSharedResponse(HttpStatus status, std::shared_ptr<const std::string
 }
 
 Response JsonResponse(HttpStatus status, const nlohmann::json& body) {
-  return MakeResponse(status, body.dump(), "application/json");
+  // Invalid UTF-8 in a string (a value taken from a request that slipped past its checks)
+  // becomes U+FFFD instead of an exception that would turn the answer into a 500, as in
+  // problem responses.
+  return MakeResponse(status, body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                      "application/json");
 }
 
 Response RawJsonResponse(HttpStatus status, std::string json_bytes) {

@@ -83,7 +83,8 @@ Response MakeResponse(HttpStatus status, std::string body, std::string_view cont
 // The same with shared immutable bytes (not copied).
 Response MakeSharedResponse(HttpStatus status, std::shared_ptr<const std::string> body,
                             std::string_view content_type);
-// application/json, the body dumped compactly.
+// application/json, the body dumped compactly; invalid UTF-8 in its strings is written as
+// U+FFFD (never an exception).
 Response JsonResponse(HttpStatus status, const nlohmann::json& body);
 // application/json from bytes that already are JSON (e.g. stored canonical content).
 Response RawJsonResponse(HttpStatus status, std::string json_bytes);

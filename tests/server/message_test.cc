@@ -44,6 +44,19 @@ std::string Serialized(const Response& response) {
   return out.str();
 }
 
+// A string that is not UTF-8 (the OpenAPI document took one from a Host header: a 500)
+// is written as U+FFFD; the body stays JSON.
+TEST(JsonResponse, InvalidUtf8BecomesTheReplacementCharacterNotAnException) {
+  const nlohmann::json body = {{"host", std::string("a\xe1\x87")}, {"ok", "é"}};
+  Response r = JsonResponse(HttpStatus::ok, body);
+  EXPECT_EQ(r.result(), HttpStatus::ok);
+  const std::string text(r.body().view());
+  ASSERT_TRUE(nlohmann::json::accept(text)) << text;
+  const nlohmann::json back = nlohmann::json::parse(text);
+  EXPECT_EQ(back["host"].get<std::string>().rfind("a\xEF\xBF\xBD", 0), 0u) << text;
+  EXPECT_EQ(back["ok"], "é");
+}
+
 TEST(BytesBody, SharedBytesAreWrittenWithoutACopy) {
   auto bytes = std::make_shared<const std::string>(std::string(200000, 'x') + "end");
   const Response response = MakeSharedResponse(HttpStatus::ok, bytes, "text/plain");
