@@ -6,6 +6,7 @@
 
 #include "core/units.h"
 #include "server/codec/json_parse.h"
+#include "server/codec/json_reader.h"
 #include "server/codec/label_profile_json.h"
 #include "server/codec/model_json.h"
 #include "server/storage/repositories.h"
@@ -54,6 +55,11 @@ std::string Key(std::string_view a, std::string_view b, std::int64_t version) {
 
 Status CheckName(std::string_view url_name, Json& body) {
   if (!body.is_object()) return Status::InvalidArgument("expected a JSON object");
+  // Checked before anything reads it as a string (a map inline in a vehicle has no URL
+  // name: `"name": 5` there threw instead of answering 400; the map_json fuzz target).
+  if (const auto it = body.find("name"); it != body.end() && !it->is_string()) {
+    return Status::FieldError("/name", "expected a string, got " + codec::JsonTypeName(*it));
+  }
   if (url_name.empty()) return Status::Ok();
   const auto it = body.find("name");
   if (it == body.end()) {

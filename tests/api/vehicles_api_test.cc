@@ -87,6 +87,22 @@ TEST_F(ApiTest, AVehicleWithAnInvalidInlineMapNamesTheMapField) {
   EXPECT_EQ(server().Get("/api/v1/maps/motor").Json()["maps"].size(), 0u);
 }
 
+// An inline map's name that is not a string was a 500 (read as a string before any check;
+// the map_json fuzz target found it): a 400 at its field, nothing stored.
+TEST_F(ApiTest, AnInlineMapWhoseNameIsNotAStringIsA400AtItsField) {
+  Json vehicle = Json::parse(ReadShared(kVehicleJson));
+  vehicle["name"] = "p3-camaro-demo";
+  for (const Json& name : {Json(55), Json(nullptr), Json::array({"a"})}) {
+    vehicle["engine"]["name"] = name;
+    const HttpResult rejected = server().Post("/api/v1/vehicles/p3-camaro-demo", vehicle.dump(), "application/json");
+    ASSERT_EQ(rejected.status, 400) << rejected.body;
+    EXPECT_EQ(rejected.Json()["errors"][0]["pointer"], "/engine/name") << rejected.body;
+  }
+  EXPECT_EQ(server().Get("/api/v1/maps/motor").Json()["maps"].size(), 0u);
+  EXPECT_EQ(server().Get("/api/v1/vehicles").Json()["vehicles"].size(), 0u);
+  EXPECT_EQ(server().Log().find("handler threw"), std::string::npos) << server().Log();
+}
+
 TEST_F(ApiTest, AReferenceToAMissingMapIs404AndStoresNothing) {
   Json vehicle = Json::parse(ReadShared(kVehicleJson));
   vehicle["motor"] = Json{{"name", "no-such-motor"}, {"version", 1}};
