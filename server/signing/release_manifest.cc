@@ -37,7 +37,11 @@ std::string CanonicalManifestBytes(const ReleaseManifest& m) { return ManifestTo
 Result<ReleaseManifest> ParseManifest(std::string_view bytes) {
   const nlohmann::json j = nlohmann::json::parse(bytes, nullptr, false);
   if (!j.is_object()) return Status::InvalidArgument("the manifest is not a JSON object");
-  if (j.value("kind", "") != kKind) return Field("/kind", "expected \"hevcal_release_manifest\"");
+  // Every member's type is checked before it is read: json::value() throws on a member of
+  // another type ({"kind": 5}), and a manifest is a file from outside.
+  if (const auto kind = j.find("kind"); kind == j.end() || !kind->is_string() || *kind != kKind) {
+    return Field("/kind", "expected \"hevcal_release_manifest\"");
+  }
   ReleaseManifest m;
   auto text = [&](const char* key, std::string& out) -> Status {
     if (!j.contains(key) || !j[key].is_string()) return Field(std::string("/") + key, "expected a string");
@@ -53,7 +57,12 @@ Result<ReleaseManifest> ParseManifest(std::string_view bytes) {
   if (!j.contains("version") || !j["version"].is_number_integer()) return Field("/version", "expected an integer");
   m.version = j["version"].get<std::int64_t>();
   if (j.contains("profile") && j["profile"].is_object()) {
-    m.profile = {j["profile"].value("name", ""), j["profile"].value("version", std::int64_t{0})};
+    const nlohmann::json& p = j["profile"];
+    if (!p.contains("name") || !p["name"].is_string()) return Field("/profile/name", "expected a string");
+    if (!p.contains("version") || !p["version"].is_number_integer()) {
+      return Field("/profile/version", "expected an integer");
+    }
+    m.profile = {p["name"].get<std::string>(), p["version"].get<std::int64_t>()};
   }
   // Manifests signed before the release gate have no release_gate.
   if (const auto gate = j.find("release_gate"); gate != j.end() && gate->is_object()) {

@@ -212,6 +212,37 @@ void WriteRelease(const SignedRelease& r, const nlohmann::json& jwks, const std:
   for (const auto& [name, bytes] : r.files) WriteAll(dir + "/" + name, bytes);
 }
 
+// A manifest is a file from outside: members of the wrong type are field errors, never an
+// exception (json::value() threw on {"kind": 5}), and a genuine one reads back the same.
+TEST(ReleaseManifest, MembersOfTheWrongTypeAreFieldErrors) {
+  ReleaseManifest m;
+  m.calibration = "c";
+  m.version = 2;
+  m.state = "released";
+  m.released_by = "r";
+  m.released_at = "2026-12-24T00:00:00Z";
+  m.key_id = "k";
+  m.profile = std::pair<std::string, std::int64_t>{"tcu", 3};
+  const nlohmann::json good = ManifestToJson(m);
+  const auto back = ParseManifest(good.dump());
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(ManifestToJson(*back), good);
+  const std::pair<nlohmann::json::json_pointer, nlohmann::json> cases[] = {
+      {nlohmann::json::json_pointer("/kind"), 5},
+      {nlohmann::json::json_pointer("/kind"), nullptr},
+      {nlohmann::json::json_pointer("/profile/name"), 7},
+      {nlohmann::json::json_pointer("/profile/version"), "3"},
+  };
+  for (const auto& [where, value] : cases) {
+    nlohmann::json bad = good;
+    bad[where] = value;
+    Result<ReleaseManifest> r = Status::Ok();
+    EXPECT_NO_THROW(r = ParseManifest(bad.dump())) << where;
+    ASSERT_FALSE(r.ok()) << where;
+    EXPECT_EQ(r.status().Pointer(), where.to_string());
+  }
+}
+
 TEST(VerifyCommand, ExitsZeroForAGenuineReleaseAndOneWithAReasonOtherwise) {
   const std::string binary = std::string(HEVCAL_BINARY_DIR) + "/hevcal";
   HEVCAL_SKIP_OR_FAIL_UNLESS(std::filesystem::exists(binary), binary << " is not built");
