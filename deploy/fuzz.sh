@@ -45,8 +45,8 @@ wait
 printf '%-14s %12s %8s %9s  %s\n' target executions exec/s findings log
 for name in "${names[@]}"; do
   log=build-sanitize/fuzz-logs/$name.log
-  execs=$(grep -oP 'stat::number_of_executed_units: \K[0-9]+' "$log" | tail -1 || true)
-  rate=$(grep -oP 'stat::average_exec_per_sec: \K[0-9]+' "$log" | tail -1 || true)
+  execs=$(grep -oP 'stat::number_of_executed_units:\s+\K[0-9]+' "$log" | tail -1 || true)
+  rate=$(grep -oP 'stat::average_exec_per_sec:\s+\K[0-9]+' "$log" | tail -1 || true)
   findings=$(find "build-sanitize/findings/$name" -type f | wc -l)
   printf '%-14s %12s %8s %9s  %s\n' "$name" "${execs:-?}" "${rate:-?}" "$findings" "$log"
 done
