@@ -30,6 +30,13 @@ Result<std::vector<double>> ParseRow(const TextLine& line, const std::vector<std
   for (std::size_t c = first; c < fields.size(); ++c) {
     const auto value = ParseNumber(fields[c]);
     if (!value) return CellError(line, c, fields[c]);
+    // "nan", "inf" and 1e999 parse, but no map holds them: said here, at the file's line
+    // and column, instead of as a JSON index after the conversion (and the form's JSON stays
+    // JSON: NaN has no JSON text; the multipart fuzz target).
+    if (!std::isfinite(*value)) {
+      return Status::InvalidArgument("line " + std::to_string(line.number) + ", column " + std::to_string(c + 1) +
+                                     ": not a finite number ('" + fields[c] + "')");
+    }
     values.push_back(*value);
   }
   return values;
@@ -340,8 +347,10 @@ Result<Json> MapJsonFromForm(std::string_view kind, std::string_view name,
     if (key.starts_with("columns.") || key == "temperature_c") continue;
     std::string_view value = text;
     while (!value.empty() && (value.back() == '\r' || value.back() == '\n')) value.remove_suffix(1);
+    // A value that is no finite number ("nan") stays text, which the map's reader then
+    // refuses as not a number.
     const auto number = IsStringField(key) ? std::nullopt : ParseNumber(value);
-    SetDotted(map, key, number ? Json(*number) : Json(std::string(value)));
+    SetDotted(map, key, number && std::isfinite(*number) ? Json(*number) : Json(std::string(value)));
   }
   FormBuilder builder(kind, *layout, fields);
   bool any_file = false;

@@ -27,6 +27,10 @@ TEST(GridCsv, ErrorsNameLineAndColumn) {
   EXPECT_EQ(ParseGridCsv("a\\b,1,2\n1,2,x\n").status().message(), "line 2, column 3: not a number ('x')");
   EXPECT_EQ(ParseGridCsv("a\\b,1,2\n1,2\n").status().message(), "line 2: expected 3 cells like the header, got 2");
   EXPECT_NE(ParseGridCsv("speed,1,2\n1,2,3\n").status().message().find("corner cell"), std::string::npos);
+  EXPECT_EQ(ParseGridCsv("a\\b,1,2\n1,2,nan\n").status().message(), "line 2, column 3: not a finite number ('nan')");
+  EXPECT_EQ(ParseGridCsv("a\\b,1,inf\n1,2,3\n").status().message(), "line 1, column 3: not a finite number ('inf')");
+  EXPECT_EQ(ParseGridCsv("a\\b,1,2\n1e999,2,3\n").status().message(),
+            "line 2, column 1: not a finite number ('1e999')");
   EXPECT_FALSE(ParseGridCsv("").ok());
   EXPECT_FALSE(ParseGridCsv("a\\b,1\n").ok());
 }
@@ -50,6 +54,18 @@ TEST(MapForm, EngineFromGridAndTableWithRadPerSecondAxes) {
   EXPECT_EQ((*map)["fuel"]["name"], "E10");
   EXPECT_EQ((*map)["fuel"]["lhv_j_per_g"], 42000);
   EXPECT_EQ((*map)["description"], "123");
+}
+
+// A form field that is no finite number stays text (NaN has no JSON text: the multipart
+// fuzz target found the form's document did not read back as itself).
+TEST(MapForm, AFieldThatIsNoFiniteNumberStaysText) {
+  const std::vector<FormPart> parts = {File("fuel_gps", "speed_rpm\\torque_Nm,10,20\n1000,1,2\n2000,3,4\n"),
+                                       Field("min_rpm", "nan"), Field("max_rpm", "1e999")};
+  auto map = MapJsonFromForm("engine", "e1", parts);
+  ASSERT_TRUE(map.ok()) << map.status().ToString();
+  EXPECT_EQ((*map)["min_rpm"], "nan");
+  EXPECT_EQ((*map)["max_rpm"], "1e999");
+  EXPECT_EQ(Json::parse(map->dump()), *map);
 }
 
 TEST(MapForm, TablesMustShareTheAxis) {
