@@ -179,7 +179,12 @@ nlohmann::json PublicJwk(std::string_view public_raw) {
 
 Result<std::string> PublicKeyFromJwk(const nlohmann::json& jwk, std::string* kid) {
   if (!jwk.is_object()) return Status::InvalidArgument("a JWK is a JSON object");
-  if (jwk.value("kty", "") != "OKP" || jwk.value("crv", "") != "Ed25519") {
+  // Types checked before reading: json::value() throws on a member of another type.
+  const auto is = [&](const char* key, const char* text) {
+    const auto it = jwk.find(key);
+    return it != jwk.end() && it->is_string() && *it == text;
+  };
+  if (!is("kty", "OKP") || !is("crv", "Ed25519")) {
     return Status::InvalidArgument("the JWK is not kty OKP, crv Ed25519");
   }
   if (!jwk.contains("x") || !jwk["x"].is_string()) return Status::InvalidArgument("the JWK has no \"x\"");

@@ -243,6 +243,20 @@ TEST(ReleaseManifest, MembersOfTheWrongTypeAreFieldErrors) {
   }
 }
 
+// The same for a key file: a JWK member of another type is an error, not an exception.
+TEST(ReleaseManifest, AJwkWithMembersOfTheWrongTypeIsAnError) {
+  const std::string x = "11qYAYKxCrfVS_7TyWQHOg7hcvPapiMlrwIaaPcHURo";
+  const std::string kid = "kPrK_qmxVWaYVA9wwBF6Iuo3vVzz7TxHCTwXBygrS4k";  // its RFC 7638 thumbprint
+  ASSERT_TRUE(PublicKeyFor(nlohmann::json{{"kty", "OKP"}, {"crv", "Ed25519"}, {"x", x}, {"kid", kid}}, kid).ok());
+  for (const nlohmann::json& jwk : {nlohmann::json{{"kty", 1}, {"crv", "Ed25519"}, {"x", x}},
+                                    nlohmann::json{{"kty", "OKP"}, {"crv", nullptr}, {"x", x}},
+                                    nlohmann::json{{"keys", {{{"kty", {"OKP"}}, {"crv", "Ed25519"}, {"x", x}}}}}}) {
+    Result<std::string> r = Status::Ok();
+    EXPECT_NO_THROW(r = PublicKeyFor(jwk, kid)) << jwk.dump();
+    EXPECT_FALSE(r.ok()) << jwk.dump();
+  }
+}
+
 TEST(VerifyCommand, ExitsZeroForAGenuineReleaseAndOneWithAReasonOtherwise) {
   const std::string binary = std::string(HEVCAL_BINARY_DIR) + "/hevcal";
   HEVCAL_SKIP_OR_FAIL_UNLESS(std::filesystem::exists(binary), binary << " is not built");
