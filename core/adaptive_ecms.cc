@@ -18,6 +18,7 @@ Status ValidateAdaptiveEcmsParams(const AdaptiveEcmsParams& p) {
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/start_threshold_gps", p.start_threshold_gps, 0, 100));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/stop_threshold_gps", p.stop_threshold_gps, 0, 100));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/min_engine_on_s", p.min_engine_on_s, 0, 3600));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/min_engine_off_s", p.min_engine_off_s, 0, 3600));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/kinetic_energy_share", p.kinetic_energy_share, 0, 1));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/integral_band_pct", p.integral_band_pct, 0, 100, false, true));
   return Status::Ok();

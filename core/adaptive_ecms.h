@@ -42,8 +42,14 @@
 // engine that is off starts when J_on + start_threshold_gps < J_off (or when the motor
 // alone cannot meet the demand); one that is on stops when J_off + stop_threshold_gps <
 // J_on (or when no engine-on candidate is feasible). Dwell: after a start the engine
-// stays on for at least min_engine_on_s, after a stop it stays off for the torque split's
-// min_engine_state_s, unless the other state is the only feasible one. The thresholds
+// stays on for at least min_engine_on_s (and the torque split's min_engine_state_s), after
+// a stop it stays off for at least min_engine_off_s, unless the other state is the only
+// feasible one. The two dwells are separate because they buy different things: the on-dwell
+// is driveability (no engine-on event shorter than 5 s), the off-dwell only keeps a stop
+// from being undone at once; a long off-dwell holds the engine off into a launch whose
+// equivalent cost says start (on the demo vehicle's eec2, 3 s instead of 1 s costs ≈ 0.5 %
+// of fuel). A calibration document without min_engine_off_s takes the torque split's
+// min_engine_state_s, the off-dwell it had before the field existed. The thresholds
 // price a start (fuel, wear, noise) without a horizon; together with min_engine_on_s they
 // keep the engine from short on-events (driveability).
 //
@@ -67,6 +73,7 @@ struct AdaptiveEcmsParams {
   double start_threshold_gps = 0.1;    // a start must save this much, g/s, ≥ 0 [start_threshold_gps]
   double stop_threshold_gps = 0.05;    // a stop must save this much, g/s, ≥ 0 [stop_threshold_gps]
   double min_engine_on_s = 5.0;        // least time on after a start, s, ≥ 0 [min_engine_on_s]
+  double min_engine_off_s = 3.0;       // least time off after a stop, s, ≥ 0 [min_engine_off_s]
   double kinetic_energy_share = 0.5;   // w_kin, 0..1 [kinetic_energy_share]
   double integral_band_pct = 1.0;      // |e| within which E integrates, % SOC, > 0 [integral_band_pct]
 };

@@ -247,7 +247,7 @@ SplitDecision TorqueSplit::DecideWith(const StepDemand& d, const GearPoint& g, c
   // Adaptive ECMS: each state's cheapest candidate, then the on/off rule with its
   // thresholds; the dwell holds the current state while either is feasible.
   const double dwell_s = state.engine_on ? std::max(params_.min_engine_state_s, adaptive->min_engine_on_s)
-                                         : params_.min_engine_state_s;
+                                         : adaptive->min_engine_off_s;
   const SplitDecision on = Search(d, g, b, true, false, cost);
   const SplitDecision off = Search(d, g, b, false, true, cost);
   const SplitDecision& current = state.engine_on ? on : off;

@@ -44,7 +44,8 @@
 // Adaptive ECMS (core/adaptive_ecms.h): the ECMS cost with p(SOC) = 1 and an equivalence
 // factor s(t) adapted from the SOC error (PI with a cubic term); the engine state is chosen
 // by comparing the cheapest engine-on and engine-off costs with start/stop thresholds, and
-// the engine stays on for at least min_engine_on_s after a start (off: min_engine_state_s).
+// the engine stays on for at least min_engine_on_s after a start and off for min_engine_off_s
+// after a stop (the adaptive ECMS's own dwells; min_engine_state_s is still a floor for the on-dwell).
 // The adaptation's integral lives in ControllerState and advances in Commit, with the SOC
 // the step started from.
 //

@@ -20,7 +20,7 @@ constexpr std::string_view kWhere = "hevcal calibrate";
 constexpr const char* kUsage =
     "hevcal calibrate --vehicle VEHICLE.json [--cycles udds,hwfet,us06,eec2] [--initial-soc-pct 30,35,40] "
     "[--strategy aecms|ecms|cost] [--schedules eq12-2d,eq12-3d,dp-2d] [--soc-target-pct 35] "
-    "[--max-evaluations 600] [--algorithm cobyla|sbplx|neldermead|bobyqa] [--threads N] [--cycles-dir DIR] "
+    "[--min-engine-off-s 3] [--max-evaluations 600] [--algorithm cobyla|sbplx|neldermead|bobyqa] [--threads N] [--cycles-dir DIR] "
     "--out CALIBRATION.json [--report REPORT.json]";
 
 int Fail(const Status& s, std::ostream& err) { return ReportStatus(s, err); }
@@ -32,6 +32,7 @@ std::string FlagFor(const std::string& pointer) {
   if (pointer.rfind("/schedules", 0) == 0) return "--schedules";
   if (pointer == "/soc_target_pct") return "--soc-target-pct";
   if (pointer == "/max_evaluations") return "--max-evaluations";
+  if (pointer == "/min_engine_off_s") return "--min-engine-off-s";
   if (pointer == "/algorithm") return "--algorithm";
   if (pointer == "/threads") return "--threads";
   if (pointer == "/strategy") return "--strategy";
@@ -49,6 +50,8 @@ Status ApplyFlags(const Args& args, optimize::CalibrateSpec* spec) {
   HEVCAL_ASSIGN_OR_RETURN(auto target, args.GetDouble("soc-target-pct"));
   if (target) spec->soc_target = units::PctToFraction(*target);
   if (auto s = args.Get("schedules")) spec->schedules = SplitCommaList(*s);
+  HEVCAL_ASSIGN_OR_RETURN(auto off, args.GetDouble("min-engine-off-s"));
+  if (off) spec->min_engine_off_s = *off;
   HEVCAL_ASSIGN_OR_RETURN(auto evals, args.GetInt("max-evaluations"));
   if (evals) spec->max_evaluations = static_cast<int>(std::clamp<long long>(*evals, -1, 10000000));
   if (auto a = args.Get("algorithm")) spec->algorithm = *a;
@@ -77,7 +80,7 @@ int RunCalibrateCommand(const std::vector<std::string>& argv, std::ostream& out,
     return kExitOk;
   }
   auto args = Args::Parse(argv, {"vehicle", "cycles", "initial-soc-pct", "strategy", "schedules", "soc-target-pct",
-                                 "max-evaluations", "algorithm", "threads", "cycles-dir", "out", "report"});
+                                 "min-engine-off-s", "max-evaluations", "algorithm", "threads", "cycles-dir", "out", "report"});
   if (!args.ok()) return Usage(args.status().message(), err);
   if (!args->positional().empty()) return Usage("unexpected argument " + args->positional().front(), err);
   for (const char* required : {"vehicle", "out"}) {

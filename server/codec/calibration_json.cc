@@ -39,6 +39,7 @@ void ReadAdaptiveEcms(ObjectReader& r, AdaptiveEcmsParams* p) {
   p->start_threshold_gps = r.NumberOr("start_threshold_gps", p->start_threshold_gps);
   p->stop_threshold_gps = r.NumberOr("stop_threshold_gps", p->stop_threshold_gps);
   p->min_engine_on_s = r.NumberOr("min_engine_on_s", p->min_engine_on_s);
+  p->min_engine_off_s = r.NumberOr("min_engine_off_s", p->min_engine_off_s);
   p->kinetic_energy_share = r.NumberOr("kinetic_energy_share", p->kinetic_energy_share);
   p->integral_band_pct = r.NumberOr("integral_band_pct", p->integral_band_pct);
 }
@@ -58,6 +59,7 @@ Json AdaptiveEcmsParamsToJson(const AdaptiveEcmsParams& a) {
           {"start_threshold_gps", a.start_threshold_gps},
           {"stop_threshold_gps", a.stop_threshold_gps},
           {"min_engine_on_s", a.min_engine_on_s},
+          {"min_engine_off_s", a.min_engine_off_s},
           {"kinetic_energy_share", a.kinetic_energy_share},
           {"integral_band_pct", a.integral_band_pct}};
 }
@@ -109,6 +111,7 @@ Result<TorqueSplitParams> TorqueSplitParamsFromJson(const Json& j, const std::st
     p.strategy = e;
   } else if (strategy == "adaptive_ecms") {
     AdaptiveEcmsParams a;
+    a.min_engine_off_s = p.min_engine_state_s;  // documents from before the field
     r.Object("adaptive_ecms", false, [&](ObjectReader& o) { ReadAdaptiveEcms(o, &a); });
     p.strategy = a;
   } else {

@@ -13,11 +13,13 @@
 //    "adaptive_ecms": {"equivalence_factor": 3.5, "kp_per_pct": 1, "k3_per_pct3": 0,
 //                      "ki_per_pct_s": 0.0005, "s_min": 0, "s_max": 10,
 //                      "start_threshold_gps": 0.1, "stop_threshold_gps": 0.05,
-//                      "min_engine_on_s": 5, "kinetic_energy_share": 0.5,
-//                      "integral_band_pct": 1}}
+//                      "min_engine_on_s": 5, "min_engine_off_s": 3,
+//                      "kinetic_energy_share": 0.5, "integral_band_pct": 1}}
 //                                                                (core/adaptive_ecms.h)
 // Only the object of the chosen strategy may be given. Writing emits every field of the
-// chosen strategy. Documents written before "adaptive_ecms" existed read unchanged.
+// chosen strategy. Documents written before "adaptive_ecms" existed read unchanged; an
+// "adaptive_ecms" object without "min_engine_off_s" takes "min_engine_state_s" for it (the
+// off-dwell it had before the field existed).
 //
 // Calibration JSON:
 //   {"kind": "calibration", "name": "...",             name optional ("" by default)

@@ -7,7 +7,7 @@
 //           hwfet, us06, eec2), "initial_soc_pct": [30, 35, 40] (default), "strategy":
 //           "aecms" | "ecms" | "cost" (or the full names; default aecms), "schedules":
 //           ["eq12-2d", "eq12-3d", "dp-2d"] (default; also "dp-3d"), "soc_target_pct": 35,
-//           "max_evaluations": 600, "algorithm": "cobyla", "threads": 1,
+//           "min_engine_off_s": 3, "max_evaluations": 600, "algorithm": "cobyla", "threads": 1,
 //           "target": "NAME" (default "<vehicle>-<strategy>-calibrated"), "note": "..."}
 // Inputs:  {"vehicle", "cycles": [...], "initial_soc_pct": [...]}
 // Result:  {"calibration": {"name", "version", "sha256", "state", "created"}, "strategy",
@@ -44,6 +44,7 @@ struct CalibrateRequest : JobRequest {
   std::string strategy = "aecms";
   std::vector<std::string> schedules = {"eq12-2d", "eq12-3d", "dp-2d"};
   double soc_target_pct = 35.0;
+  double min_engine_off_s = optimize::CalibrateSpec{}.min_engine_off_s;
   std::int64_t max_evaluations = 600;
   std::string algorithm = "cobyla";
   std::int64_t threads = 1;
@@ -100,6 +101,9 @@ const StructCodec<CalibrateRequest>& RequestFields() {
         .Member("soc_target_pct", &CalibrateRequest::soc_target_pct,
                 codec::OpenIntervalType(0, 100, "expected a number between 0 and 100 (exclusive)"), Optional(),
                 "the charge-sustaining target, %; default 35")
+        .Member("min_engine_off_s", &CalibrateRequest::min_engine_off_s,
+                codec::AtLeastType(0, "expected a number of seconds >= 0"), Optional(),
+                "the adaptive ECMS's engine-off dwell written into the calibration (kept, not searched), s; default 3")
         .Member("max_evaluations", &CalibrateRequest::max_evaluations, codec::IntegerType(1, "expected a count >= 1"),
                 Optional(), "evaluations of the scans and searches over all candidates; default 600")
         .Member("algorithm", &CalibrateRequest::algorithm, codec::StringType(), Optional(),
@@ -179,6 +183,7 @@ Result<optimize::CalibrateSpec> SpecOf(const CalibrateRequest& request) {
   for (const double pct : request.initial_soc_pct) spec.initial_socs.push_back(units::PctToFraction(pct));
   spec.soc_target = units::PctToFraction(request.soc_target_pct);
   spec.schedules = request.schedules;
+  spec.min_engine_off_s = request.min_engine_off_s;
   // Both bounds against the limits before the narrowing (a 64-bit count from outside).
   if (request.max_evaluations > ActiveLimits().optimizer_evaluations) {
     return ParameterOverLimit("/max_evaluations", "optimizer_evaluations", 1);

@@ -41,6 +41,7 @@ constexpr Entry kEntries[] = {
     {"start_threshold_gps", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, start_threshold_gps)},
     {"stop_threshold_gps", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, stop_threshold_gps)},
     {"min_engine_on_s", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, min_engine_on_s)},
+    {"min_engine_off_s", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, min_engine_off_s)},
     {"kinetic_energy_share", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, kinetic_energy_share)},
     {"integral_band_pct", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, integral_band_pct)},
     {"min_engine_state_s", false,

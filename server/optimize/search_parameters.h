@@ -7,7 +7,7 @@
 //   ECMS            equivalence_factor
 //   adaptive ECMS   equivalence_factor, kp_per_pct, k3_per_pct3, ki_per_pct_s,
 //                   start_threshold_gps, stop_threshold_gps, min_engine_on_s,
-//                   kinetic_energy_share, integral_band_pct
+//                   min_engine_off_s, kinetic_energy_share, integral_band_pct
 //                                                                     (core/adaptive_ecms.h)
 //   any strategy    min_engine_state_s
 //   shift logic     min_time_in_gear_s

@@ -400,6 +400,8 @@ Status ValidateCalibrateSpec(const CalibrateSpec& spec) {
   }
   const int scans = spec.strategy == "cost_function" ? 1 : std::max<int>(1, static_cast<int>(spec.s_scan_values.size()));
   const int minimum = static_cast<int>(spec.schedules.size()) * (scans + 1);
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_engine_off_s", spec.min_engine_off_s, 0, 3600));
+  if (spec.continued_searches < 1) return Status::FieldError("/continued_searches", "must be ≥ 1");
   if (spec.max_evaluations < minimum || spec.max_evaluations > ActiveLimits().optimizer_evaluations) {
     return ParameterOverLimit("/max_evaluations", "optimizer_evaluations", minimum);
   }
@@ -468,6 +470,9 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
     c.start.calibration.shift_logic = spec.shift_logic;
     c.start.calibration.torque_split = spec.torque_split;
     c.start.calibration.torque_split.strategy = DefaultStrategy(spec.strategy);
+    if (auto* a = std::get_if<AdaptiveEcmsParams>(&c.start.calibration.torque_split.strategy)) {
+      a->min_engine_off_s = spec.min_engine_off_s;
+    }
     c.start.generation = spec.generation;
     for (const StrategyParameter& p : c.params) {
       HEVCAL_ASSIGN_OR_RETURN(double v, GetSearchParameter(c.start, p.name));
@@ -568,7 +573,10 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
     }
     return b;
   };
-  const bool two_rounds = ncand > concurrent;
+  // The round structure depends on continued_searches, never on the thread count: the same
+  // spec gives the same calibration on any machine.
+  const int continued = std::max(1, spec.continued_searches);
+  const bool two_rounds = ncand > continued;
   const int round1 = two_rounds ? budget_total * 2 / 5 : budget_total;
   {
     std::vector<size_t> all;
@@ -585,7 +593,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
       if (best_of(ci) != nullptr) order.push_back(ci);
     }
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return Better(*best_of(a), *best_of(b)); });
-    order.resize(std::min(order.size(), static_cast<size_t>(concurrent)));
+    order.resize(std::min(order.size(), static_cast<size_t>(continued)));
     std::vector<std::vector<double>> starts;
     for (size_t ci : order) starts.push_back(unit(ci, best_of(ci)->values));
     HEVCAL_RETURN_IF_ERROR(run_round(order, starts, budget_total - round1, spec.initial_step * 0.5));

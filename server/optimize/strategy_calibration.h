@@ -51,9 +51,11 @@
 //    report (core/comparison.h RunComparison) runs it on every tuning run with the exact DP
 //    at the same end SOC.
 // Budget: after the scans, 2/5 of the evaluations go evenly to a search per candidate; the
-// best candidates (as many as run at once) continue from their best points with the rest
-// and half the first step. Searches run concurrently, each evaluation's runs through
-// RunSweep on the remaining threads.
+// best continued_searches candidates (2) continue from their best points with the rest
+// and half the first step (with no more candidates than that, one round has the whole
+// budget). Searches run concurrently, each evaluation's runs through RunSweep on the
+// remaining threads; the thread count changes the time, never the result (the same spec
+// writes the same calibration on a 1-core and on a 16-core machine).
 //
 // CalibrateStrategy is thread-safe (it only reads its arguments); progress(done, total) is
 // called from the worker threads, one call at a time.
@@ -136,11 +138,13 @@ struct CalibrateSpec {
   TorqueSplitParams torque_split;                          // start; its strategy is replaced
                                                            // by the defaults of `strategy`
   ShiftLogicParams shift_logic;
+  double min_engine_off_s = 3.0;                           // the adaptive ECMS's off-dwell, s (kept)
   std::vector<double> s_scan_values = {2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0};
   DpParams dp;                                             // the report's DP (default resolution)
   DpParams reference_dp = CoarseDpParams();                // step 2's references
   std::string algorithm = "cobyla";
   int max_evaluations = 600;                               // scans and searches, all candidates
+  int continued_searches = 2;                              // candidates searched again, ≥ 1
   double miss_penalty_pct_per_s = 0.1;
   double penalty_per_pct = 10.0;                           // non-COBYLA algorithms
   double initial_step = 0.15;

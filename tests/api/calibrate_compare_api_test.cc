@@ -68,6 +68,7 @@ TEST_F(CalibrateCompareApiTest, CalibrateStoresTheNextDraftWithTheReportInItsSou
   Json request = kShortCalibrate;
   request["target"] = "cal";  // v1 is the generated one: this becomes v2
   request["note"] = "adaptive ECMS on the first 300 s of UDDS";
+  request["min_engine_off_s"] = 1.5;
   const std::int64_t id = SubmitJob(server(), request);
   const Json job = WaitForJob(server(), id, std::chrono::seconds(300));
   ASSERT_EQ(job["status"], "succeeded") << job.dump();
@@ -95,6 +96,7 @@ TEST_F(CalibrateCompareApiTest, CalibrateStoresTheNextDraftWithTheReportInItsSou
   EXPECT_EQ(version["note"], "adaptive ECMS on the first 300 s of UDDS");
   const Json& cal = version["calibration"];
   EXPECT_EQ(cal["torque_split"]["strategy"], "adaptive_ecms");
+  EXPECT_EQ(cal["torque_split"]["adaptive_ecms"]["min_engine_off_s"], 1.5);
   EXPECT_EQ(cal["schedule"]["gears"], 8);
   const Json& source = cal["source"];
   EXPECT_EQ(source["kind"], "calibrated");
@@ -127,6 +129,8 @@ TEST_F(CalibrateCompareApiTest, CalibrateAndCompareRequestsAreValidatedAtSubmitE
   EXPECT_EQ(Pointers(with(kShortCalibrate, "cycles", {"udds-300", "nope"})), V{"/cycles/1"});
   EXPECT_EQ(Pointers(with(kShortCalibrate, "cycles", {"udds", "udds"})), V{"/cycles/1"});
   EXPECT_EQ(Pointers(with(kShortCalibrate, "algorithm", "simplex")), V{"/algorithm"});
+  EXPECT_EQ(Pointers(with(kShortCalibrate, "min_engine_off_s", -1)), V{"/min_engine_off_s"});
+  EXPECT_EQ(Pointers(with(kShortCalibrate, "min_engine_off_s", 4000)), V{"/min_engine_off_s"});
   // Shape errors of several fields come together.
   EXPECT_EQ(Pointers(with(with(kShortCalibrate, "threads", 0), "soc_target_pct", 150)),
             (V{"/soc_target_pct", "/threads"}));

@@ -53,8 +53,8 @@ TEST_F(CalibrateCommands, CalibratesTheCompactVehicleIntoACalibrationEveryToolTa
   const Json vehicle = Json::parse(testing::ReadFile(compact_));
   ASSERT_EQ(vehicle["gear_ratios"].size(), 6u);
   ASSERT_EQ(Calibrate({"--vehicle", compact_, "--cycles", "udds,hwfet", "--initial-soc-pct", "30,40",
-                       "--schedules", "eq12-2d,dp-2d", "--max-evaluations", "40", "--threads", "2", "--out",
-                       Path("cal.json"), "--report", Path("report.json")}),
+                       "--schedules", "eq12-2d,dp-2d", "--min-engine-off-s", "1.5", "--max-evaluations", "40",
+                       "--threads", "2", "--out", Path("cal.json"), "--report", Path("report.json")}),
             0)
       << err_.str();
   EXPECT_NE(out_.str().find("calibrate: adaptive_ecms on "), std::string::npos) << out_.str();
@@ -63,6 +63,7 @@ TEST_F(CalibrateCommands, CalibratesTheCompactVehicleIntoACalibrationEveryToolTa
   EXPECT_EQ(cal["name"], "p3-synthetic-compact-adaptive_ecms-calibrated");
   EXPECT_EQ(cal["schedule"]["gears"], 6);
   EXPECT_EQ(cal["torque_split"]["strategy"], "adaptive_ecms");
+  EXPECT_EQ(cal["torque_split"]["adaptive_ecms"]["min_engine_off_s"], 1.5);  // kept, not searched
   EXPECT_EQ(cal["source"]["kind"], "calibrated");
   EXPECT_EQ(cal["source"]["cycles"], Json::array({"udds", "hwfet"}));
   const Json report = Json::parse(testing::ReadFile(Path("report.json")));
@@ -120,6 +121,8 @@ TEST_F(CalibrateCommands, BadInputIsOneLineWithExit2) {
   EXPECT_NE(OneLine().find("--schedules: must be eq12-2d, eq12-3d, dp-2d or dp-3d"), std::string::npos);
   EXPECT_EQ(Calibrate({"--vehicle", compact_, "--initial-soc-pct", "95", "--out", Path("c.json")}), kExitBadInput);
   EXPECT_NE(OneLine().find("--initial-soc-pct"), std::string::npos);
+  EXPECT_EQ(Calibrate({"--vehicle", compact_, "--min-engine-off-s", "-1", "--out", Path("c.json")}), kExitBadInput);
+  EXPECT_NE(OneLine().find("--min-engine-off-s: "), std::string::npos);
   EXPECT_EQ(Calibrate({"--vehicle", compact_, "--cycles", "nowhere", "--out", Path("c.json")}), kExitBadInput);
   OneLine();
   EXPECT_EQ(Calibrate({"--vehicle", compact_}), kExitBadInput);

@@ -83,12 +83,13 @@ TEST(CalibrationJson, RoundTripsTheAdaptiveEcms) {
   a.start_threshold_gps = 0.12;
   a.stop_threshold_gps = 0.03;
   a.min_engine_on_s = 6;
+  a.min_engine_off_s = 1.5;
   a.kinetic_energy_share = 0.4;
   a.integral_band_pct = 2.5;
   c.torque_split.strategy = a;
   const Json j = CalibrationToJson(c);
   EXPECT_EQ(j["torque_split"]["strategy"], "adaptive_ecms");
-  EXPECT_EQ(j["torque_split"]["adaptive_ecms"].size(), 11u);
+  EXPECT_EQ(j["torque_split"]["adaptive_ecms"].size(), 12u);
   auto back = CalibrationDocumentFromJson(Json::parse(j.dump()));
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   const auto& b = std::get<AdaptiveEcmsParams>(back->calibration.torque_split.strategy);
@@ -101,6 +102,7 @@ TEST(CalibrationJson, RoundTripsTheAdaptiveEcms) {
   EXPECT_DOUBLE_EQ(b.start_threshold_gps, 0.12);
   EXPECT_DOUBLE_EQ(b.stop_threshold_gps, 0.03);
   EXPECT_DOUBLE_EQ(b.min_engine_on_s, 6);
+  EXPECT_DOUBLE_EQ(b.min_engine_off_s, 1.5);
   EXPECT_DOUBLE_EQ(b.kinetic_energy_share, 0.4);
   EXPECT_DOUBLE_EQ(b.integral_band_pct, 2.5);
   // Omitted fields take the defaults; another strategy's object is refused; bad values
@@ -133,6 +135,12 @@ TEST(CalibrationJson, OlderDocumentsStayReadable) {
   auto e = TorqueSplitParamsFromJson(Json::parse(R"({"strategy": "ecms", "ecms": {"equivalence_factor": 3.75}})"));
   ASSERT_TRUE(e.ok());
   EXPECT_DOUBLE_EQ(std::get<EcmsParams>(e->strategy).equivalence_factor, 3.75);
+  // An adaptive ECMS written before min_engine_off_s existed was held off for the torque
+  // split's min_engine_state_s: it still is.
+  auto a = TorqueSplitParamsFromJson(Json::parse(
+      R"({"strategy": "adaptive_ecms", "min_engine_state_s": 4.5, "adaptive_ecms": {"min_engine_on_s": 5}})"));
+  ASSERT_TRUE(a.ok()) << a.status().ToString();
+  EXPECT_DOUBLE_EQ(std::get<AdaptiveEcmsParams>(a->strategy).min_engine_off_s, 4.5);
 }
 
 TEST(CalibrationJson, AScheduleIsACalibrationWithDefaults) {

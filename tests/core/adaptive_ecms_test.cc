@@ -22,10 +22,12 @@ Powertrain ToyPowertrain() {
   return std::move(Powertrain::Create(std::move(v).value())).value();
 }
 
-TorqueSplit Split(const AdaptiveEcmsParams& a, double soc_target = 0.5) {
+TorqueSplit Split(const AdaptiveEcmsParams& a, double soc_target = 0.5,
+                  double min_engine_state_s = TorqueSplitParams{}.min_engine_state_s) {
   TorqueSplitParams p;
   p.strategy = a;
   p.soc_target = soc_target;
+  p.min_engine_state_s = min_engine_state_s;
   auto s = TorqueSplit::Create(ToyPowertrain(), p);
   EXPECT_TRUE(s.ok()) << s.status().ToString();
   return std::move(s).value();
@@ -183,10 +185,7 @@ TEST(AdaptiveEcms, EngineRunsAtLeastMinOnTimeAfterAStart) {
   a.equivalence_factor = 0.0;  // battery free: off is always cheaper while the motor can drive
   a.kp_per_pct = 0.0;
   a.ki_per_pct_s = 0.0;
-  TorqueSplitParams p;
-  p.strategy = a;
-  p.min_engine_state_s = 2.0;
-  const TorqueSplit split = std::move(TorqueSplit::Create(ToyPowertrain(), p)).value();
+  const TorqueSplit split = Split(a, 0.5, 2.0);
   const Powertrain& pt = split.powertrain();
   const StepDemand d = pt.Demand(10.0, 10.5, 1.0);
   const GearPoint g = pt.AtGear(d, 2);
@@ -208,6 +207,29 @@ TEST(AdaptiveEcms, EngineRunsAtLeastMinOnTimeAfterAStart) {
   ControllerState s2;
   integrating.Commit(d, o, &s2);
   EXPECT_NEAR(s2.equivalence.soc_error_integral_pct_s, 2.0, 1e-9);  // 2 % · 1 s
+}
+
+TEST(AdaptiveEcms, EngineStaysOffForMinOffTimeAfterAStopAndNotForTheSplitsDwell) {
+  AdaptiveEcmsParams a;
+  a.equivalence_factor = 10.0;  // battery dear: on (charging) is cheaper than motor-only
+  a.kp_per_pct = 0.0;
+  a.ki_per_pct_s = 0.0;
+  a.min_engine_off_s = 2.0;
+  const TorqueSplit split = Split(a, 0.5, 5.0);  // min_engine_state_s: not the off-dwell any more
+  const Powertrain& pt = split.powertrain();
+  const StepDemand d = pt.Demand(10.0, 10.5, 1.0);
+  const GearPoint g = pt.AtGear(d, 2);
+  const BatteryPoint b = pt.Battery(0.5, 1.0);
+  ControllerState st;
+  st.engine_on = false;
+  EXPECT_TRUE(split.Decide(d, g, b, st).mech.engine_on);  // no dwell: it starts
+  st.engine_state_time_s = 1.5;
+  EXPECT_FALSE(split.Decide(d, g, b, st).mech.engine_on);
+  st.engine_state_time_s = 2.0;  // past min_engine_off_s, not past min_engine_state_s
+  EXPECT_TRUE(split.Decide(d, g, b, st).mech.engine_on);
+  AdaptiveEcmsParams bad = a;
+  bad.min_engine_off_s = -1.0;
+  EXPECT_EQ(ValidateAdaptiveEcmsParams(bad).Pointer(), "/adaptive_ecms/min_engine_off_s");
 }
 
 }  // namespace

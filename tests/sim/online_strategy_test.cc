@@ -117,5 +117,33 @@ TEST(OnlineStrategy, CalibratedAdaptiveEcmsSustainsChargeOnEverySharedCycle) {
   }
 }
 
+// The same spec writes the same calibration whatever the thread count: how many candidate
+// schedules continue to the second round is the spec's, not the machine's (it was the
+// thread count, so that a 1-core and a 4-core machine calibrated otherwise than a 2-core
+// one). Three candidates, so that a second round exists.
+TEST(StrategyCalibration, TheThreadCountChangesTheTimeNotTheCalibration) {
+  optimize::CalibrateSpec spec = testing::DefaultCalibrateSpec(testing::CompactVehicle());
+  spec.cycles = {testing::SharedReadyCycle("nycc"), testing::SharedReadyCycle("sc03")};
+  spec.initial_socs = {0.35};
+  spec.max_evaluations = 60;
+  ASSERT_GT(spec.schedules.size(), static_cast<size_t>(spec.continued_searches));
+  std::vector<optimize::CalibrateResult> results;
+  for (int threads : {1, 3}) {
+    spec.threads = threads;
+    auto r = optimize::CalibrateStrategy(spec);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    results.push_back(std::move(r).value());
+  }
+  const optimize::CalibrateResult& a = results[0];
+  const optimize::CalibrateResult& b = results[1];
+  EXPECT_EQ(a.schedule, b.schedule);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.values, b.values);
+  ASSERT_EQ(a.report.rows.size(), b.report.rows.size());
+  for (size_t i = 0; i < a.report.rows.size(); ++i) {
+    EXPECT_EQ(a.report.rows[i].summary.fuel_g, b.report.rows[i].summary.fuel_g) << a.report.rows[i].cycle;
+  }
+}
+
 }  // namespace
 }  // namespace hevcal
