@@ -820,6 +820,7 @@ async function main() {
       }
       await cal.locator('input[name=initial_soc_pct]').fill('35');
       await cal.locator('input[name=max_evaluations]').fill('12');
+      await cal.locator('input[name=min_engine_off_s]').fill('1.5');
       await cal.locator('input[name=target]').fill('p3-web-aecms');
       await cal.getByRole('button', {name: 'Start calibrate'}).click();
       const calibrated = await waitJob(page, 180000);
@@ -828,6 +829,10 @@ async function main() {
       await screenshot(page, 'study-calibrate');
       await page.locator('[data-testid=open-calibration]').click();
       await page.waitForURL(/#\/calibrations\/p3-web-aecms\/1$/);
+      const stored = await page.evaluate(async () => (await fetch('/api/v1/calibrations/p3-web-aecms/versions/1',
+        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json());
+      const offDwell = stored.calibration.torque_split.adaptive_ecms.min_engine_off_s;
+      check(offDwell === 1.5, `the form's engine-off dwell is the calibration's (${offDwell})`);
       await screenshot(page, 'study-calibrated-version');
     });
 
