@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <random>
 #include <set>
 #include <thread>
 
@@ -54,8 +55,9 @@ struct RunFigures {
 struct Outcome {
   PointValue value;
   // 0: within the search's band and the shift limit; 1: within the report's band (±band)
-  // and the shift limit; 2: neither.
-  int level = 2;
+  // and the shift limit; 2: within the report's band and the trace, above the shift limit;
+  // 3: none of those.
+  int level = 3;
   bool feasible = false;     // level ≤ 1: the real constraints hold
   std::vector<double> values;   // one per candidate parameter
 };
@@ -67,6 +69,7 @@ struct Candidate {
   CalibrationPoint start;
   std::vector<double> start_values;
   double start_s0 = 0.0;
+  Outcome start_outcome;  // the scan's best (level 3 and no values without a scan)
 };
 
 // What every evaluation reads. Immutable once built.
@@ -139,12 +142,21 @@ class PointRunner {
     const double shift_excess = ctx_.reference_shifts_per_km > 0
                                     ? (spk / ctx_.reference_shifts_per_km - 1.0) * kShiftConstraintScale
                                     : 0.0;
-    // A second of trace miss beyond the paper's counts like 1 % SOC beyond the band.
-    o.value.constraint = std::max({soc_excess_pct, shift_excess, miss_excess_s});
-    o.value.objective = gap_sum / static_cast<double>(table.columns.size()) + spec.miss_penalty_pct_per_s * miss_excess_s;
-    o.level = o.value.constraint <= 1e-9
-                  ? 0
-                  : (soc_excess_real_pct <= 1e-9 && shift_excess <= 1e-9 && miss_excess_s <= 1e-9 ? 1 : 2);
+    // A second of trace miss beyond the paper's counts like 1 % SOC beyond the band. The
+    // shifts are priced in the objective (1 % more than the paper's like 0.1 % of gap), not
+    // constrained: a search whose constraint was the largest of the three spent itself on
+    // the shifts of a DP-derived schedule (28 % above the paper's) and let the charge go.
+    o.value.constraint = std::max(soc_excess_pct, miss_excess_s);
+    o.value.objective = gap_sum / static_cast<double>(table.columns.size()) +
+                        spec.miss_penalty_pct_per_s * miss_excess_s + std::max(0.0, shift_excess);
+    const bool real_band = soc_excess_real_pct <= 1e-9 && miss_excess_s <= 1e-9;
+    if (o.value.constraint <= 1e-9 && shift_excess <= 1e-9) {
+      o.level = 0;
+    } else if (real_band) {
+      o.level = shift_excess <= 1e-9 ? 1 : 2;
+    } else {
+      o.level = 3;
+    }
     o.feasible = o.level <= 1;
     if (spec.algorithm != "cobyla") o.value.objective += spec.penalty_per_pct * std::max(0.0, o.value.constraint);
     return o;
@@ -156,13 +168,17 @@ class PointRunner {
   SweepSpec sweep_;
 };
 
-// A lower level first; within levels 0 and 1 the lower objective, within level 2 the
+// A lower level first; within levels 0 to 2 the lower objective, within level 3 the
 // smaller violation.
 bool Better(const Outcome& a, const Outcome& b) {
   if (a.level != b.level) return a.level < b.level;
-  if (a.level == 2 && a.value.constraint != b.value.constraint) return a.value.constraint < b.value.constraint;
+  if (a.level == 3 && a.value.constraint != b.value.constraint) return a.value.constraint < b.value.constraint;
   return a.value.objective < b.value.objective;
 }
+
+// A uniform number in [0, 1) from a 64-bit Mersenne twister, the same on every platform
+// (std::uniform_real_distribution is not).
+double Uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 int Threads(const CalibrateSpec& spec) {
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
@@ -401,6 +417,8 @@ Status ValidateCalibrateSpec(const CalibrateSpec& spec) {
   const int scans = spec.strategy == "cost_function" ? 1 : std::max<int>(1, static_cast<int>(spec.s_scan_values.size()));
   const int minimum = static_cast<int>(spec.schedules.size()) * (scans + 1);
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_engine_off_s", spec.min_engine_off_s, 0, 3600));
+  if (spec.samples_per_candidate < 0) return Status::FieldError("/samples_per_candidate", "must be ≥ 0");
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/sample_s0_share", spec.sample_s0_share, 0, 1, true, false));
   if (spec.continued_searches < 1) return Status::FieldError("/continued_searches", "must be ≥ 1");
   if (spec.max_evaluations < minimum || spec.max_evaluations > ActiveLimits().optimizer_evaluations) {
     return ParameterOverLimit("/max_evaluations", "optimizer_evaluations", minimum);
@@ -485,7 +503,10 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   const int sweep_threads = std::max(1, threads / concurrent);
   const bool scan = spec.strategy != "cost_function" && !spec.s_scan_values.empty();
   const int scans = scan ? static_cast<int>(spec.s_scan_values.size()) : 0;
-  const int budget_total = spec.max_evaluations - ncand * scans;
+  // The samples of step 5 take at most half of what the scans leave.
+  const int samples = std::max(
+      0, std::min(spec.samples_per_candidate, (spec.max_evaluations - ncand * (scans + 1)) / (2 * ncand)));
+  const int budget_total = spec.max_evaluations - ncand * (scans + samples);
 
   std::mutex mu;
   int done = 0;
@@ -520,15 +541,51 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
           }
           c.start_values = best.values;
           c.start_s0 = best.values[s_index];
+          c.start_outcome = best;
+          return Status::Ok();
+        },
+        spec.cancel));
+  }
+
+  // The samples: uniform in the candidate's unit cube (log-scaled where flagged), s0 within
+  // ±sample_s0_share of the scan's best; a fixed seed per candidate, so the same spec draws
+  // the same points on any machine. The best of the scan's and the samples' points starts
+  // the search; every sample counts in the final choice.
+  std::vector<std::vector<Outcome>> outcomes(candidates.size());
+  if (samples > 0) {
+    HEVCAL_RETURN_IF_ERROR(ParallelFor(
+        candidates.size(), concurrent,
+        [&](size_t ci) -> Status {
+          Candidate& c = candidates[ci];
+          std::mt19937_64 rng(0x68657663616cULL + ci);  // "hevcal"
+          Outcome best = c.start_outcome;
+          for (int k = 0; k < samples; ++k) {
+            std::vector<double> values;
+            if (!scan && k == 0) values = c.start_values;  // no scan: the start is the first point
+            for (size_t p = values.size(); p < c.params.size(); ++p) {
+              const double u = Uniform(rng);
+              if (p == 0 && scan) {
+                const double lo = std::max(c.params[p].bounds.lo, c.start_s0 * (1.0 - spec.sample_s0_share));
+                const double hi = std::min(c.params[p].bounds.hi, c.start_s0 * (1.0 + spec.sample_s0_share));
+                values.push_back(lo + u * (hi - lo));
+              } else {
+                values.push_back(FromUnit(c.params[p].bounds, u));
+              }
+            }
+            HEVCAL_ASSIGN_OR_RETURN(Outcome o, runners[ci].Evaluate(values));
+            tick();
+            if (best.values.empty() || Better(o, best)) best = o;
+            outcomes[ci].push_back(std::move(o));
+          }
+          c.start_values = best.values;
           return Status::Ok();
         },
         spec.cancel));
   }
 
   // The searches, in two rounds: every candidate gets a share of the budget, then the best
-  // `concurrent` of them continue from their best points with the rest (a smaller first
-  // step), so that the evaluations go where the schedule is promising.
-  std::vector<std::vector<Outcome>> outcomes(candidates.size());
+  // continued_searches of them continue from their best points with the rest (a smaller
+  // first step), so that the evaluations go where the schedule is promising.
   std::vector<std::string> search_results(candidates.size(), "NOT_CONTINUED");
   auto run_round = [&](const std::vector<size_t>& which, const std::vector<std::vector<double>>& starts_unit,
                        int total, double step) -> Status {

@@ -34,28 +34,41 @@
 //      ecms           equivalence_factor;
 //      cost_function  w2_ic_loss, w3_charge_sustaining, w4_transient, cs_k_norm,
 //                     engine_off_cost (W1 is the scale; K_exp stays).
-//    Each search starts from the strategy's defaults with s0 (ECMS, adaptive ECMS) set by a
-//    coarse scan over s_scan_values, the best of which starts the search.
+//    Each candidate starts from the strategy's defaults with s0 (ECMS, adaptive ECMS) set by
+//    a coarse scan over s_scan_values; then samples_per_candidate points are drawn uniformly
+//    over the bounds (log-scaled where flagged; s0 within ±sample_s0_share of the scan's
+//    best), from a fixed seed per candidate, and the best of the scan and the samples starts
+//    the local search. The samples are what finds the charge-sustaining region: a COBYLA
+//    search from the scan alone ended where 2 of the 12 demo runs missed the band.
 // 5. Objective of a point: the mean over the runs of the gap (fuel / F̂(final SOC) − 1)·100,
 //    plus miss_penalty_pct_per_s per second of trace miss beyond the paper controller's on
-//    the same run. Constraint (COBYLA; the other algorithms get penalty_per_pct per unit of
-//    excess): the largest of |final SOC − target| − search_band_share·band over the runs, in
-//    % SOC (a tighter band than the report's, so that cycles the search did not see keep
-//    inside the real one), the seconds of trace miss beyond the paper controller's (a
-//    second like 1 % SOC: the calibration must drive the trace at least as well), and
-//    (shifts per km / the paper's − 1)·10 (driveability: shifts per km over all runs no
-//    more than the paper's controller on its SOC-dependent Eq 12 schedule; ×10 so that
-//    1 % more shifts weighs like 0.1 % SOC).
-// 6. The best evaluation wins: within the search's band first, then within the real band
-//    (feasible: the report's constraints hold), then the least violation; the
-//    report (core/comparison.h RunComparison) runs it on every tuning run with the exact DP
-//    at the same end SOC.
-// Budget: after the scans, 2/5 of the evaluations go evenly to a search per candidate; the
-// best continued_searches candidates (2) continue from their best points with the rest
-// and half the first step (with no more candidates than that, one round has the whole
-// budget). Searches run concurrently, each evaluation's runs through RunSweep on the
-// remaining threads; the thread count changes the time, never the result (the same spec
-// writes the same calibration on a 1-core and on a 16-core machine).
+//    the same run, plus the shift excess max(0, (shifts per km / the paper's − 1)·10)
+//    (driveability: shifts per km over all runs against the paper's controller on its
+//    SOC-dependent Eq 12 schedule; 1 % more shifts costs like 0.1 % of gap). Constraint
+//    (COBYLA; the other algorithms get penalty_per_pct per unit of excess): the larger of
+//    |final SOC − target| − search_band_share·band over the runs, in % SOC (a tighter band
+//    than the report's, so that cycles the search did not see keep inside the real one),
+//    and the seconds of trace miss beyond the paper controller's (a second like 1 % SOC: the
+//    calibration must drive the trace at least as well). The shifts are priced, not
+//    constrained, in the search: with them in the constraint's maximum, the search spent
+//    itself on the shifts of a DP-derived schedule (28 % above the paper's) and let the
+//    charge go.
+// 6. The best evaluation wins, by level: (0) every constraint within the search's band and
+//    the shifts within the paper's; (1) the same within the report's band (feasible: the
+//    report's constraints hold); (2) charge and trace held, the shifts above the paper's;
+//    (3) the rest. Within levels 0–2 the lower objective, within 3 the smaller violation.
+//    The report (core/comparison.h RunComparison) runs it on every tuning run with the
+//    exact DP at the same end SOC.
+// Budget: the scans, then the samples (at most half of what the scans leave), then 2/5 of
+// the rest go evenly to a search per candidate; the best continued_searches candidates (2)
+// continue from their best points with the rest and half the first step (with no more
+// candidates than that, one round has the whole budget). Searches run concurrently, each
+// evaluation's runs through RunSweep on the remaining threads; the thread count changes the
+// time, never the result (the same spec writes the same calibration on a 1-core and on a
+// 16-core machine).
+// The adaptive ECMS's dwells are kept, not searched: min_engine_on_s (5 s, driveability)
+// and min_engine_off_s (CalibrateSpec::min_engine_off_s, 1 s: on both test vehicles the
+// calibrations found with 1 s are 0.7–0.9 % closer to the DP than with 3 s).
 //
 // CalibrateStrategy is thread-safe (it only reads its arguments); progress(done, total) is
 // called from the worker threads, one call at a time.
@@ -138,13 +151,15 @@ struct CalibrateSpec {
   TorqueSplitParams torque_split;                          // start; its strategy is replaced
                                                            // by the defaults of `strategy`
   ShiftLogicParams shift_logic;
-  double min_engine_off_s = 3.0;                           // the adaptive ECMS's off-dwell, s (kept)
+  double min_engine_off_s = 1.0;                           // the adaptive ECMS's off-dwell, s (kept)
   std::vector<double> s_scan_values = {2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0};
   DpParams dp;                                             // the report's DP (default resolution)
   DpParams reference_dp = CoarseDpParams();                // step 2's references
   std::string algorithm = "cobyla";
   int max_evaluations = 600;                               // scans and searches, all candidates
   int continued_searches = 2;                              // candidates searched again, ≥ 1
+  int samples_per_candidate = 100;                         // random points before the search, ≥ 0
+  double sample_s0_share = 0.15;                           // their s0 within ± this share of the scan's
   double miss_penalty_pct_per_s = 0.1;
   double penalty_per_pct = 10.0;                           // non-COBYLA algorithms
   double initial_step = 0.15;

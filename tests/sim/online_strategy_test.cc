@@ -59,23 +59,14 @@ TEST(OnlineStrategy, IsCausal) {
   }
 }
 
-// Charge sustaining (core/comparison.h): the final SOC within ±0.5 % of 35 %, or of the
-// reachable end nearest to it, from 30, 35 and 40 % on every cycle the calibration was
-// tuned on (udds, hwfet, us06, eec2); and the trace driven at least as well as the paper's
-// controller drives it on every shared cycle.
-// On the cycles it has not seen (sc03, nycc) issue 13 asks for the same ±0.5 %; the
-// calibrations reach it only to within kUnseenSocBandPct (sc03 ends 0.55–0.6 % low on
-// both vehicles, the demo's nycc from 30 % 1.2 % low: 600 s are too short for the
-// integral to find those cycles' factor), so this bound is the present state, an open
-// part of the issue, not its goal: tighten it when the strategy closes the gap.
-constexpr double kUnseenSocBandPct = 1.5;
-// On the tuning cycles the goal is every run within ±0.5 %. Since the shift logic follows
-// MODEL.md §3 strictly (issue 12: min_time_in_gear_s in every mode, kickdown, torque
-// reserve) the search finds 10 of 12 for the demo vehicle (hwfet from 30 and 40 % end
-// 0.7 and 0.5 % low): so at least kTunedSustainingRuns of them within ±0.5 %, the others
-// within kTunedSocBandPct — the present state, not the goal; tighten with the strategy.
-constexpr int kTunedSustainingRuns = 10;
-constexpr double kTunedSocBandPct = 1.0;
+// Charge sustaining (core/comparison.h), issue 13's goal: the final SOC within ±0.5 % of
+// 35 %, or of the reachable end nearest to it, from 30, 35 and 40 % on every shared cycle,
+// the four the calibration was tuned on (udds, hwfet, us06, eec2) and the two it has not
+// seen (sc03, nycc); the trace driven at least as well as the paper's controller drives it;
+// and driveability no worse than the paper's schedule: over the tuning runs no more shifts
+// per km than the paper's controller on its Eq 12 3-D schedule (what calibrate holds it
+// to), no hunting where the paper has none, and every engine-on event at least 5 s (the
+// adaptive ECMS's min_engine_on_s).
 TEST(OnlineStrategy, CalibratedAdaptiveEcmsSustainsChargeOnEverySharedCycle) {
   for (const testing::StrategyVehicle& v : testing::StrategyVehicles()) {
     Calibration paper;
@@ -88,32 +79,28 @@ TEST(OnlineStrategy, CalibratedAdaptiveEcmsSustainsChargeOnEverySharedCycle) {
     auto t = RunComparison(v.vehicle, spec);
     ASSERT_TRUE(t.ok()) << t.status().ToString();
     ASSERT_EQ(t->rows.size(), 36u);
-    int sustaining = 0;
+    double shifts = 0.0, paper_shifts = 0.0, km = 0.0;
     for (size_t k = 0; k < 18; ++k) {
       const ComparisonRow& r = t->rows[k];
       const ComparisonRow& p = t->rows[18 + k];
       ASSERT_EQ(r.cycle, p.cycle);
-      bool tuned = false;
-      for (const ReadyCycle& c : testing::DefaultCalibrateSpec(v.vehicle).cycles) tuned = tuned || c.name == r.cycle;
-      if (!tuned) {
-        EXPECT_LE(std::abs(r.summary.final_soc - r.cs_target_soc) * 100.0, kUnseenSocBandPct)
-            << v.key << " " << r.cycle << " (not tuned on) from " << r.initial_soc * 100 << " %: ends at "
-            << r.summary.final_soc * 100 << " %, target " << r.cs_target_soc * 100 << " %";
-        EXPECT_LE(r.summary.trace_miss_time_s, p.summary.trace_miss_time_s + 1e-9) << v.key << " " << r.cycle;
-        continue;
-      }
-      sustaining += r.charge_sustaining ? 1 : 0;
-      EXPECT_LE(std::abs(r.summary.final_soc - r.cs_target_soc) * 100.0, kTunedSocBandPct)
+      EXPECT_TRUE(r.charge_sustaining)
           << v.key << " " << r.cycle << " from " << r.initial_soc * 100 << " %: ends at " << r.summary.final_soc * 100
           << " %, target " << r.cs_target_soc * 100 << " % (reachable " << r.reachable_soc_lo * 100 << ".."
           << r.reachable_soc_hi * 100 << " %)";
-      if (!r.charge_sustaining) {
-        std::printf("not within 0.5 %%: %s %s from %.0f %%: ends at %.2f %%\n", v.key.c_str(), r.cycle.c_str(),
-                    r.initial_soc * 100, r.summary.final_soc * 100);
-      }
+      EXPECT_LE(std::abs(r.summary.final_soc - r.cs_target_soc) * 100.0, 0.5) << v.key << " " << r.cycle;
       EXPECT_LE(r.summary.trace_miss_time_s, p.summary.trace_miss_time_s + 1e-9) << v.key << " " << r.cycle;
+      EXPECT_LE(r.summary.hunting_events, p.summary.hunting_events) << v.key << " " << r.cycle;
+      EXPECT_EQ(r.summary.short_engine_on_events, 0) << v.key << " " << r.cycle;
+      bool tuned = false;
+      for (const ReadyCycle& c : testing::DefaultCalibrateSpec(v.vehicle).cycles) tuned = tuned || c.name == r.cycle;
+      if (tuned) {
+        shifts += r.summary.shifts;
+        paper_shifts += p.summary.shifts;
+        km += r.summary.distance_m / 1000.0;
+      }
     }
-    EXPECT_GE(sustaining, kTunedSustainingRuns) << v.key << ": tuning runs within ±0.5 % of the target";
+    EXPECT_LE(shifts / km, paper_shifts / km) << v.key << ": shifts per km over the tuning runs";
   }
 }
 
@@ -142,6 +129,23 @@ TEST(StrategyCalibration, TheThreadCountChangesTheTimeNotTheCalibration) {
   ASSERT_EQ(a.report.rows.size(), b.report.rows.size());
   for (size_t i = 0; i < a.report.rows.size(); ++i) {
     EXPECT_EQ(a.report.rows[i].summary.fuel_g, b.report.rows[i].summary.fuel_g) << a.report.rows[i].cycle;
+  }
+}
+
+// `hevcal calibrate`'s defaults on the demo vehicle find a calibration that meets the
+// search's constraints (charge sustaining on every tuning run, the trace, no more shifts per
+// km than the paper's): the search itself, not only the checked-in result of an earlier
+// one. Without the sampled points (samples_per_candidate = 0) the same search ends outside
+// them on this vehicle; before the level for "charge and trace held" it ended with 2 of 12
+// runs outside the band.
+TEST(StrategyCalibration, TheDefaultSearchHoldsChargeTraceAndShiftsOnTheDemoVehicle) {
+  auto r = optimize::CalibrateStrategy(testing::DefaultCalibrateSpec(testing::DemoVehicle()));
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(r->feasible);
+  ASSERT_EQ(r->report.rows.size(), 12u);
+  for (const ComparisonRow& row : r->report.rows) {
+    EXPECT_TRUE(row.charge_sustaining) << row.cycle << " from " << row.initial_soc * 100 << " %: ends at "
+                                       << row.summary.final_soc * 100 << " %";
   }
 }
 

@@ -118,7 +118,7 @@ function formFor(kind, lists) {
     } else {
       const strategy = h('select', {name: 'strategy'}, STRATEGIES.map(([v, t]) => h('option', {value: v, selected: v === 'aecms'}, t)));
       const evals = h('input', {type: 'number', name: 'max_evaluations', value: 600, min: 1, step: 1});
-      const offDwell = h('input', {type: 'number', name: 'min_engine_off_s', value: 3, min: 0, step: 0.5});
+      const offDwell = h('input', {type: 'number', name: 'min_engine_off_s', value: 1, min: 0, step: 0.5});
       const target = h('input', {type: 'text', name: 'target', placeholder: '<vehicle>-<strategy>-calibrated'});
       pieces.push(field('Vehicle', vehicle).row, field('Strategy', strategy).row, sched.row, cyc.row,
         field('Initial SOCs (%)', socs, 'comma-separated').row,
