@@ -503,7 +503,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   const int sweep_threads = std::max(1, threads / concurrent);
   const bool scan = spec.strategy != "cost_function" && !spec.s_scan_values.empty();
   const int scans = scan ? static_cast<int>(spec.s_scan_values.size()) : 0;
-  // The samples of step 5 take at most half of what the scans leave.
+  // The samples of step 4 take at most half of what the scans leave.
   const int samples = std::max(
       0, std::min(spec.samples_per_candidate, (spec.max_evaluations - ncand * (scans + 1)) / (2 * ncand)));
   const int budget_total = spec.max_evaluations - ncand * (scans + samples);
