@@ -833,6 +833,13 @@ async function main() {
         {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json());
       const offDwell = stored.calibration.torque_split.adaptive_ecms.min_engine_off_s;
       check(offDwell === 1.5, `the form's engine-off dwell is the calibration's (${offDwell})`);
+      // The adaptive ECMS's parameters are explained like the cost function's.
+      await page.locator('summary', {hasText: 'Every parameter'}).click();
+      const kp = await page.locator('[data-testid=params] tr[data-param="torque_split.adaptive_ecms.kp_per_pct"] td').allTextContents();
+      check(kp[1] === '1/% SOC' && kp[3].includes('K_p'), `K_p explained (${kp})`);
+      const unexplained = await page.locator('[data-testid=params] tr[data-param^="generation."], [data-testid=params] tr[data-param^="torque_split."], [data-testid=params] tr[data-param^="shift_logic."]')
+        .evaluateAll((rows) => rows.filter((r) => !r.cells[3].textContent).map((r) => r.dataset.param));
+      check(unexplained.length === 0, `every parameter of the calibrated version explained (missing: ${unexplained})`);
       await screenshot(page, 'study-calibrated-version');
     });
 
