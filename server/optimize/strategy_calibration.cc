@@ -632,7 +632,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   };
   // The round structure depends on continued_searches, never on the thread count: the same
   // spec gives the same calibration on any machine.
-  const int continued = std::max(1, spec.continued_searches);
+  const int continued = spec.continued_searches;  // ≥ 1 (ValidateCalibrateSpec)
   const bool two_rounds = ncand > continued;
   const int round1 = two_rounds ? budget_total * 2 / 5 : budget_total;
   {
