@@ -259,14 +259,20 @@ void StepBoundaries(const Powertrain& pt, const StepInput& s, const StepCandidat
         soc = b_next + Powertrain::CurrentForPower(pt.Battery(soc, s.dt_s), p) * s.dt_s / capacity_as;
       }
       // At or below the grid's lowest point the window edge is the boundary (below it the
-      // battery window is not evaluated).
-      if (soc <= vf->lo) {
+      // battery window is not evaluated) — if the control is feasible there: the most
+      // charging candidate may exceed the charge current limit at every SOC, and a window
+      // edge claimed through it would have no feasible grid value behind it (every earlier
+      // step would then be infeasible).
+      const bool at_edge = soc <= vf->lo;
+      if (at_edge) soc = vf->lo;
+      if (soc >= r) continue;  // cannot lower what an earlier control gives
+      double value = c.fuel_g[static_cast<size_t>(k)] + v_next;
+      const bool feasible_here = Powertrain::BatteryPowerFeasible(pt.Battery(soc, s.dt_s), p);
+      if (at_edge && feasible_here) {
         r = vf->lo;
         break;
       }
-      if (soc >= r) continue;  // cannot lower what an earlier control gives
-      double value = c.fuel_g[static_cast<size_t>(k)] + v_next;
-      if (!Powertrain::BatteryPowerFeasible(pt.Battery(soc, s.dt_s), p)) {
+      if (!feasible_here) {
         // Infeasible where it would end exactly at b' (the floor forbids discharge at and
         // below soc_min; the power limits bind near the window's edges), the control may
         // still be allowed from a higher SOC, from where it ends above b': the lowest such

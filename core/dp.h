@@ -51,7 +51,9 @@
 // and a fine one would end well above the constraint.) Above the boundary an infeasible
 // grid neighbour makes the cell infeasible (conservative; only the window's top is
 // there). A boundary that falls at or below the grid's lowest point is that point, whose
-// grid value is computed like any other. A point within 1e-9 of a grid step from a grid
+// grid value is computed like any other — when the control that reaches it is feasible at
+// that point (the most-charging candidate may exceed the charge current limit at every
+// SOC; then the next one is tried). A point within 1e-9 of a grid step from a grid
 // point snaps to it.
 //
 // Algorithm (backward, then forward). For each step t from the last down, with

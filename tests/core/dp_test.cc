@@ -43,13 +43,17 @@ constexpr double kSpeedMps = 10.0;
 constexpr double kRoadPowerW = 400.0 / 3.0 * kSpeedMps;
 constexpr double kLhv = 42600.0;
 
-std::shared_ptr<const Vehicle> HandVehicle() {
+VehicleSpec HandVehicleSpec() {
   VehicleSpec v = testing::ToyVehicleSpec();
   v.f0_n = 400.0 / 3.0;
   v.f2_n_per_mps2 = 0.0;
   v.motor.efficiency.assign(3, std::vector<double>(3, 1.0));
   v.battery.r_discharge_ohm = {1e-12, 1e-12};
   v.battery.r_charge_ohm = {1e-12, 1e-12};
+  return v;
+}
+
+std::shared_ptr<const Vehicle> HandVehicle(const VehicleSpec& v = HandVehicleSpec()) {
   auto veh = Vehicle::Create(v);
   EXPECT_TRUE(veh.ok()) << veh.status().ToString();
   return std::make_shared<const Vehicle>(std::move(veh).value());
@@ -114,17 +118,40 @@ TEST(Dp, ShiftPenaltyKeepsTheHandProblemInFirstGear) {
   for (const TimeSeriesRow& row : r->run.timeseries) EXPECT_EQ(row.gear, 1);
 }
 
+// The hand problem with SOC_N ≥ SOC_0 + 2u, on the hand vehicle or a variant of it.
+Result<DpResult> SolveForTwoUnitsOfCharge(const VehicleSpec& v) {
+  const Powertrain pt = Powertrain::Create(HandVehicle(v)).value();
+  DpParams p = HandParams();
+  p.final_soc_min = p.initial_soc + 2 * p.soc_step;
+  return SolveDp(pt, Constant(kSpeedMps, 3), p);
+}
+
 TEST(Dp, TerminalConstraintAboveTheStartBuysCharge) {
   // SOC_N ≥ SOC_0 + 2u: the engine step charges with j = 2 (4u, T_m = −20 N·m) instead of
   // j = 1, i.e. 2 · 1333.33 J more engine work than the road needs:
   // (7333.33 + 2.5 · (4000 + 2666.67)) / 42 600 = 24 000 / 42 600 g.
-  const Powertrain pt = Powertrain::Create(HandVehicle()).value();
-  DpParams p = HandParams();
-  p.final_soc_min = p.initial_soc + 2 * p.soc_step;
-  const auto r = SolveDp(pt, Constant(kSpeedMps, 3), p);
+  const auto r = SolveForTwoUnitsOfCharge(HandVehicleSpec());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_NEAR(r->run.summary.fuel_g, 24000.0 / 42600.0, 1e-9);
-  EXPECT_NEAR(r->run.summary.final_soc, 0.5 + 2 * p.soc_step, 1e-12);
+  EXPECT_NEAR(r->run.summary.final_soc, 0.5 + 2 * HandParams().soc_step, 1e-12);
+}
+
+TEST(Dp, AWindowEdgeIsOnlyABoundaryThroughAControlFeasibleThere) {
+  // The same problem with the charge current limited to 20 A: the engine step may charge
+  // with j ≤ 2 (2j·u per step at 3.81 A per u: 15.2 A), no more. Backwards from SOC_N ≥
+  // SOC_0 + 2u, the most-charging candidate of the grid (j = 14, 107 A) would reach below
+  // the window's edge SOC_0 − 10u in one step; taken as the edge's boundary, the edge has
+  // no feasible value behind it, and every earlier step was declared infeasible (found on
+  // a vehicle with a heavier body: eec2 from 55 % "no control sequence", although the
+  // whole-window DP never left 48–61 %). The answer is the unlimited one: j = 2 is used.
+  VehicleSpec v = HandVehicleSpec();
+  v.battery.max_charge_a = 20.0;
+  const auto r = SolveForTwoUnitsOfCharge(v);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_NEAR(r->run.summary.fuel_g, 24000.0 / 42600.0, 1e-9);
+  EXPECT_NEAR(r->run.summary.final_soc, 0.5 + 2 * HandParams().soc_step, 1e-12);
+  ASSERT_EQ(r->run.timeseries.size(), 4u);
+  for (const TimeSeriesRow& row : r->run.timeseries) EXPECT_GE(row.battery_current_a, -20.0 - 1e-9);
 }
 
 TEST(Dp, ThreadCountDoesNotChangeTheResult) {
