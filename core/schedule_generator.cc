@@ -407,6 +407,15 @@ std::vector<double> DefaultAppGrid() {
   return out;
 }
 
+std::vector<double> SocLayersAround(double soc_target) {
+  std::vector<double> layers;
+  // In % and back, so that 35 % gives exactly the literals 0.30, 0.32, ... of the default.
+  for (double offset_pct : {-5.0, -3.0, -1.0, 0.0, 1.0, 3.0, 5.0}) {
+    layers.push_back((soc_target * 100.0 + offset_pct) / 100.0);
+  }
+  return layers;
+}
+
 std::vector<double> DefaultSpeedGrid() {
   std::vector<double> out = UniformGrid(0.0, 131.25, 3.125);
   for (double& x : out) x = units::KphToMps(x);

@@ -113,6 +113,11 @@ std::vector<double> UniformGrid(double lo, double hi, double step);
 // doubles: APP 0..100 % step 2 % (51), speed 0..131.25 kph step 3.125 kph (43).
 std::vector<double> DefaultAppGrid();
 std::vector<double> DefaultSpeedGrid();
+// The default SOC layers of a 3-D schedule around soc_target (fractions): −5, −3, −1, 0,
+// +1, +3 and +5 % SOC from it, so that a schedule generated for another SOC target (a
+// battery whose window is 40–75 %, a target of 55 %) has its layers where the battery
+// runs. GenerationParams' default is SocLayersAround(0.35): 30, 32, 34, 35, 36, 38, 40 %.
+std::vector<double> SocLayersAround(double soc_target);
 
 // Driveability shaping (see the header comment); JSON names of the params' "shaping"
 // object in brackets. Plain data.
@@ -139,7 +144,8 @@ struct GenerationParams {
   double weight_power_loss = 0.5;        // W_PL of Eq 11, ≥ 0 [weight_power_loss]
   double hysteresis_mps = 5.0 / 3.6;     // upshift − downshift, m/s, ≥ 0 [hysteresis_kph], 5 kph
   // SOC layers of the 3-D schedule, fractions, strictly increasing [soc_pct]. Default
-  // 30, 32, 34, 35, 36, 38, 40 %.
+  // 30, 32, 34, 35, 36, 38, 40 % (SocLayersAround(soc_target) for the default target; a
+  // params document that sets soc_target_pct without soc_pct gets the layers around it).
   std::vector<double> soc_layers = {0.30, 0.32, 0.34, 0.35, 0.36, 0.38, 0.40};
   double soc_target = 0.35;              // SOC_target, fraction [soc_target_pct], 35 %
   double current_saturation_a = 45.0;    // I_sat of the sigmoid, A, ≥ 0 [current_saturation_a]

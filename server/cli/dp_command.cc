@@ -44,7 +44,7 @@ Status ApplyFlags(const Args& args, codec::DpOptions* o) {
   HEVCAL_ASSIGN_OR_RETURN(auto threads, args.GetInt("threads"));
   if (threads) p.threads = static_cast<int>(std::clamp<long long>(*threads, -1, 1024));
   if (args.Has("soc-dependent-schedule") && o->schedule.soc_layers.empty()) {
-    o->schedule.soc_layers = GenerationParams{}.soc_layers;
+    o->schedule.soc_layers = SocLayersAround(o->schedule.soc_target);
   }
   return Status::Ok();
 }

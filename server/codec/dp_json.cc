@@ -19,12 +19,12 @@ std::vector<double> Scaled(const std::vector<double>& v, double factor) {
 void ReadSchedule(ObjectReader& r, DpScheduleParams* s) {
   const bool layered = r.BoolOr("soc_dependent", false);
   std::vector<double> layers = r.OptNumbers("soc_pct", units::PctToFraction);
+  if (auto v = r.OptNumber("soc_target_pct")) s->soc_target = units::PctToFraction(*v);
   if (layered) {
-    s->soc_layers = layers.empty() ? GenerationParams{}.soc_layers : layers;
+    s->soc_layers = layers.empty() ? SocLayersAround(s->soc_target) : layers;
   } else if (!layers.empty()) {
     r.Fail("soc_pct", "given without \"soc_dependent\": true");
   }
-  if (auto v = r.OptNumber("soc_target_pct")) s->soc_target = units::PctToFraction(*v);
   if (auto v = r.OptNumber("hysteresis_kph")) s->hysteresis_mps = units::KphToMps(*v);
   s->neighbour_weight = r.NumberOr("neighbour_weight", s->neighbour_weight);
   s->ev_vote_weight = r.NumberOr("ev_vote_weight", s->ev_vote_weight);

@@ -6,6 +6,7 @@
 
 #include "core/schedule_generator.h"
 #include "core/units.h"
+#include "server/codec/dp_json.h"
 #include "server/codec/json_parse.h"
 #include "server/codec/model_json.h"
 #include "tests/testing/toy_vehicle.h"
@@ -184,6 +185,33 @@ TEST(GenerationParamsJson, ShapingParamsRoundTripAndDefaultToOn) {
             "/shaping/min_gap_kph");
   EXPECT_EQ(GenerationParamsFromJson(Json{{"shaping", {{"max_island_cells", 1.5}}}}).status().Pointer(),
             "/shaping/max_island_cells");
+}
+
+// A target without layers gets the default layers around it (a 3-D schedule generated for
+// a 55 % target had its layers at 30–40 %, where that battery never runs); given layers
+// stay, in either order of the fields.
+TEST(GenerationParamsJson, ATargetWithoutLayersGetsTheDefaultLayersAroundIt) {
+  auto moved = GenerationParamsFromJson(Json{{"soc_target_pct", 55}});
+  ASSERT_TRUE(moved.ok()) << moved.status().ToString();
+  EXPECT_EQ(moved->soc_layers, SocLayersAround(0.55));
+  auto given = GenerationParamsFromJson(Json{{"soc_pct", {50, 60}}, {"soc_target_pct", 55}});
+  ASSERT_TRUE(given.ok()) << given.status().ToString();
+  EXPECT_EQ(given->soc_layers, (std::vector<double>{0.50, 0.60}));
+  auto neither = GenerationParamsFromJson(Json::object());
+  ASSERT_TRUE(neither.ok());
+  EXPECT_EQ(neither->soc_layers, GenerationParams{}.soc_layers);
+}
+
+// The same for the schedule a dp job derives: soc_dependent without soc_pct takes the
+// layers around its soc_target_pct.
+TEST(DpOptionsJson, ASocDependentScheduleWithoutLayersTakesThemAroundItsTarget) {
+  const Vehicle v = Vehicle::Create(testing::ToyVehicleSpec()).value();
+  auto o = DpOptionsFromJson(Json{{"schedule", {{"soc_dependent", true}, {"soc_target_pct", 50}}}}, v);
+  ASSERT_TRUE(o.ok()) << o.status().ToString();
+  EXPECT_EQ(o->schedule.soc_layers, SocLayersAround(0.50));
+  auto d = DpOptionsFromJson(Json{{"schedule", {{"soc_dependent", true}}}}, v);
+  ASSERT_TRUE(d.ok()) << d.status().ToString();
+  EXPECT_EQ(d->schedule.soc_layers, GenerationParams{}.soc_layers);
 }
 
 TEST(GenerationParamsJson, RoundTripsToTheSameDoubles) {

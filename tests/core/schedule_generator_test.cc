@@ -184,6 +184,15 @@ TEST(ScheduleGenerator, DefaultGridsArePaperSized) {
   EXPECT_EQ(p.soc_layers.size(), 7u);
 }
 
+TEST(ScheduleGenerator, TheDefaultSocLayersFollowTheTarget) {
+  EXPECT_EQ(SocLayersAround(0.35), GenerationParams{}.soc_layers);  // exactly the literals
+  const std::vector<double> at55 = SocLayersAround(0.55);
+  ASSERT_EQ(at55.size(), 7u);
+  EXPECT_DOUBLE_EQ(at55.front(), 0.50);
+  EXPECT_DOUBLE_EQ(at55[3], 0.55);
+  EXPECT_DOUBLE_EQ(at55.back(), 0.60);
+}
+
 TEST(LinesFromGearRow, MakesRowsMonotoneAndKeepsBothGearsInsideEngineLimits) {
   const Vehicle toy = Toy();
   std::vector<double> speeds;

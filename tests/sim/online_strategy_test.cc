@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "core/comparison.h"
+#include "core/schedule_generator.h"
 #include "tests/sim/strategy_fixture.h"
 
 namespace hevcal {
@@ -131,6 +132,24 @@ TEST(StrategyCalibration, TheThreadCountChangesTheTimeNotTheCalibration) {
   for (size_t i = 0; i < a.report.rows.size(); ++i) {
     EXPECT_EQ(a.report.rows[i].summary.fuel_g, b.report.rows[i].summary.fuel_g) << a.report.rows[i].cycle;
   }
+}
+
+// Another SOC target moves the Eq 12 3-D schedule's layers with it (they stayed at 30–40 %
+// for a 50 % target, so the SOC-dependent candidate and the paper's reference schedule
+// were generated for SOCs that battery never ran at).
+TEST(StrategyCalibration, TheSocDependentScheduleIsGeneratedAroundTheTarget) {
+  optimize::CalibrateSpec spec = testing::DefaultCalibrateSpec(testing::CompactVehicle());
+  spec.cycles = {testing::SharedReadyCycle("nycc")};
+  spec.initial_socs = {0.50};
+  spec.soc_target = 0.50;
+  spec.schedules = {"eq12-3d"};
+  spec.max_evaluations = 12;
+  spec.samples_per_candidate = 2;
+  auto r = optimize::CalibrateStrategy(spec);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->generation.soc_layers, SocLayersAround(0.50));
+  EXPECT_EQ(r->calibration.schedule.soc, SocLayersAround(0.50));
+  EXPECT_EQ(r->calibration.torque_split.soc_target, 0.50);
 }
 
 // `hevcal calibrate`'s defaults on the demo vehicle find a calibration that meets the

@@ -11,7 +11,7 @@ export const PARAM_DOCS = {
   'generation.speed_step_kph': ['Step of the vehicle-speed grid.', 'km/h', '§3 grid'],
   'generation.speed_max_kph': ['Highest speed of the grid.', 'km/h', '§3 grid'],
   'generation.hysteresis_kph': ['How far below its upshift line a downshift line lies: a margin against hunting.', 'km/h', '§3 shift lines'],
-  'generation.soc_pct': ['The SOC layers of a 3-D schedule: one gear map and set of shift lines per layer.', '%', '§3 SOC-dependent'],
+  'generation.soc_pct': ['The SOC layers of a 3-D schedule: one gear map and set of shift lines per layer; left out, 5, 3 and 1 % either side of the SOC target and the target itself.', '%', '§3 SOC-dependent'],
   'generation.soc_target_pct': ['The SOC the schedule steers the battery towards (the layer equal to the 2-D schedule).', '%', '§3 SOC-dependent'],
   'generation.current_saturation_a': ['The largest battery current the schedule commits the motor to, far from the SOC target (I_sat).', 'A', 'I_min(d) = I_sat·tanh(d/σ)'],
   'generation.soc_sigma_pct': ['How quickly the committed current approaches I_sat as SOC leaves the target (σ, the sigmoid\'s width).', '% SOC', 'I_min(d) = I_sat·tanh(d/σ)'],
