@@ -20,7 +20,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMinReferenceFuelG = 1.0;  // gap denominators below this are noise
-constexpr double kShiftConstraintScale = 10.0;
+constexpr double kShiftExcessPerRatio = 100.0;  // shift excess in % of the paper's shifts per km
 
 const char* const kScheduleNames[] = {"eq12-2d", "eq12-3d", "dp-2d", "dp-3d"};
 
@@ -140,12 +140,14 @@ class PointRunner {
     }
     const double spk = distance_m > 0 ? shifts / (distance_m / 1000.0) : 0.0;
     const double shift_excess = ctx_.reference_shifts_per_km > 0
-                                    ? (spk / ctx_.reference_shifts_per_km - 1.0) * kShiftConstraintScale
+                                    ? (spk / ctx_.reference_shifts_per_km - 1.0) * kShiftExcessPerRatio
                                     : 0.0;
     // A second of trace miss beyond the paper's counts like 1 % SOC beyond the band. The
-    // shifts are priced in the objective (1 % more than the paper's like 0.1 % of gap), not
+    // shifts are priced in the objective (1 % more than the paper's like 1 % of gap), not
     // constrained: a search whose constraint was the largest of the three spent itself on
     // the shifts of a DP-derived schedule (28 % above the paper's) and let the charge go.
+    // (At 0.1 % of gap the search kept 6.6 % more shifts than the paper's on an 8 A·h
+    // variant of the demo; the demo's and the compact's calibrations are the same at both.)
     o.value.constraint = std::max(soc_excess_pct, miss_excess_s);
     o.value.objective = gap_sum / static_cast<double>(table.columns.size()) +
                         spec.miss_penalty_pct_per_s * miss_excess_s + std::max(0.0, shift_excess);

@@ -42,9 +42,9 @@
 //    search from the scan alone ended where 2 of the 12 demo runs missed the band.
 // 5. Objective of a point: the mean over the runs of the gap (fuel / F̂(final SOC) − 1)·100,
 //    plus miss_penalty_pct_per_s per second of trace miss beyond the paper controller's on
-//    the same run, plus the shift excess max(0, (shifts per km / the paper's − 1)·10)
+//    the same run, plus the shift excess max(0, (shifts per km / the paper's − 1)·100)
 //    (driveability: shifts per km over all runs against the paper's controller on its
-//    SOC-dependent Eq 12 schedule; 1 % more shifts costs like 0.1 % of gap). Constraint
+//    SOC-dependent Eq 12 schedule; 1 % more shifts costs like 1 % of gap). Constraint
 //    (COBYLA; the other algorithms get penalty_per_pct per unit of excess): the larger of
 //    |final SOC − target| − search_band_share·band over the runs, in % SOC (a tighter band
 //    than the report's, so that cycles the search did not see keep inside the real one),

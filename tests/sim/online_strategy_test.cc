@@ -152,6 +152,37 @@ TEST(StrategyCalibration, TheSocDependentScheduleIsGeneratedAroundTheTarget) {
   EXPECT_EQ(r->calibration.torque_split.soc_target, 0.50);
 }
 
+// A vehicle whose only charge-sustaining candidate is the DP-derived schedule, which shifts
+// more than the paper's: the demo with an 8 A·h pack run at 60 % in a 45–75 % window. The
+// search must bring the shifts down to the paper's: with 1 % more shifts priced like 0.1 %
+// of gap it kept 6.6 % more ("constraints not met"); at 1 % of gap it meets them (the demo
+// and compact calibrations are the same at either price).
+TEST(StrategyCalibration, ASmallPackAtAnotherTargetKeepsThePapersShifts) {
+  nlohmann::json j = nlohmann::json::parse(testing::ReadShared("data/json/vehicles/p3-camaro-demo.json"));
+  nlohmann::json& battery = j["battery"];
+  battery["capacity_ah"] = 8;
+  battery["max_charge_a"] = 150;
+  battery["max_discharge_a"] = 200;
+  battery["soc_min_pct"] = 45;
+  battery["soc_max_pct"] = 75;
+  auto vehicle = codec::VehicleModelFromJson(j);
+  ASSERT_TRUE(vehicle.ok()) << vehicle.status().ToString();
+  optimize::CalibrateSpec spec = testing::DefaultCalibrateSpec(std::make_shared<const Vehicle>(*std::move(vehicle)));
+  spec.soc_target = 0.60;
+  spec.initial_socs = {0.55, 0.60, 0.65};
+  auto r = optimize::CalibrateStrategy(spec);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(r->feasible);
+  double shifts = 0.0;
+  double km = 0.0;
+  for (const ComparisonRow& row : r->report.rows) {
+    EXPECT_TRUE(row.charge_sustaining) << row.cycle << " from " << row.initial_soc * 100 << " %";
+    shifts += row.summary.shifts;
+    km += row.summary.distance_m / 1000.0;
+  }
+  EXPECT_LE(shifts / km, r->reference_shifts_per_km);
+}
+
 // `hevcal calibrate`'s defaults on the demo vehicle find a calibration that meets the
 // search's constraints (charge sustaining on every tuning run, the trace, no more shifts per
 // km than the paper's): the search itself, not only the checked-in result of an earlier
