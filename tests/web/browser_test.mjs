@@ -284,6 +284,19 @@ async function main() {
       await page.goto(`${base}/#/maps`);  // the next step opens a fresh form
     });
 
+    await run('Generate: the SOC layers follow the SOC target until they are typed', async () => {
+      await page.goto(`${base}/#/generate?vehicle=p3-camaro-demo`);
+      await page.locator('[data-testid=generate-form]').waitFor();
+      const layers = page.locator('input[name="params.soc_pct"]');
+      const target = page.locator('input[name="params.soc_target_pct"]');
+      await target.fill('55');
+      check(await layers.inputValue() === '50, 52, 54, 55, 56, 58, 60', `layers around 55 % (${await layers.inputValue()})`);
+      await layers.fill('45, 55, 65');
+      await target.fill('50');
+      check(await layers.inputValue() === '45, 55, 65', `typed layers kept (${await layers.inputValue()})`);
+      await page.goto(`${base}/#/maps`);  // the next step opens a fresh form
+    });
+
     await run('generate a calibration and watch the progress reach 100 %', async () => {
       await page.goto(`${base}/#/generate?vehicle=p3-camaro-demo`);
       await page.locator('[data-testid=generate-form]').waitFor();

@@ -40,6 +40,12 @@ function numberInput(name, value) {
   return h('input', {type: 'text', inputmode: 'decimal', name, value: String(value), autocomplete: 'off'});
 }
 
+// The server's default SOC layers around a target (core SocLayersAround): 5, 3 and 1 %
+// either side and the target itself.
+function layersAround(targetPct) {
+  return [-5, -3, -1, 0, 1, 3, 5].map((d) => Math.round((targetPct + d) * 1e6) / 1e6).join(', ');
+}
+
 function setPath(obj, path, value) {
   const keys = path.split('.');
   let node = obj;
@@ -89,6 +95,18 @@ export async function render(container, _params, query) {
       h('div', {class: 'grid-4'}, field('Strategy', strategy).row,
         SPLIT.map(([name, label, value]) => field(label, numberInput(name, value), formHint(name, '')).row))),
     status, h('div', {class: 'actions'}, submit));
+
+  // The layers follow the SOC target while they are the defaults around the previous one
+  // (layers at 30–40 % for a 55 % target would all be charging maps); typed layers stay.
+  const target = form.querySelector('input[name="params.soc_target_pct"]');
+  const layers = form.querySelector('input[name="params.soc_pct"]');
+  let lastTarget = Number(target.value);
+  target.addEventListener('input', () => {
+    const t = Number(target.value.trim());
+    if (!target.value.trim() || !Number.isFinite(t)) return;
+    if (layers.value.replace(/\s+/g, '') === layersAround(lastTarget).replace(/\s+/g, '')) layers.value = layersAround(t);
+    lastTarget = t;
+  });
 
   const stop = jobForm({form, submit, status, result, type: 'generate', label: 'Generation progress',
     body: () => {
