@@ -416,6 +416,11 @@ std::vector<double> SocLayersAround(double soc_target) {
   return layers;
 }
 
+void MoveSocTarget(GenerationParams* p, double soc_target) {
+  if (p->soc_layers == SocLayersAround(p->soc_target)) p->soc_layers = SocLayersAround(soc_target);
+  p->soc_target = soc_target;
+}
+
 std::vector<double> DefaultSpeedGrid() {
   std::vector<double> out = UniformGrid(0.0, 131.25, 3.125);
   for (double& x : out) x = units::KphToMps(x);

@@ -153,6 +153,11 @@ struct GenerationParams {
   ShapingParams shaping;                 // driveability shaping [shaping]
 };
 
+// Sets p's SOC target; the SOC layers move with it while they are the defaults around the
+// old target (SocLayersAround), layers chosen otherwise stay. Every place that sets a
+// generation's target goes through it: the params codec, calibrate, compare.
+void MoveSocTarget(GenerationParams* p, double soc_target);
+
 // Checks every field; messages name the params JSON field ("/app_pct: ..."). The limits
 // (core/limits.h) per axis, on the SOC layers and on the cells of one layer are part of it.
 Status ValidateGenerationParams(const GenerationParams& p);

@@ -274,10 +274,7 @@ Result<GenerationParams> GenerationParamsFromJson(const Json& j) {
   p.weight_efficiency = r.NumberOr("weight_efficiency", p.weight_efficiency);
   p.weight_power_loss = r.NumberOr("weight_power_loss", p.weight_power_loss);
   if (auto h = r.OptNumber("hysteresis_kph")) p.hysteresis_mps = units::KphToMps(*h);
-  if (auto t = r.OptNumber("soc_target_pct")) {
-    p.soc_target = units::PctToFraction(*t);
-    p.soc_layers = SocLayersAround(p.soc_target);  // unless soc_pct sets them
-  }
+  if (auto t = r.OptNumber("soc_target_pct")) MoveSocTarget(&p, units::PctToFraction(*t));  // before soc_pct
   if (r.Has("soc_pct")) p.soc_layers = r.Numbers("soc_pct", units::PctToFraction);
   p.current_saturation_a = r.NumberOr("current_saturation_a", p.current_saturation_a);
   if (auto s = r.OptNumber("soc_sigma_pct")) p.soc_sigma = units::PctToFraction(*s);

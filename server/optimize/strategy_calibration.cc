@@ -335,8 +335,7 @@ Result<std::vector<ComparisonEntry>> StrategyScheduleEntries(const Vehicle& vehi
                                                              const std::atomic<bool>* cancel) {
   HEVCAL_RETURN_IF_ERROR(CheckStrategiesAndSchedules(strategies, schedules));
   GenerationParams generation;
-  generation.soc_target = soc_target;
-  generation.soc_layers = SocLayersAround(soc_target);
+  MoveSocTarget(&generation, soc_target);
   std::vector<ComparisonEntry> entries;
   if (strategies.empty()) return entries;
   for (const std::string& schedule : schedules) {
@@ -440,11 +439,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   HEVCAL_RETURN_IF_ERROR(ValidateCalibrateSpec(spec_in));
   const auto t0 = std::chrono::steady_clock::now();
   CalibrateSpec spec = spec_in;
-  // The 3-D layers follow the target unless the caller chose others.
-  if (spec.generation.soc_layers == GenerationParams{}.soc_layers) {
-    spec.generation.soc_layers = SocLayersAround(spec.soc_target);
-  }
-  spec.generation.soc_target = spec.soc_target;
+  MoveSocTarget(&spec.generation, spec.soc_target);  // the 3-D layers follow unless chosen
   spec.torque_split.soc_target = spec.soc_target;
   const int threads = Threads(spec);
   HEVCAL_ASSIGN_OR_RETURN(Powertrain pt, Powertrain::Create(spec.vehicle));

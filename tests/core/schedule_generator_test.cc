@@ -191,6 +191,16 @@ TEST(ScheduleGenerator, TheDefaultSocLayersFollowTheTarget) {
   EXPECT_DOUBLE_EQ(at55.front(), 0.50);
   EXPECT_DOUBLE_EQ(at55[3], 0.55);
   EXPECT_DOUBLE_EQ(at55.back(), 0.60);
+  GenerationParams p;
+  MoveSocTarget(&p, 0.55);
+  EXPECT_EQ(p.soc_target, 0.55);
+  EXPECT_EQ(p.soc_layers, at55);
+  MoveSocTarget(&p, 0.50);  // from the defaults around 55 % to those around 50 %
+  EXPECT_EQ(p.soc_layers, SocLayersAround(0.50));
+  p.soc_layers = {0.45, 0.55};
+  MoveSocTarget(&p, 0.35);  // chosen layers stay
+  EXPECT_EQ(p.soc_layers, (std::vector<double>{0.45, 0.55}));
+  EXPECT_EQ(p.soc_target, 0.35);
 }
 
 TEST(LinesFromGearRow, MakesRowsMonotoneAndKeepsBothGearsInsideEngineLimits) {

@@ -21,7 +21,7 @@ const PARAMS = [
     ['params.hysteresis_kph', 'Hysteresis (km/h)', 5, 'upshift − downshift'],
   ]],
   ['SOC layers (3-D schedule)', [
-    ['params.soc_pct', 'SOC layers (%)', '30, 32, 34, 35, 36, 38, 40', 'comma-separated, increasing'],
+    ['params.soc_pct', 'SOC layers (%)', layersAround(35), 'comma-separated, increasing'],
     ['params.soc_target_pct', 'SOC target (%)', 35, ''],
     ['params.current_saturation_a', 'Current saturation I_sat (A)', 45, 'sigmoid of the battery current'],
     ['params.soc_sigma_pct', 'SOC spread σ (%)', 2.5, 'sigmoid width'],
