@@ -19,6 +19,7 @@ namespace {
 constexpr double kInfeasibleThresholdG = 1e20;
 constexpr double kGridSnap = 1e-9;
 constexpr int kPollSteps = 16;
+constexpr double kFixedGearTimeToleranceS = 1e-6;  // a fixed gear names the step ending within this
 
 // One (sub-)step of the trace.
 struct StepInput {
@@ -465,6 +466,16 @@ Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle) {
   if (p.threads < 0 || p.threads > ActiveLimits().job_threads) {
     return ParameterOverLimit("/threads", "job_threads", 0, "(0 = all cores)");
   }
+  for (size_t k = 0; k < p.fixed_gears.size(); ++k) {
+    const FixedGear& f = p.fixed_gears[k];
+    const std::string at = "/fixed_gears/" + std::to_string(k);
+    if (f.gear < 1 || f.gear > vehicle.gear_count()) {
+      return Status::FieldError(at + "/gear", "must be from 1 to " + std::to_string(vehicle.gear_count()));
+    }
+    if (!std::isfinite(f.t_end_s) || (k > 0 && !(f.t_end_s > p.fixed_gears[k - 1].t_end_s))) {
+      return Status::FieldError(at + "/t_end_s", "must be finite and later than the one before");
+    }
+  }
   for (size_t k = 0; k < p.segments.size(); ++k) {
     const SegmentSpan& s = p.segments[k];
     if (s.segment < 0 || !(s.end_s > s.start_s) || (k > 0 && s.start_s < p.segments[k - 1].end_s)) {
@@ -602,6 +613,47 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
                                       FormatNumber(d.wheel_torque_nm) + " N·m the trace needs at the wheels at " +
                                       FormatNumber(d.v_mps * 3.6) + " km/h (the DP follows the trace exactly)");
   }
+  // Fixed gears: only the named gear's controls remain on its step (see the header).
+  if (!params.fixed_gears.empty()) {
+    std::vector<int> fixed(nsteps, 0);
+    std::vector<double> run_soc(nsteps, std::numeric_limits<double>::quiet_NaN());
+    size_t next = 0;
+    for (size_t t = 0; t < nsteps && next < params.fixed_gears.size(); ++t) {
+      const double te = steps[t].t_end_s;
+      while (next < params.fixed_gears.size() && params.fixed_gears[next].t_end_s < te - kFixedGearTimeToleranceS) ++next;
+      if (next == params.fixed_gears.size()) break;
+      if (std::abs(params.fixed_gears[next].t_end_s - te) > kFixedGearTimeToleranceS) continue;
+      fixed[t] = params.fixed_gears[next].gear;
+      run_soc[t] = params.fixed_gears[next].soc;
+      ++next;
+    }
+    // Whether gear h can be used on step t: speed-valid, with a control of its own or an
+    // engine-off one, within the battery's limits at the run's SOC when that is known.
+    auto usable = [&](size_t t, int h) {
+      if (h < 1 || h > gears) return false;
+      const StepCandidates& c = cands[t];
+      if (!c.gear_ok[static_cast<size_t>(h - 1)]) return false;
+      const bool known = std::isfinite(run_soc[t]);
+      const BatteryPoint b = known ? pt.Battery(run_soc[t], steps[t].dt_s) : BatteryPoint{};
+      auto any = [&](int k0, int k1) {
+        for (int k = k0; k < k1; ++k) {
+          if (!known || Powertrain::BatteryPowerFeasible(b, c.power_w[static_cast<size_t>(k)])) return true;
+        }
+        return false;
+      };
+      return any(0, c.off_count()) || any(c.on_begin[static_cast<size_t>(h - 1)], c.on_begin[static_cast<size_t>(h)]);
+    };
+    fixed = ReleaseUnreachableFixedGears(std::move(fixed), usable);
+    for (size_t t = 0; t < nsteps; ++t) {
+      if (fixed[t] == 0) continue;
+      std::vector<unsigned char>& ok = cands[t].gear_ok;
+      for (int k = 1; k <= gears; ++k) {
+        if (k != fixed[t]) ok[static_cast<size_t>(k - 1)] = 0;
+      }
+      ++res.fixed_gear_steps;
+    }
+    res.fixed_gears_ignored = static_cast<int>(params.fixed_gears.size()) - res.fixed_gear_steps;
+  }
   // Phase 2: backward over the steps, each worker its share of the SOC grid, one barrier
   // per step. Worker 0 also computes step t's boundaries (from V_{t+1}, complete since the
   // last barrier); the others read them only in step t−1, after the next barrier.
@@ -737,6 +789,46 @@ double SocCorrectedFuelG(const RunSummary& s, const Vehicle& vehicle) {
 double GapToOptimumPct(double corrected_fuel_g, double optimum_corrected_fuel_g) {
   if (!(optimum_corrected_fuel_g > 0)) return 0.0;
   return (corrected_fuel_g / optimum_corrected_fuel_g - 1.0) * 100.0;
+}
+
+GapDecomposition DecomposeGap(double run_fuel_g, double fixed_gears_dp_fuel_g, double dp_fuel_g) {
+  GapDecomposition g;
+  if (!(dp_fuel_g > 0)) return g;
+  g.gap_pct = (run_fuel_g / dp_fuel_g - 1.0) * 100.0;
+  g.schedule_share_pct = (fixed_gears_dp_fuel_g / dp_fuel_g - 1.0) * 100.0;
+  g.torque_split_share_pct = (run_fuel_g - fixed_gears_dp_fuel_g) / dp_fuel_g * 100.0;
+  return g;
+}
+
+std::vector<int> ReleaseUnreachableFixedGears(std::vector<int> fixed, const std::function<bool(size_t, int)>& usable) {
+  const size_t n = fixed.size();
+  for (size_t t = 0; t < n; ++t) {
+    if (fixed[t] > 0 && !usable(t, fixed[t])) fixed[t] = 0;
+  }
+  auto reachable = [&](size_t t, int g) {
+    if (fixed[t] > 0) return std::abs(fixed[t] - g) <= 1;
+    return usable(t, g - 1) || usable(t, g) || usable(t, g + 1);
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (size_t t = 0; t < n; ++t) {
+      if (fixed[t] == 0) continue;
+      if ((t > 0 && !reachable(t - 1, fixed[t])) || (t + 1 < n && !reachable(t + 1, fixed[t]))) {
+        fixed[t] = 0;
+        changed = true;
+      }
+    }
+  }
+  return fixed;
+}
+
+std::vector<FixedGear> EngineOnGears(const SimulationResult& run) {
+  std::vector<FixedGear> out;
+  for (size_t i = 1; i < run.timeseries.size(); ++i) {
+    const TimeSeriesRow& r = run.timeseries[i];
+    if (r.engine_on) out.push_back({r.time_s, r.gear, run.timeseries[i - 1].soc});
+  }
+  return out;
 }
 
 }  // namespace hevcal

@@ -56,6 +56,25 @@
 // SOC; then the next one is tried). A point within 1e-9 of a grid step from a grid
 // point snaps to it.
 //
+// Fixed gears (a diagnostic: how much of an online calibration's gap to the optimum is its
+// shift schedule's, how much its torque split's). fixed_gears names steps by their end time
+// (the time of the time-series sample that carries the step, within 1e-6 s) and the gear
+// the trajectory must use there; on such a step only that gear's controls are candidates,
+// the engine on or off and any motor torque, and steps not named stay free. A named gear
+// that is not speed-valid at its step (the simulator may hold one the rule above forbids,
+// e.g. rolling off electrically in a high gear), one in which no control of the DP meets
+// the trace, or (soc given) none is within the battery's limits at that SOC (the simulator
+// drove it with the motor exactly at the battery's current limit, a torque off the DP's
+// grid), and a time that names no step leave the DP free there and count in
+// DpResult::fixed_gears_ignored. Gear changes stay one gear per step: a fixed gear whose
+// free neighbour step offers no usable gear within one of it is released too, until
+// nothing changes (ReleaseUnreachableFixedGears). (On the compact test vehicle's us06 the
+// run holds gear 4 at 80 km/h only with that battery-limited torque; the fixed gear 5 of
+// the next step would otherwise make the whole problem infeasible.)
+// EngineOnGears lists a simulated run's gear on every step it ran the engine, the steps
+// where the gear costs fuel, with the run's SOC: the DP fixed to them is the best any
+// torque split can do with that run's gears (`hevcal dp --gap-decomposition`).
+//
 // Algorithm (backward, then forward). For each step t from the last down, with
 // Q_t(s, g', e') = min over T_m [fuel(t, g', T_m, e')·dt + V_{t+1}(SOC'(s, P_batt), g', e')]
 // V_t(s, g, e) = min over g' ∈ {g−1, g, g+1}, e' [Q_t(s, g', e') + penalties(g→g', e→e')].
@@ -92,6 +111,7 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -104,6 +124,13 @@
 namespace hevcal {
 
 inline constexpr double kDpInfeasibleG = 1e30;
+
+// A gear the trajectory must use on the step that ends at t_end_s (see the header).
+struct FixedGear {
+  double t_end_s = 0.0;
+  int gear = 1;
+  double soc = std::numeric_limits<double>::quiet_NaN();  // the run's at the step's start, if known
+};
 
 // DP parameters (JSON names of the dp params object in brackets). Plain data.
 struct DpParams {
@@ -121,6 +148,7 @@ struct DpParams {
   int threads = 0;                       // threads, 0..job_threads (core/limits.h); 0 = all cores
   MetricsParams metrics;
   std::vector<SegmentSpan> segments;     // composites, as SimulationOptions::segments
+  std::vector<FixedGear> fixed_gears;    // by increasing time; empty = every gear free
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(double fraction)> progress;
 };
@@ -171,10 +199,22 @@ struct DpResult {
   long long evaluations = 0;       // (candidate, SOC point) pairs of the backward pass
   long long memory_bytes = 0;      // value function + candidates
   int forward_fallback_steps = 0;
+  int fixed_gear_steps = 0;        // steps held to a fixed gear
+  int fixed_gears_ignored = 0;     // fixed gears not applied (see the header)
   int threads = 1;
 };
 
 Result<DpResult> SolveDp(const Powertrain& powertrain, const DriveCycle& cycle, const DpParams& params);
+
+// The steps' fixed gears (0 = free) with those released that cannot hold: a gear that is
+// not usable(t, gear) on its own step, and then, until nothing changes, one whose free
+// neighbour step offers no usable gear within one of it (one gear change per step; of two
+// fixed neighbours more than one gear apart, the earlier is released). usable(t, h) must
+// be false for h outside 1..K. SolveDp's pass; exposed for its test.
+std::vector<int> ReleaseUnreachableFixedGears(std::vector<int> fixed, const std::function<bool(size_t, int)>& usable);
+
+// The gear of every step of `run` (its time series) that ran the engine, as fixed gears.
+std::vector<FixedGear> EngineOnGears(const SimulationResult& run);
 
 // Comparing runs with the optimum. The SOC-corrected fuel (g) is the fuel whose energy
 // equals the run's Eq 16 consumption, (EC_fuel,corr + EC_ESS)·distance / LHV, i.e. fuel_g
@@ -182,6 +222,18 @@ Result<DpResult> SolveDp(const Powertrain& powertrain, const DriveCycle& cycle, 
 // SOC-corrected mpgge. The gap to the optimum is (corrected / optimum corrected − 1)·100 %.
 double SocCorrectedFuelG(const RunSummary& summary, const Vehicle& vehicle);
 double GapToOptimumPct(double corrected_fuel_g, double optimum_corrected_fuel_g);
+
+// A run's gap to the DP at its end SOC split between its gears and its torque split: the
+// DP held to the run's engine-on gears (EngineOnGears) burns fixed_gears_dp_fuel_g, the
+// free DP dp_fuel_g, both ending at the run's final SOC. gap = schedule + torque split, in
+// % of the free DP's fuel: schedule = (fixed / free − 1)·100 (what the gears cost even
+// with the best split), torque split = (run − fixed) / free · 100.
+struct GapDecomposition {
+  double gap_pct = 0.0;
+  double schedule_share_pct = 0.0;
+  double torque_split_share_pct = 0.0;
+};
+GapDecomposition DecomposeGap(double run_fuel_g, double fixed_gears_dp_fuel_g, double dp_fuel_g);
 
 }  // namespace hevcal
 

@@ -1,7 +1,10 @@
 #include "server/cli/dp_command.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "core/dp.h"
 #include "core/dp_schedule.h"
@@ -21,10 +24,22 @@ constexpr const char* kUsage =
     "hevcal dp --vehicle VEHICLE.json --cycle CYCLE [--initial-soc-pct 35] [--cycles-dir DIR] "
     "[--params DP_PARAMS.json] [--soc-step-pct 0.1] [--soc-window-pct 15] [--torque-levels 41] "
     "[--shift-penalty-g 0.05] [--start-penalty-g 0.2] [--final-soc-min-pct P] [--threads N] --out DP.json "
-    "[--timeseries TS.csv] [--schedule-out SCHEDULE.json [--soc-dependent-schedule] [--calibration CALIBRATION.json]]";
+    "[--timeseries TS.csv] [--schedule-out SCHEDULE.json [--soc-dependent-schedule] [--calibration CALIBRATION.json]] "
+    "[--gap-decomposition --calibration CALIBRATION.json]";
 
 int Fail(const Status& s, std::ostream& err) { return ReportStatus(s, err); }
 int Usage(const std::string& message, std::ostream& err) { return ReportUsage(kWhere, message, err); }
+
+// How far above the run the DP held to its gears may end, as a share of the free DP's
+// fuel, before the decomposition is refused (the grid's rounding; a torque-split share
+// down to −0.5 % is reported as it is).
+constexpr double kDecompositionToleranceShare = 0.005;
+
+std::string Pct2(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
 
 // Applies the number flags over the params file's values.
 Status ApplyFlags(const Args& args, codec::DpOptions* o) {
@@ -73,7 +88,7 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
                           {"vehicle", "cycle", "initial-soc-pct", "cycles-dir", "params", "soc-step-pct",
                            "soc-window-pct", "torque-levels", "shift-penalty-g", "start-penalty-g",
                            "final-soc-min-pct", "threads", "out", "timeseries", "schedule-out", "calibration"},
-                          {"soc-dependent-schedule"});
+                          {"soc-dependent-schedule", "gap-decomposition"});
   if (!args.ok()) return Usage(args.status().message(), err);
   if (!args->positional().empty()) return Usage("unexpected argument " + args->positional().front(), err);
   for (const char* required : {"vehicle", "cycle", "out"}) {
@@ -103,6 +118,11 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
     if (!cal.ok()) return Fail(cal.status(), err);
     online = std::move(cal->calibration);
   }
+  const bool decompose = args->Has("gap-decomposition");
+  if (decompose && !args->Has("calibration")) return Usage("--gap-decomposition needs --calibration", err);
+  if (decompose && args->Has("final-soc-min-pct")) {
+    return Usage("--gap-decomposition holds the DP to the calibration's end SOC: drop --final-soc-min-pct", err);
+  }
   const std::string cycle_arg = *args->Get("cycle");
   auto cycle = LoadCycle(cycle_arg, args->GetOr("cycles-dir", DefaultCyclesDir()));
   if (!cycle.ok()) return Fail(cycle.status(), err);
@@ -110,6 +130,21 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
 
   auto pt = Powertrain::Create(*vehicle);
   if (!pt.ok()) return Fail(pt.status(), err);
+  // --gap-decomposition: the calibration's run first; both DPs end at its final SOC.
+  std::optional<SimulationResult> online_run;
+  if (decompose) {
+    auto sim = Simulator::Create(*vehicle, online);
+    if (!sim.ok()) return Fail(sim.status().WithContext(*args->Get("calibration")), err);
+    SimulationOptions so;
+    so.initial_soc = opts.dp.initial_soc;
+    so.segments = cycle->segments;
+    so.record_timeseries = true;
+    auto run = sim->Run(cycle->cycle, so);
+    if (!run.ok()) return Fail(run.status().WithContext(*args->Get("calibration")), err);
+    const BatteryModel& bat = (*vehicle)->battery();
+    opts.dp.final_soc_min = std::clamp(run->summary.final_soc, bat.soc_min(), bat.soc_max());
+    online_run = std::move(run).value();
+  }
   const auto t0 = std::chrono::steady_clock::now();
   auto r = SolveDp(*pt, cycle->cycle, opts.dp);
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -123,6 +158,49 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   }
   const codec::RunLabels labels{cycle->name, "dp-optimum", "dp", cycle->segment_names, cycle->weights};
   codec::Json doc = codec::DpResultToJson(*r, opts.dp, **vehicle, labels, elapsed_s);
+
+  if (online_run) {
+    DpParams fixed = opts.dp;
+    fixed.fixed_gears = EngineOnGears(*online_run);
+    auto f = SolveDp(*pt, cycle->cycle, fixed);
+    if (!f.ok() && f.status().code() != StatusCode::kFailedPrecondition) {
+      return Fail(f.status().WithContext("the DP with the calibration's gears"), err);
+    }
+    const double run_fuel_g = online_run->summary.fuel_g;
+    codec::Json g = {{"calibration", online.name},
+                     {"fuel_g", codec::RoundSignificant(run_fuel_g)},
+                     {"final_soc_pct", codec::RoundSignificant(units::FractionToPct(online_run->summary.final_soc))},
+                     {"dp_fuel_g", codec::RoundSignificant(r->run.summary.fuel_g)},
+                     {"gap_pct", codec::RoundSignificant(GapToOptimumPct(run_fuel_g, r->run.summary.fuel_g))}};
+    // The run is itself a control sequence of the DP held to its gears, so that DP may not
+    // burn more than the run beyond its grid's rounding; where it does, its grid lost the
+    // optimum and the split would be wrong.
+    std::string why;
+    if (!f.ok()) {
+      why = "the DP held to the calibration's gears found no solution (" + f.status().message() + ")";
+    } else if (f->run.summary.fuel_g > run_fuel_g + kDecompositionToleranceShare * r->run.summary.fuel_g) {
+      why = "the DP held to the calibration's gears burns " + FormatNumber(f->run.summary.fuel_g) + " g, more than the run's " +
+            FormatNumber(run_fuel_g) + " g: its grid lost the optimum there";
+    }
+    g["valid"] = why.empty();
+    if (!why.empty()) {
+      g["reason"] = why;
+      out << cycle->name << " from " << FormatNumber(units::FractionToPct(opts.dp.initial_soc)) << " %: gap to the DP "
+          << Pct2(g["gap_pct"].get<double>()) << " %, not split: " << why << "\n";
+    } else {
+      const GapDecomposition d = DecomposeGap(run_fuel_g, f->run.summary.fuel_g, r->run.summary.fuel_g);
+      g["dp_fixed_gears_fuel_g"] = codec::RoundSignificant(f->run.summary.fuel_g);
+      g["schedule_share_pct"] = codec::RoundSignificant(d.schedule_share_pct);
+      g["torque_split_share_pct"] = codec::RoundSignificant(d.torque_split_share_pct);
+      g["fixed_gear_steps"] = f->fixed_gear_steps;
+      g["fixed_gears_ignored"] = f->fixed_gears_ignored;
+      out << cycle->name << " from " << FormatNumber(units::FractionToPct(opts.dp.initial_soc)) << " %: gap to the DP "
+          << Pct2(d.gap_pct) << " % = schedule " << Pct2(d.schedule_share_pct) << " % + torque split "
+          << Pct2(d.torque_split_share_pct) << " % (" << f->fixed_gear_steps << " steps held to the calibration's gears, "
+          << f->fixed_gears_ignored << " left free)\n";
+    }
+    doc["gap_decomposition"] = std::move(g);
+  }
 
   if (auto sched_path = args->Get("schedule-out")) {
     auto schedule = DpDerivedSchedule(**vehicle, r->votes, opts.schedule);

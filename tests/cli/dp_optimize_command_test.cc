@@ -71,6 +71,40 @@ TEST_F(DpOptimizeCommands, DpWritesTheSummaryTheDerivedScheduleAndTheTimeSeries)
   EXPECT_EQ(std::count(ts.begin(), ts.end(), '\n'), 1371);  // header + 1370 rows (udds: 1369 steps + row 0)
 }
 
+TEST_F(DpOptimizeCommands, DpDecomposesACalibrationsGapIntoItsScheduleAndItsTorqueSplit) {
+  // A DP-derived schedule driven by the default online split is the calibration.
+  ASSERT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "hwfet", "--soc-step-pct", "0.2", "--out", Path("dp0.json"),
+                "--schedule-out", Path("sched.json")}),
+            0)
+      << err_.str();
+  ASSERT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "hwfet", "--soc-step-pct", "0.2", "--calibration", Path("sched.json"),
+                "--gap-decomposition", "--out", Path("dp.json")}),
+            0)
+      << err_.str();
+  const Json dp = Json::parse(testing::ReadFile(Path("dp.json")));
+  const Json& g = dp["gap_decomposition"];
+  EXPECT_TRUE(g["valid"].get<bool>()) << g.dump();
+  // Both DPs end at the calibration's final SOC; the shares add up to the gap.
+  EXPECT_NEAR(dp["dp"]["final_soc_min_pct"].get<double>(), g["final_soc_pct"].get<double>(), 1e-6);
+  EXPECT_GE(dp["final_soc_pct"].get<double>(), g["final_soc_pct"].get<double>() - 1e-6);
+  EXPECT_NEAR(g["gap_pct"].get<double>(), (g["fuel_g"].get<double>() / dp["fuel_g"].get<double>() - 1) * 100, 1e-6);
+  EXPECT_NEAR(g["gap_pct"].get<double>(),
+              g["schedule_share_pct"].get<double>() + g["torque_split_share_pct"].get<double>(), 1e-6);
+  // Holding the gears can only cost fuel; the run's engine ran on most of hwfet.
+  EXPECT_GE(g["dp_fixed_gears_fuel_g"].get<double>(), dp["fuel_g"].get<double>() * (1 - 1e-9));
+  EXPECT_GT(g["fixed_gear_steps"].get<int>(), 300);
+  EXPECT_NE(out_.str().find("hwfet from 35 %: gap to the DP "), std::string::npos) << out_.str();
+  EXPECT_NE(out_.str().find(" = schedule "), std::string::npos) << out_.str();
+  // It needs a calibration and sets the terminal constraint itself.
+  EXPECT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "hwfet", "--gap-decomposition", "--out", Path("x.json")}), 2);
+  EXPECT_EQ(OneLine().rfind("hevcal dp: --gap-decomposition needs --calibration", 0), 0u);
+  EXPECT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "hwfet", "--calibration", Path("sched.json"), "--gap-decomposition",
+                "--final-soc-min-pct", "35", "--out", Path("x.json")}),
+            2);
+  EXPECT_NE(OneLine().find("drop --final-soc-min-pct"), std::string::npos);
+  EXPECT_FALSE(fs::exists(Path("x.json")));
+}
+
 TEST_F(DpOptimizeCommands, DpReadsItsParamsFileAndTheFlagsOverrideIt) {
   const std::string params = Write("p.json", R"({"soc_step_pct": 0.5, "soc_window_pct": 5, "shift_penalty_g": 0.2,
       "schedule": {"soc_dependent": true, "soc_pct": [33, 35, 37]}})");

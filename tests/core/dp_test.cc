@@ -247,6 +247,79 @@ TEST(Dp, RejectsBadParamsWithTheirField) {
   EXPECT_NE(SolveDp(pt, Constant(kSpeedMps, 3), p).status().message().find("/initial_gear"), std::string::npos);
 }
 
+TEST(Dp, FixedGearsHoldTheTrajectoryToThemAndLeaveTheRestFree) {
+  const Powertrain pt = Powertrain::Create(HandVehicle()).value();
+  // Gear 1 on every step: the optimum of gear 1 alone (the 10 g shift penalty's answer).
+  DpParams p = HandParams();
+  p.fixed_gears = {{1.0, 1}, {2.0, 1}, {3.0, 1}};
+  auto r = SolveDp(pt, Constant(kSpeedMps, 3), p);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_NEAR(r->run.summary.fuel_g, 22666.666667 / 42600.0, 1e-9);
+  EXPECT_EQ(r->run.totals.shifts, 0);
+  EXPECT_EQ(r->fixed_gear_steps, 3);
+  EXPECT_EQ(r->fixed_gears_ignored, 0);
+  // Gear 1 on the middle step only: the engine step moves to a free one in gear 2 and the
+  // fixed step drives electrically in gear 1 (the gear is fixed, the engine state is not).
+  p.fixed_gears = {{2.0, 1}};
+  r = SolveDp(pt, Constant(kSpeedMps, 3), p);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_NEAR(r->run.summary.fuel_g, 17333.333333 / 42600.0, 1e-9);
+  EXPECT_EQ(r->run.timeseries[2].gear, 1);
+  EXPECT_FALSE(r->run.timeseries[2].engine_on);
+  // The free optimum's own engine-on gears give it back; a time that names no step is
+  // counted, not applied.
+  const auto free = SolveDp(pt, Constant(kSpeedMps, 3), HandParams());
+  ASSERT_TRUE(free.ok());
+  p.fixed_gears = EngineOnGears(free->run);
+  ASSERT_EQ(p.fixed_gears.size(), 1u);
+  EXPECT_EQ(p.fixed_gears[0].gear, 2);
+  p.fixed_gears.push_back({7.5, 1});
+  r = SolveDp(pt, Constant(kSpeedMps, 3), p);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_NEAR(r->run.summary.fuel_g, free->run.summary.fuel_g, 1e-12);
+  EXPECT_EQ(r->fixed_gear_steps, 1);
+  EXPECT_EQ(r->fixed_gears_ignored, 1);
+}
+
+TEST(Dp, FixedGearsThatCannotHoldAreReleasedUntilTheRestCan) {
+  // Three gears, four steps; every gear usable except: step 1 offers gear 1 only, and
+  // step 3 does not offer gear 2.
+  auto usable = [](size_t t, int h) {
+    if (h < 1 || h > 3) return false;
+    if (t == 1) return h == 1;
+    if (t == 3) return h != 2;
+    return true;
+  };
+  // Step 3's own gear is unusable; step 2 (gear 3) cannot be reached from step 1, which
+  // offers gear 1 only; step 0 (gear 1) can.
+  EXPECT_EQ(ReleaseUnreachableFixedGears({1, 0, 3, 2}, usable), (std::vector<int>{1, 0, 0, 0}));
+  // A release frees a step for its neighbour: step 2 (gear 3) goes; step 3 (gear 3) then
+  // stays, next to a free step 2 that offers gear 3.
+  EXPECT_EQ(ReleaseUnreachableFixedGears({0, 0, 3, 3}, usable), (std::vector<int>{0, 0, 0, 3}));
+  // Fixed neighbours one gear apart all hold; of two that are two apart, the earlier goes.
+  EXPECT_EQ(ReleaseUnreachableFixedGears({2, 1, 2, 3}, usable), (std::vector<int>{2, 1, 2, 3}));
+  EXPECT_EQ(ReleaseUnreachableFixedGears({3, 1, 0, 0}, usable), (std::vector<int>{0, 1, 0, 0}));
+}
+
+TEST(Dp, RejectsFixedGearsOutOfRangeOrOutOfOrder) {
+  const Powertrain pt = Powertrain::Create(HandVehicle()).value();
+  DpParams p = HandParams();
+  p.fixed_gears = {{1.0, 3}};
+  EXPECT_EQ(SolveDp(pt, Constant(kSpeedMps, 3), p).status().message(), "/fixed_gears/0/gear: must be from 1 to 2");
+  p.fixed_gears = {{2.0, 1}, {1.0, 1}};
+  EXPECT_NE(SolveDp(pt, Constant(kSpeedMps, 3), p).status().message().find("/fixed_gears/1/t_end_s"),
+            std::string::npos);
+}
+
+TEST(Dp, AGapDecomposesIntoTheScheduleAndTheTorqueSplit) {
+  // Run 110 g, the DP with its gears 104 g, the free DP 100 g: 10 % = 4 % + 6 %.
+  const GapDecomposition g = DecomposeGap(110.0, 104.0, 100.0);
+  EXPECT_NEAR(g.gap_pct, 10.0, 1e-12);
+  EXPECT_NEAR(g.schedule_share_pct, 4.0, 1e-12);
+  EXPECT_NEAR(g.torque_split_share_pct, 6.0, 1e-12);
+  EXPECT_EQ(DecomposeGap(1.0, 1.0, 0.0).gap_pct, 0.0);
+}
+
 TEST(Dp, StopsWhenCancelledAndReportsProgress) {
   const Powertrain pt = Powertrain::Create(HandVehicle()).value();
   DpParams p = HandParams();

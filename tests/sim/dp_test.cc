@@ -184,5 +184,44 @@ TEST(DpOnCompact, BoundaryBelowTheFloorStaysFeasibleFromAbove) {
   }
 }
 
+// The gap decomposition's DP (core/dp.h, fixed gears) on the case that needed the release
+// of unreachable fixed gears: the compact vehicle's calibration on us06 holds gear 4 at
+// 80 km/h with the motor exactly at the battery's discharge limit, a torque off the DP's
+// grid; with that gear and the next step's fixed, no trajectory existed. Released, the DP
+// held to the run's other engine-on gears lies between the free optimum and the run.
+TEST(DpOnCompact, HeldToACalibrationsGearsItLiesBetweenTheOptimumAndTheRun) {
+  const testing::StrategyVehicle compact{"compact", testing::CompactVehicle()};
+  const Powertrain pt = Powertrain::Create(compact.vehicle).value();
+  const ReadyCycle us06 = testing::SharedReadyCycle("us06");
+  auto sim = Simulator::Create(compact.vehicle, testing::CalibratedCalibration(compact));
+  ASSERT_TRUE(sim.ok()) << sim.status().ToString();
+  SimulationOptions so;
+  so.initial_soc = 0.35;
+  so.record_timeseries = true;
+  auto run = sim->Run(us06.cycle, so);
+  ASSERT_TRUE(run.ok()) << run.status().ToString();
+  DpParams p = ReducedParams();
+  p.final_soc_min = run->summary.final_soc;
+  auto free = SolveDp(pt, us06.cycle, p);
+  ASSERT_TRUE(free.ok()) << free.status().ToString();
+  p.fixed_gears = EngineOnGears(*run);
+  auto held = SolveDp(pt, us06.cycle, p);
+  ASSERT_TRUE(held.ok()) << held.status().ToString();
+  EXPECT_GE(held->fixed_gears_ignored, 1);
+  EXPECT_GT(held->fixed_gear_steps, 250);
+  EXPECT_GE(held->run.summary.fuel_g, free->run.summary.fuel_g * (1 - 1e-9));
+  EXPECT_LE(held->run.summary.fuel_g, run->summary.fuel_g);
+  // On every step it held, the DP used the run's gear.
+  size_t k = 0;
+  int same = 0;
+  for (size_t i = 1; i < held->run.timeseries.size() && k < p.fixed_gears.size(); ++i) {
+    if (std::abs(held->run.timeseries[i].time_s - p.fixed_gears[k].t_end_s) > 1e-6) continue;
+    same += held->run.timeseries[i].gear == p.fixed_gears[k].gear ? 1 : 0;
+    ++k;
+  }
+  EXPECT_GE(same, held->fixed_gear_steps);
+  EXPECT_LT(same, static_cast<int>(p.fixed_gears.size()));  // the released step used another gear
+}
+
 }  // namespace
 }  // namespace hevcal
