@@ -95,6 +95,47 @@ Result<DpResult> SolveDpAtEndSoc(const Powertrain& powertrain, const ReadyCycle&
   return r;
 }
 
+Result<CalibrationGapDecomposition> DecomposeCalibrationGap(const Powertrain& powertrain,
+                                                            const Calibration& calibration, const ReadyCycle& cycle,
+                                                            const DpParams& dp) {
+  CalibrationGapDecomposition out;
+  HEVCAL_ASSIGN_OR_RETURN(const Simulator sim, Simulator::Create(powertrain.vehicle_ptr(), calibration));
+  SimulationOptions so;
+  so.initial_soc = dp.initial_soc;
+  so.segments = cycle.segments;
+  so.record_timeseries = true;
+  so.cancel = dp.cancel;
+  HEVCAL_ASSIGN_OR_RETURN(out.run, sim.Run(cycle.cycle, so));
+  const BatteryModel& bat = powertrain.vehicle().battery();
+  DpParams p = dp;
+  p.final_soc_min = std::clamp(out.run.summary.final_soc, bat.soc_min(), bat.soc_max());
+  p.segments = cycle.segments;
+  p.fixed_gears.clear();
+  if (dp.progress) p.progress = [&dp](double f) { dp.progress(0.5 * f); };
+  HEVCAL_ASSIGN_OR_RETURN(out.dp, SolveDp(powertrain, cycle.cycle, p));
+  const double run_g = out.run.summary.fuel_g;
+  const double dp_g = out.dp.run.summary.fuel_g;
+  out.gap.gap_pct = GapToOptimumPct(run_g, dp_g);
+  p.fixed_gears = EngineOnGears(out.run);
+  if (dp.progress) p.progress = [&dp](double f) { dp.progress(0.5 + 0.5 * f); };
+  auto held = SolveDp(powertrain, cycle.cycle, p);
+  if (!held.ok()) {
+    if (held.status().code() != StatusCode::kFailedPrecondition) return held.status();
+    out.reason = "the DP held to the calibration's gears found no solution (" + held.status().message() + ")";
+    return out;
+  }
+  out.held = std::move(held).value();
+  const double held_g = out.held.run.summary.fuel_g;
+  if (held_g > run_g + kGapDecompositionTolerance * dp_g) {
+    out.reason = "the DP held to the calibration's gears burns " + FormatNumber(held_g) + " g, more than the run's " +
+                 FormatNumber(run_g) + " g: its grid lost the optimum there";
+    return out;
+  }
+  out.valid = true;
+  out.gap = DecomposeGap(run_g, held_g, dp_g);
+  return out;
+}
+
 Result<std::vector<ReachableEnds>> ReachableEndSocs(const std::shared_ptr<const Vehicle>& vehicle,
                                                     const Calibration& calibration,
                                                     const std::vector<ReadyCycle>& cycles,

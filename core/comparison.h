@@ -109,6 +109,28 @@ struct ComparisonColumn {
 };
 std::span<const ComparisonColumn> ComparisonColumns();
 
+// Where a calibration's gap to the DP comes from (`hevcal dp --gap-decomposition`, the dp
+// job's "gap_decomposition"): `calibration` simulated on `cycle` from dp.initial_soc; the
+// DP of `dp` (resolution, window, penalties) held to SOC_N ≥ the run's end SOC (clipped to
+// the battery's window); and the same DP held to the run's engine-on gears too (core/dp.h,
+// fixed gears, EngineOnGears): gap = schedule's share + torque split's (DecomposeGap). The
+// run is itself a control sequence of the held problem, so the held DP may not burn more
+// than the run beyond kGapDecompositionTolerance of the optimum's fuel (its grid's
+// rounding); where it does, or finds no solution, the split is refused with the reason.
+// dp.progress sees the two DPs as halves; dp.cancel also stops the run.
+inline constexpr double kGapDecompositionTolerance = 0.005;
+struct CalibrationGapDecomposition {
+  SimulationResult run;            // the calibration's, with its time series
+  DpResult dp;                     // the optimum at the run's end SOC
+  DpResult held;                   // held to the run's gears (when valid)
+  bool valid = false;
+  std::string reason;              // why not valid
+  GapDecomposition gap;            // gap_pct always, the shares when valid
+};
+Result<CalibrationGapDecomposition> DecomposeCalibrationGap(const Powertrain& powertrain,
+                                                            const Calibration& calibration, const ReadyCycle& cycle,
+                                                            const DpParams& dp);
+
 struct ComparisonTable {
   std::vector<ComparisonRow> rows;          // entry-major, then cycle, then initial SOC
   int dp_solves = 0;

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <iostream>
 #include <optional>
 
+#include "core/comparison.h"
 #include "core/dp.h"
 #include "core/dp_schedule.h"
 #include "core/units.h"
@@ -29,17 +29,6 @@ constexpr const char* kUsage =
 
 int Fail(const Status& s, std::ostream& err) { return ReportStatus(s, err); }
 int Usage(const std::string& message, std::ostream& err) { return ReportUsage(kWhere, message, err); }
-
-// How far above the run the DP held to its gears may end, as a share of the free DP's
-// fuel, before the decomposition is refused (the grid's rounding; a torque-split share
-// down to −0.5 % is reported as it is).
-constexpr double kDecompositionToleranceShare = 0.005;
-
-std::string Pct2(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
-}
 
 // Applies the number flags over the params file's values.
 Status ApplyFlags(const Args& args, codec::DpOptions* o) {
@@ -130,23 +119,23 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
 
   auto pt = Powertrain::Create(*vehicle);
   if (!pt.ok()) return Fail(pt.status(), err);
-  // --gap-decomposition: the calibration's run first; both DPs end at its final SOC.
-  std::optional<SimulationResult> online_run;
-  if (decompose) {
-    auto sim = Simulator::Create(*vehicle, online);
-    if (!sim.ok()) return Fail(sim.status().WithContext(*args->Get("calibration")), err);
-    SimulationOptions so;
-    so.initial_soc = opts.dp.initial_soc;
-    so.segments = cycle->segments;
-    so.record_timeseries = true;
-    auto run = sim->Run(cycle->cycle, so);
-    if (!run.ok()) return Fail(run.status().WithContext(*args->Get("calibration")), err);
-    const BatteryModel& bat = (*vehicle)->battery();
-    opts.dp.final_soc_min = std::clamp(run->summary.final_soc, bat.soc_min(), bat.soc_max());
-    online_run = std::move(run).value();
-  }
+  // --gap-decomposition: the calibration's run, the DP at its end SOC (the document's)
+  // and the DP held to its gears (core/comparison.h).
   const auto t0 = std::chrono::steady_clock::now();
-  auto r = SolveDp(*pt, cycle->cycle, opts.dp);
+  std::optional<CalibrationGapDecomposition> decomposition;
+  Result<DpResult> r = Status::Internal("not solved");
+  if (decompose) {
+    auto d = DecomposeCalibrationGap(*pt, online, *cycle, opts.dp);
+    if (d.ok()) {
+      opts.dp.final_soc_min = d->dp.final_soc_min;
+      r = d->dp;
+      decomposition = std::move(d).value();
+    } else {
+      r = d.status();
+    }
+  } else {
+    r = SolveDp(*pt, cycle->cycle, opts.dp);
+  }
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r.ok()) {
     // The cycle cannot be followed, or the terminal constraint cannot be met: bad input.
@@ -159,47 +148,9 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const codec::RunLabels labels{cycle->name, "dp-optimum", "dp", cycle->segment_names, cycle->weights};
   codec::Json doc = codec::DpResultToJson(*r, opts.dp, **vehicle, labels, elapsed_s);
 
-  if (online_run) {
-    DpParams fixed = opts.dp;
-    fixed.fixed_gears = EngineOnGears(*online_run);
-    auto f = SolveDp(*pt, cycle->cycle, fixed);
-    if (!f.ok() && f.status().code() != StatusCode::kFailedPrecondition) {
-      return Fail(f.status().WithContext("the DP with the calibration's gears"), err);
-    }
-    const double run_fuel_g = online_run->summary.fuel_g;
-    codec::Json g = {{"calibration", online.name},
-                     {"fuel_g", codec::RoundSignificant(run_fuel_g)},
-                     {"final_soc_pct", codec::RoundSignificant(units::FractionToPct(online_run->summary.final_soc))},
-                     {"dp_fuel_g", codec::RoundSignificant(r->run.summary.fuel_g)},
-                     {"gap_pct", codec::RoundSignificant(GapToOptimumPct(run_fuel_g, r->run.summary.fuel_g))}};
-    // The run is itself a control sequence of the DP held to its gears, so that DP may not
-    // burn more than the run beyond its grid's rounding; where it does, its grid lost the
-    // optimum and the split would be wrong.
-    std::string why;
-    if (!f.ok()) {
-      why = "the DP held to the calibration's gears found no solution (" + f.status().message() + ")";
-    } else if (f->run.summary.fuel_g > run_fuel_g + kDecompositionToleranceShare * r->run.summary.fuel_g) {
-      why = "the DP held to the calibration's gears burns " + FormatNumber(f->run.summary.fuel_g) + " g, more than the run's " +
-            FormatNumber(run_fuel_g) + " g: its grid lost the optimum there";
-    }
-    g["valid"] = why.empty();
-    if (!why.empty()) {
-      g["reason"] = why;
-      out << cycle->name << " from " << FormatNumber(units::FractionToPct(opts.dp.initial_soc)) << " %: gap to the DP "
-          << Pct2(g["gap_pct"].get<double>()) << " %, not split: " << why << "\n";
-    } else {
-      const GapDecomposition d = DecomposeGap(run_fuel_g, f->run.summary.fuel_g, r->run.summary.fuel_g);
-      g["dp_fixed_gears_fuel_g"] = codec::RoundSignificant(f->run.summary.fuel_g);
-      g["schedule_share_pct"] = codec::RoundSignificant(d.schedule_share_pct);
-      g["torque_split_share_pct"] = codec::RoundSignificant(d.torque_split_share_pct);
-      g["fixed_gear_steps"] = f->fixed_gear_steps;
-      g["fixed_gears_ignored"] = f->fixed_gears_ignored;
-      out << cycle->name << " from " << FormatNumber(units::FractionToPct(opts.dp.initial_soc)) << " %: gap to the DP "
-          << Pct2(d.gap_pct) << " % = schedule " << Pct2(d.schedule_share_pct) << " % + torque split "
-          << Pct2(d.torque_split_share_pct) << " % (" << f->fixed_gear_steps << " steps held to the calibration's gears, "
-          << f->fixed_gears_ignored << " left free)\n";
-    }
-    doc["gap_decomposition"] = std::move(g);
+  if (decomposition) {
+    doc["gap_decomposition"] = codec::GapDecompositionToJson(*decomposition, online.name);
+    out << codec::GapDecompositionLine(*decomposition, cycle->name) << "\n";
   }
 
   if (auto sched_path = args->Get("schedule-out")) {

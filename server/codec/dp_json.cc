@@ -1,5 +1,6 @@
 #include "server/codec/dp_json.h"
 
+#include <cstdio>
 #include <vector>
 
 #include "core/units.h"
@@ -127,6 +128,59 @@ Json DpResultSchema() {
   schema["properties"]["dp"] = std::move(dp);
   schema["required"].push_back("dp");
   return schema;
+}
+
+namespace {
+
+std::string Pct2(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
+}  // namespace
+
+Json GapDecompositionToJson(const CalibrationGapDecomposition& d, const std::string& calibration_name) {
+  Json j = {{"calibration", calibration_name},
+            {"fuel_g", RoundSignificant(d.run.summary.fuel_g)},
+            {"final_soc_pct", RoundSignificant(units::FractionToPct(d.run.summary.final_soc))},
+            {"dp_fuel_g", RoundSignificant(d.dp.run.summary.fuel_g)},
+            {"gap_pct", RoundSignificant(d.gap.gap_pct)},
+            {"valid", d.valid}};
+  if (!d.valid) {
+    j["reason"] = d.reason;
+    return j;
+  }
+  j["dp_fixed_gears_fuel_g"] = RoundSignificant(d.held.run.summary.fuel_g);
+  j["schedule_share_pct"] = RoundSignificant(d.gap.schedule_share_pct);
+  j["torque_split_share_pct"] = RoundSignificant(d.gap.torque_split_share_pct);
+  j["fixed_gear_steps"] = d.held.fixed_gear_steps;
+  j["fixed_gears_ignored"] = d.held.fixed_gears_ignored;
+  return j;
+}
+
+std::string GapDecompositionLine(const CalibrationGapDecomposition& d, const std::string& cycle_name) {
+  std::string line = cycle_name + " from " + FormatNumber(units::FractionToPct(d.run.summary.initial_soc)) +
+                     " %: gap to the DP " + Pct2(d.gap.gap_pct) + " %";
+  if (!d.valid) return line + ", not split: " + d.reason;
+  return line + " = schedule " + Pct2(d.gap.schedule_share_pct) + " % + torque split " +
+         Pct2(d.gap.torque_split_share_pct) + " % (" + std::to_string(d.held.fixed_gear_steps) +
+         " steps held to the calibration's gears, " + std::to_string(d.held.fixed_gears_ignored) + " left free)";
+}
+
+Json GapDecompositionSchema() {
+  Json props = Json::object();
+  props["calibration"] = {{"type", "string"}};
+  props["valid"] = {{"type", "boolean"}};
+  props["reason"] = {{"type", "string"}};
+  for (const char* n : {"fuel_g", "final_soc_pct", "dp_fuel_g", "gap_pct", "dp_fixed_gears_fuel_g", "schedule_share_pct",
+                        "torque_split_share_pct"}) {
+    props[n] = {{"type", "number"}};
+  }
+  for (const char* n : {"fixed_gear_steps", "fixed_gears_ignored"}) props[n] = {{"type", "integer"}};
+  return Json{{"type", "object"},
+              {"required", {"calibration", "fuel_g", "final_soc_pct", "dp_fuel_g", "gap_pct", "valid"}},
+              {"properties", std::move(props)}};
 }
 
 }  // namespace hevcal::codec

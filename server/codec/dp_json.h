@@ -21,6 +21,12 @@
 //    "engine_start_penalty_g", "steps", "candidates", "evaluations", "memory_mib",
 //    "threads", "forward_fallback_steps", "soc_corrected_fuel_g", "elapsed_s"}
 //
+// Gap decomposition JSON (core/comparison.h DecomposeCalibrationGap):
+//   {"calibration": NAME, "fuel_g", "final_soc_pct" (the run's), "dp_fuel_g" (the optimum
+//    at that end SOC), "gap_pct", "valid": true, "dp_fixed_gears_fuel_g",
+//    "schedule_share_pct", "torque_split_share_pct", "fixed_gear_steps",
+//    "fixed_gears_ignored"}; not valid: "valid": false and "reason" instead of the last five.
+//
 // Stateless functions; thread-safe.
 #ifndef HEVCAL_SERVER_CODEC_DP_JSON_H_
 #define HEVCAL_SERVER_CODEC_DP_JSON_H_
@@ -29,6 +35,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/comparison.h"
 #include "core/dp.h"
 #include "core/dp_schedule.h"
 #include "core/status.h"
@@ -51,6 +58,12 @@ Json DpResultToJson(const DpResult& r, const DpParams& params, const Vehicle& ve
                     double elapsed_s, const MetricsParams& metrics = {});
 // The JSON Schema of the DP result document.
 Json DpResultSchema();
+
+Json GapDecompositionToJson(const CalibrationGapDecomposition& d, const std::string& calibration_name);
+// One line for a terminal: "eec2 from 35 %: gap to the DP 4.63 % = schedule 1.94 % + torque
+// split 2.69 % (…)", or the reason the split was refused.
+std::string GapDecompositionLine(const CalibrationGapDecomposition& d, const std::string& cycle_name);
+Json GapDecompositionSchema();
 
 }  // namespace hevcal::codec
 

@@ -8,13 +8,19 @@
 //           "calibration": REF (optional: simulated on the same cycle and SOC for its gap
 //                               to the optimum; its torque split and shift logic also drive
 //                               the derived schedule),
+//           "gap_decomposition": false (optional, needs "calibration": the optimum is then
+//                                   held to the calibration's end SOC, and its gap split
+//                                   into its gears' and its torque split's shares,
+//                                   core/comparison.h DecomposeCalibrationGap),
 //           "derived_calibration": "NAME" (optional), "note": "..."}
 // Inputs:  {"vehicle", "cycle", "calibration"?, "initial_soc_pct"}
 // Result:  {"summary": {DP result JSON: the optimal run's summary and "dp"},
 //           "timeseries": "/api/v1/jobs/{id}/timeseries" (the optimal trajectory, stored in
 //                         dp_timeseries like a run's series),
 //           "calibration": {"name", "version", "fuel_g", "final_soc_pct",
-//                           "soc_corrected_fuel_g", "gap_to_dp_pct"}          (with "calibration"),
+//                           "soc_corrected_fuel_g", "gap_to_dp_pct",
+//                           "decomposition": {...} (with "gap_decomposition",
+//                                                   server/codec/dp_json.h)}  (with "calibration"),
 //           "derived": {"calibration": {"name", "version", "sha256", "state", "created"},
 //                       "fuel_g", "final_soc_pct", "soc_corrected_fuel_g",
 //                       "gap_to_dp_pct"}                                   (with "derived_calibration")
@@ -26,6 +32,7 @@
 #include <chrono>
 #include <utility>
 
+#include "core/comparison.h"
 #include "core/dp.h"
 #include "core/dp_schedule.h"
 #include "core/units.h"
@@ -52,6 +59,7 @@ struct DpRequest : JobRequest {
   std::optional<Json> params;                    // read with the vehicle at submit
   std::optional<VersionReference> calibration;
   std::optional<std::string> derived_calibration;
+  bool gap_decomposition = false;
   std::string note;
 };
 
@@ -81,6 +89,7 @@ Json GapFiguresSchema() {
                 {"soc_corrected_fuel_g", {{"type", "number"}}},
                 {"vehicle_fuel_economy_mpgge", {{"type", "number"}}},
                 {"gap_to_dp_pct", {{"type", "number"}}},
+                {"decomposition", codec::GapDecompositionSchema()},
                 {"calibration", StoredCalibrationCodec().Schema()}}}};
 }
 
@@ -109,6 +118,9 @@ const StructCodec<DpRequest>& RequestFields() {
                 "the vehicle; default the one the calibration was made for")
         .Member("allow_other_vehicle", &DpRequest::allow_other_vehicle, codec::BoolType(), Optional(false),
                 kAllowOtherVehicleDoc)
+        .Member("gap_decomposition", &DpRequest::gap_decomposition, codec::BoolType(), Optional(false),
+                "split the calibration's gap into its gears' share and its torque split's (needs calibration; "
+                "the optimum is then held to the calibration's end SOC)")
         .Member("params", &DpRequest::params,
                 codec::ObjectType("DP params (server/codec/dp_json.h): soc_step_pct, soc_window_pct, "
                                   "motor_torque_levels, shift_penalty_g, engine_start_penalty_g, final_soc_min_pct, "
@@ -200,6 +212,8 @@ class DpRunner final : public TypedJobRunner<DpRequest, DpInputs, DpJobResult> {
     inputs.initial_soc_pct = request.initial_soc_pct.front();
     if (request.calibration) {
       HEVCAL_ASSIGN_OR_RETURN(inputs.calibration, catalog.ResolveCalibration(db, *request.calibration, "/calibration"));
+    } else if (request.gap_decomposition) {
+      return Status::FieldError("/calibration", "missing (gap_decomposition splits a calibration's gap)");
     }
     if (inputs.calibration) {
       HEVCAL_ASSIGN_OR_RETURN(const RunVehicle vehicle, ResolveRunVehicle(catalog, db, *inputs.calibration,
@@ -243,22 +257,38 @@ class DpRunner final : public TypedJobRunner<DpRequest, DpInputs, DpJobResult> {
 
     const auto t0 = std::chrono::steady_clock::now();
     HEVCAL_ASSIGN_OR_RETURN(const Powertrain powertrain, Powertrain::Create(vehicle->model));
-    HEVCAL_ASSIGN_OR_RETURN(const DpResult dp, SolveDp(powertrain, cycle->cycle, options.dp));
-    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    DpJobResult result;
-    result.summary = codec::DpResultToJson(dp, options.dp, model, codec::LabelsFor(*cycle, "dp-optimum", "dp"), elapsed_s);
-    const double dp_corrected = SocCorrectedFuelG(dp.run.summary, model);
-
     Calibration online;
     if (inputs.calibration) {
       HEVCAL_ASSIGN_OR_RETURN(const auto calibration,
                               catalog.Calibration(db, inputs.calibration->name, inputs.calibration->version));
       online = calibration->document.calibration;
-      HEVCAL_ASSIGN_OR_RETURN(const SimulationResult run,
-                              Simulate(vehicle->model, online, *cycle, options.dp.initial_soc, context));
-      Json figures = GapFigures(run.summary, model, dp_corrected);
+    }
+    // With gap_decomposition the optimum is the one at the calibration's end SOC.
+    std::optional<CalibrationGapDecomposition> decomposition;
+    if (request.gap_decomposition) {
+      HEVCAL_ASSIGN_OR_RETURN(decomposition, DecomposeCalibrationGap(powertrain, online, *cycle, options.dp));
+      options.dp.final_soc_min = decomposition->dp.final_soc_min;
+    }
+    HEVCAL_ASSIGN_OR_RETURN(const DpResult dp,
+                            decomposition ? Result<DpResult>(decomposition->dp) : SolveDp(powertrain, cycle->cycle, options.dp));
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    DpJobResult result;
+    result.summary = codec::DpResultToJson(dp, options.dp, model, codec::LabelsFor(*cycle, "dp-optimum", "dp"), elapsed_s);
+    const double dp_corrected = SocCorrectedFuelG(dp.run.summary, model);
+
+    if (inputs.calibration) {
+      RunSummary summary;
+      if (decomposition) {
+        summary = decomposition->run.summary;
+      } else {
+        HEVCAL_ASSIGN_OR_RETURN(const SimulationResult run,
+                                Simulate(vehicle->model, online, *cycle, options.dp.initial_soc, context));
+        summary = run.summary;
+      }
+      Json figures = GapFigures(summary, model, dp_corrected);
       figures["name"] = inputs.calibration->name;
       figures["version"] = inputs.calibration->version;
+      if (decomposition) figures["decomposition"] = codec::GapDecompositionToJson(*decomposition, inputs.calibration->name);
       result.calibration = std::move(figures);
       context.ReportProgress(0.9);
     }

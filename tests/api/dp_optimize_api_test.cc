@@ -97,6 +97,28 @@ TEST_F(DpOptimizeApiTest, DpJobReportsTheOptimumTheGapOfACalibrationAndStoresThe
 // Issue 17: a dp job keeps its optimal trajectory's time series like a run's, and its
 // operating points are an SVG on the engine (efficiency, BSFC) and motor maps whose
 // time-weighted shares sum to 100 %.
+TEST_F(DpOptimizeApiTest, ADpJobSplitsACalibrationsGapIntoItsGearsAndItsTorqueSplit) {
+  const std::int64_t id = SubmitJob(server(), {{"type", "dp"},
+                                               {"cycle", "hwfet"},
+                                               {"params", kSmallDp},
+                                               {"calibration", "cal"},
+                                               {"gap_decomposition", true}});
+  const Json job = WaitForJob(server(), id);
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  const Json& result = job["result"];
+  const Json& d = result["calibration"]["decomposition"];
+  ASSERT_TRUE(d["valid"].get<bool>()) << d.dump();
+  // The optimum is the one at the calibration's end SOC, and the shares add up to the gap.
+  EXPECT_NEAR(result["summary"]["dp"]["final_soc_min_pct"].get<double>(), d["final_soc_pct"].get<double>(), 1e-6);
+  EXPECT_NEAR(result["calibration"]["final_soc_pct"].get<double>(), d["final_soc_pct"].get<double>(), 1e-9);
+  EXPECT_NEAR(d["dp_fuel_g"].get<double>(), result["summary"]["fuel_g"].get<double>(), 1e-9);
+  EXPECT_NEAR(d["gap_pct"].get<double>(), d["schedule_share_pct"].get<double>() + d["torque_split_share_pct"].get<double>(),
+              1e-6);
+  EXPECT_GE(d["dp_fixed_gears_fuel_g"].get<double>(), d["dp_fuel_g"].get<double>() * (1 - 1e-9));
+  EXPECT_GT(d["fixed_gear_steps"].get<int>(), 100);
+  EXPECT_EQ(job["progress"], 1.0);
+}
+
 TEST_F(DpOptimizeApiTest, ADpJobKeepsItsOptimalTrajectoryAndItsOperatingPoints) {
   const std::int64_t id =
       SubmitJob(server(), {{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "udds"}, {"params", kSmallDp}});
@@ -157,6 +179,8 @@ TEST_F(DpOptimizeApiTest, DpAndOptimizeRequestsAreValidatedAtSubmit) {
   EXPECT_EQ(pointer({{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "udds"}, {"initial_soc_pct", 90}}),
             "/initial_soc_pct");
   EXPECT_EQ(pointer({{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "nope"}}), "/cycle");
+  EXPECT_EQ(pointer({{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "udds"}, {"gap_decomposition", true}}),
+            "/calibration");
   EXPECT_EQ(pointer({{"type", "optimize"}, {"calibration", "cal"}}), "/cycles");
   EXPECT_EQ(pointer({{"type", "optimize"}, {"calibration", "cal"}, {"cycles", {"udds"}},
                      {"options", {{"algorithm", "simplex"}}}}),

@@ -854,6 +854,32 @@ async function main() {
         .evaluateAll((rows) => rows.filter((r) => !r.cells[3].textContent).map((r) => r.dataset.param));
       check(unexplained.length === 0, `every parameter of the calibrated version explained (missing: ${unexplained})`);
       await screenshot(page, 'study-calibrated-version');
+
+      // Where the calibrated version's gap comes from: the dp study split into the schedule's
+      // share and the torque split's, drawn as one bar.
+      await page.goto(`${base}/#/studies`);
+      await page.getByRole('link', {name: 'DP optimum'}).click();
+      const dpForm = page.locator('[data-testid=dp-form]');
+      await dpForm.waitFor();
+      await dpForm.locator('select[name=calibration]').selectOption('p3-web-aecms');
+      await dpForm.locator('select[name=cycle]').selectOption('hwfet');
+      await dpForm.locator('input[name="params.soc_step_pct"]').fill('0.5');
+      await dpForm.getByLabel('Split it into the schedule\'s share and the torque split\'s').check();
+      await dpForm.getByRole('button', {name: 'Start dp'}).click();
+      const split = await waitJob(page, 120000);
+      check(split.status === 'succeeded', `the dp job succeeded (${split.status})`);
+      const jobId = await page.locator('[data-testid=job-panel]').last().getAttribute('data-job');
+      const d = await page.evaluate(async (id) => (await (await fetch(`/api/v1/jobs/${id}`,
+        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).result.calibration.decomposition, jobId);
+      check(d && d.valid === true, `the job split the gap (${JSON.stringify(d)})`);
+      const bar = page.locator('[data-testid=study-result] [data-testid=gap-decomposition]');
+      await bar.waitFor();
+      const widths = await bar.locator('[data-share]').evaluateAll((els) => els.map((e) => parseFloat(e.style.width)));
+      check(widths.length === 2 && Math.abs(widths[0] + widths[1] - 100) < 0.01, `two shares filling the bar (${widths})`);
+      const expected = (100 * Math.max(0, d.schedule_share_pct)) / (Math.max(0, d.schedule_share_pct) + Math.max(0, d.torque_split_share_pct));
+      check(Math.abs(widths[0] - expected) < 0.01, `the schedule's width is its share of the gap (${widths[0]} vs ${expected})`);
+      check((await bar.textContent()).includes(`= schedule ${d.schedule_share_pct.toFixed(2)} %`), 'the shares in words');
+      await screenshot(page, 'study-dp-gap-decomposition');
     });
 
     // opmaps (issue 17): which map is which. saturn-1p9l v1 came from the grid CSVs dropped

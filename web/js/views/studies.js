@@ -93,6 +93,21 @@ export function comparisonView(rows, columns) {
     h('details', {}, h('summary', {}, `Every row (${rows.length})`), h('div', {class: 'table-scroll'}, full)));
 }
 
+// A calibration's gap split into its gears' share and its torque split's (the dp job's
+// gap_decomposition): one stacked bar, the shares' widths in proportion, and the figures.
+export function decompositionView(d) {
+  if (!d.valid) return message('error', `The gap (${fmt(d.gap_pct, 2)} %) could not be split: ${d.reason}`);
+  const shares = [['schedule', 'Schedule (its gears)', d.schedule_share_pct], ['torque-split', 'Torque split', d.torque_split_share_pct]];
+  const total = shares.reduce((a, [, , v]) => a + Math.max(0, v), 0) || 1;
+  const bar = h('div', {class: 'decomposition', role: 'img',
+    'aria-label': `gap ${fmt(d.gap_pct, 2)} %: schedule ${fmt(d.schedule_share_pct, 2)} %, torque split ${fmt(d.torque_split_share_pct, 2)} %`},
+  shares.map(([key, label, v]) => h('div', {class: `share share-${key}`, 'data-share': key,
+    style: {width: `${(100 * Math.max(0, v)) / total}%`}, title: `${label}: ${fmt(v, 2)} %`}, `${label} ${fmt(v, 2)} %`)));
+  return h('div', {'data-testid': 'gap-decomposition'},
+    h('p', {}, `Gap to the optimum at the same end SOC (${fmt(d.final_soc_pct, 2)} %): ${fmt(d.gap_pct, 2)} % = schedule ${fmt(d.schedule_share_pct, 2)} % + torque split ${fmt(d.torque_split_share_pct, 2)} %. The schedule's share is what its gears cost even with the best split (the DP held to them on the ${d.fixed_gear_steps} engine-on steps); the rest is the torque split's.`),
+    bar);
+}
+
 function formFor(kind, lists) {
   const {vehicles, calibrations, cycles} = lists;
   const vehicle = h('select', {name: 'vehicle'}, vehicles.map((v) => h('option', {value: v.name}, `${v.name} (v${v.latest_version})`)));
@@ -149,15 +164,18 @@ function formFor(kind, lists) {
     if (kind === 'dp') {
       const cycle = h('select', {name: 'cycle'}, cycleOptions(cycles).map(([v, t]) => h('option', {value: v, selected: v === 'udds'}, t)));
       const step = h('input', {type: 'number', name: 'params.soc_step_pct', value: 0.1, min: 0.01, step: 0.01});
+      const split = checks('Gap', 'gap_decomposition', [['yes', 'Split it into the schedule\'s share and the torque split\'s']], [],
+        'a second DP held to the calibration\'s gears; the optimum is then the one at the calibration\'s end SOC');
       pieces.push(...picker.rows, field('Cycle', cycle).row, field('Initial SOC (%)', socs).row,
-        field('SOC step (%)', step, 'of the DP grid; smaller is finer and slower').row);
+        field('SOC step (%)', step, 'of the DP grid; smaller is finer and slower').row, split.row);
       body = () => ({type: 'dp', calibration: picker.value(), cycle: cycle.value, initial_soc_pct: Number(socs.value),
-        params: {soc_step_pct: Number(step.value)}});
+        params: {soc_step_pct: Number(step.value)}, gap_decomposition: split.values().length > 0});
       show = (done) => {
         const r = done.result;
         return h('section', {class: 'card', 'data-testid': 'study-result'},
           h('h2', {}, `DP optimum on ${done.inputs.cycle.name} from ${r.summary.initial_soc_pct} %`),
           r.calibration ? message('info', `${r.calibration.name} v${r.calibration.version} is ${fmt(r.calibration.gap_to_dp_pct, 2)} % behind the optimum (SOC-corrected fuel).`) : null,
+          r.calibration && r.calibration.decomposition ? decompositionView(r.calibration.decomposition) : null,
           summaryTable([{label: 'DP optimum', summary: r.summary}, ...(r.calibration ? [{label: `${r.calibration.name} v${r.calibration.version}`, summary: r.calibration}] : [])], {allMetrics: false}));
       };
     } else {
