@@ -215,6 +215,11 @@ class DpRunner final : public TypedJobRunner<DpRequest, DpInputs, DpJobResult> {
     } else if (request.gap_decomposition) {
       return Status::FieldError("/calibration", "missing (gap_decomposition splits a calibration's gap)");
     }
+    if (request.gap_decomposition && request.params && request.params->is_object() &&
+        request.params->contains("final_soc_min_pct")) {
+      return Status::FieldError("/params/final_soc_min_pct",
+                                "gap_decomposition holds the optimum to the calibration's end SOC: drop it");
+    }
     if (inputs.calibration) {
       HEVCAL_ASSIGN_OR_RETURN(const RunVehicle vehicle, ResolveRunVehicle(catalog, db, *inputs.calibration,
                                                                           request.vehicle, request.allow_other_vehicle));

@@ -181,6 +181,9 @@ TEST_F(DpOptimizeApiTest, DpAndOptimizeRequestsAreValidatedAtSubmit) {
   EXPECT_EQ(pointer({{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "nope"}}), "/cycle");
   EXPECT_EQ(pointer({{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "udds"}, {"gap_decomposition", true}}),
             "/calibration");
+  EXPECT_EQ(pointer({{"type", "dp"}, {"calibration", "cal"}, {"cycle", "udds"}, {"gap_decomposition", true},
+                     {"params", {{"final_soc_min_pct", 35}}}}),
+            "/params/final_soc_min_pct");
   EXPECT_EQ(pointer({{"type", "optimize"}, {"calibration", "cal"}}), "/cycles");
   EXPECT_EQ(pointer({{"type", "optimize"}, {"calibration", "cal"}, {"cycles", {"udds"}},
                      {"options", {{"algorithm", "simplex"}}}}),
