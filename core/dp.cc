@@ -629,10 +629,10 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
     }
     // Whether gear h can be used on step t: speed-valid, with a control of its own or an
     // engine-off one, within the battery's limits at the run's SOC when that is known.
-    auto usable = [&](size_t t, int h) {
-      if (h < 1 || h > gears) return false;
+    // Computed once per step and gear: the release pass asks for neighbours repeatedly.
+    std::vector<unsigned char> usable_gear(nsteps * static_cast<size_t>(gears), 0);
+    for (size_t t = 0; t < nsteps; ++t) {
       const StepCandidates& c = cands[t];
-      if (!c.gear_ok[static_cast<size_t>(h - 1)]) return false;
       const bool known = std::isfinite(run_soc[t]);
       const BatteryPoint b = known ? pt.Battery(run_soc[t], steps[t].dt_s) : BatteryPoint{};
       auto any = [&](int k0, int k1) {
@@ -641,7 +641,15 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
         }
         return false;
       };
-      return any(0, c.off_count()) || any(c.on_begin[static_cast<size_t>(h - 1)], c.on_begin[static_cast<size_t>(h)]);
+      const bool off = any(0, c.off_count());
+      for (int h = 1; h <= gears; ++h) {
+        usable_gear[t * static_cast<size_t>(gears) + static_cast<size_t>(h - 1)] =
+            c.gear_ok[static_cast<size_t>(h - 1)] &&
+            (off || any(c.on_begin[static_cast<size_t>(h - 1)], c.on_begin[static_cast<size_t>(h)]));
+      }
+    }
+    auto usable = [&](size_t t, int h) {
+      return h >= 1 && h <= gears && usable_gear[t * static_cast<size_t>(gears) + static_cast<size_t>(h - 1)] != 0;
     };
     fixed = ReleaseUnreachableFixedGears(std::move(fixed), usable);
     for (size_t t = 0; t < nsteps; ++t) {
@@ -794,8 +802,8 @@ double GapToOptimumPct(double corrected_fuel_g, double optimum_corrected_fuel_g)
 GapDecomposition DecomposeGap(double run_fuel_g, double fixed_gears_dp_fuel_g, double dp_fuel_g) {
   GapDecomposition g;
   if (!(dp_fuel_g > 0)) return g;
-  g.gap_pct = (run_fuel_g / dp_fuel_g - 1.0) * 100.0;
-  g.schedule_share_pct = (fixed_gears_dp_fuel_g / dp_fuel_g - 1.0) * 100.0;
+  g.gap_pct = GapToOptimumPct(run_fuel_g, dp_fuel_g);
+  g.schedule_share_pct = GapToOptimumPct(fixed_gears_dp_fuel_g, dp_fuel_g);
   g.torque_split_share_pct = (run_fuel_g - fixed_gears_dp_fuel_g) / dp_fuel_g * 100.0;
   return g;
 }

@@ -123,30 +123,33 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   // and the DP held to its gears (core/comparison.h).
   const auto t0 = std::chrono::steady_clock::now();
   std::optional<CalibrationGapDecomposition> decomposition;
-  Result<DpResult> r = Status::Internal("not solved");
+  Status solved;
+  DpResult optimum;
   if (decompose) {
     auto d = DecomposeCalibrationGap(*pt, online, *cycle, opts.dp);
+    solved = d.status();
     if (d.ok()) {
       opts.dp.final_soc_min = d->dp.final_soc_min;
-      r = d->dp;
       decomposition = std::move(d).value();
-    } else {
-      r = d.status();
     }
+  } else if (auto s = SolveDp(*pt, cycle->cycle, opts.dp); s.ok()) {
+    optimum = std::move(s).value();
   } else {
-    r = SolveDp(*pt, cycle->cycle, opts.dp);
+    solved = s.status();
   }
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!r.ok()) {
+  if (!solved.ok()) {
     // The cycle cannot be followed, or the terminal constraint cannot be met: bad input.
-    if (r.status().code() == StatusCode::kFailedPrecondition) {
-      err << cycle_arg << ": " << r.status().message() << "\n";
+    if (solved.code() == StatusCode::kFailedPrecondition) {
+      err << cycle_arg << ": " << solved.message() << "\n";
       return kExitBadInput;
     }
-    return Fail(r.status(), err);
+    return Fail(solved, err);
   }
+  // The optimum: the decomposition's, at the calibration's end SOC, or the one solved above.
+  const DpResult& dp = decomposition ? decomposition->dp : optimum;
   const codec::RunLabels labels{cycle->name, "dp-optimum", "dp", cycle->segment_names, cycle->weights};
-  codec::Json doc = codec::DpResultToJson(*r, opts.dp, **vehicle, labels, elapsed_s);
+  codec::Json doc = codec::DpResultToJson(dp, opts.dp, **vehicle, labels, elapsed_s);
 
   if (decomposition) {
     doc["gap_decomposition"] = codec::GapDecompositionToJson(*decomposition, online.name);
@@ -154,7 +157,7 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   }
 
   if (auto sched_path = args->Get("schedule-out")) {
-    auto schedule = DpDerivedSchedule(**vehicle, r->votes, opts.schedule);
+    auto schedule = DpDerivedSchedule(**vehicle, dp.votes, opts.schedule);
     if (!schedule.ok()) return Fail(schedule.status().WithContext(std::string(kWhere)), err);
     online.name = "dp-derived";
     online.schedule = *schedule;
@@ -165,7 +168,7 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
     so.segments = cycle->segments;
     auto run = sim->Run(cycle->cycle, so);
     if (!run.ok()) return Fail(run.status(), err);
-    const double dp_corrected = SocCorrectedFuelG(r->run.summary, **vehicle);
+    const double dp_corrected = SocCorrectedFuelG(dp.run.summary, **vehicle);
     const double corrected = SocCorrectedFuelG(run->summary, **vehicle);
     doc["derived_schedule"] = {
         {"fuel_g", codec::RoundSignificant(run->summary.fuel_g)},
@@ -178,7 +181,7 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
                                 {"vehicle", (*vehicle)->spec().name},
                                 {"cycle", cycle->name},
                                 {"initial_soc_pct", codec::RoundSignificant(units::FractionToPct(opts.dp.initial_soc))},
-                                {"dp_fuel_g", codec::RoundSignificant(r->run.summary.fuel_g)},
+                                {"dp_fuel_g", codec::RoundSignificant(dp.run.summary.fuel_g)},
                                 {"dp_params", codec::DpOptionsToJson(opts)}};
     const Status w = WriteTextFile(*sched_path, codec::ScheduleToJson(*schedule, codec::Json::object(), source).dump(1) + "\n");
     if (!w.ok()) return Fail(w, err);
@@ -186,7 +189,7 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   const Status wrote = WriteTextFile(*args->Get("out"), doc.dump(1) + "\n");
   if (!wrote.ok()) return Fail(wrote, err);
   if (auto ts = args->Get("timeseries")) {
-    const Status w = WriteTextFile(*ts, codec::TimeSeriesToCsv(r->run.timeseries));
+    const Status w = WriteTextFile(*ts, codec::TimeSeriesToCsv(dp.run.timeseries));
     if (!w.ok()) return Fail(w, err);
   }
   return kExitOk;

@@ -274,8 +274,11 @@ class DpRunner final : public TypedJobRunner<DpRequest, DpInputs, DpJobResult> {
       HEVCAL_ASSIGN_OR_RETURN(decomposition, DecomposeCalibrationGap(powertrain, online, *cycle, options.dp));
       options.dp.final_soc_min = decomposition->dp.final_soc_min;
     }
-    HEVCAL_ASSIGN_OR_RETURN(const DpResult dp,
-                            decomposition ? Result<DpResult>(decomposition->dp) : SolveDp(powertrain, cycle->cycle, options.dp));
+    DpResult solved;
+    if (!decomposition) {
+      HEVCAL_ASSIGN_OR_RETURN(solved, SolveDp(powertrain, cycle->cycle, options.dp));
+    }
+    const DpResult& dp = decomposition ? decomposition->dp : solved;
     const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     DpJobResult result;
     result.summary = codec::DpResultToJson(dp, options.dp, model, codec::LabelsFor(*cycle, "dp-optimum", "dp"), elapsed_s);
