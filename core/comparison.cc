@@ -257,6 +257,7 @@ Result<ComparisonTable> RunComparison(const std::shared_ptr<const Vehicle>& vehi
     }
   }
   out.dp_solves = static_cast<int>(dp_keys.size());
+  out.dp_min_engine_on_s = spec.dp.min_engine_on_s;
   total = static_cast<int>(5 * entries * per_entry + dp_keys.size());
   done = static_cast<int>(5 * entries * per_entry);
 

@@ -7,7 +7,8 @@
 // Per row:
 // - the run's summary (fuel, final SOC, shifts, engine starts, trace misses, ...) and its
 //   SOC-corrected fuel (core/dp.h SocCorrectedFuelG);
-// - the DP at the same end SOC: SolveDp with the spec's resolution from the run's initial
+// - the DP at the same end SOC: SolveDp with the spec's resolution (and its
+//   min_engine_on_s: the optimum that keeps the driveability line) from the run's initial
 //   SOC, terminal constraint SOC_N ≥ the run's final SOC, SOC window = the larger distance
 //   from the initial SOC to the final SOC or the target, plus dp_window_margin (the
 //   battery's whole window when that one has no solution: a small pack may need to swing
@@ -134,6 +135,7 @@ Result<CalibrationGapDecomposition> DecomposeCalibrationGap(const Powertrain& po
 struct ComparisonTable {
   std::vector<ComparisonRow> rows;          // entry-major, then cycle, then initial SOC
   int dp_solves = 0;
+  double dp_min_engine_on_s = 0.0;          // the rows' DP held to it (spec.dp; 0 = free)
 };
 
 Result<ComparisonTable> RunComparison(const std::shared_ptr<const Vehicle>& vehicle, const ComparisonSpec& spec);

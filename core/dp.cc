@@ -20,6 +20,7 @@ constexpr double kInfeasibleThresholdG = 1e20;
 constexpr double kGridSnap = 1e-9;
 constexpr int kPollSteps = 16;
 constexpr double kFixedGearTimeToleranceS = 1e-6;  // a fixed gear names the step ending within this
+constexpr double kShortEventToleranceS = 1e-9;     // as the metrics count short engine-on events
 
 // One (sub-)step of the trace.
 struct StepInput {
@@ -64,6 +65,49 @@ std::vector<StepInput> BuildSteps(const DriveCycle& cycle, double max_step_s) {
     }
   }
   return steps;
+}
+
+// The engine states of the DP (see the header): 0 off; 1..locked on, that many steps into
+// an event that has not yet run min_engine_on_s; locked + 1 on and free to stop. Without a
+// minimum on-time there is no locked state (two states, on and off). next_on[t·count + e]
+// is the state after step t run with the engine on from state e.
+struct EngineStates {
+  int locked = 0;
+  std::vector<int> next_on;
+  int count() const { return locked + 2; }
+  int free_on() const { return locked + 1; }
+  bool MayStop(int e) const { return e == 0 || e == free_on(); }
+  int NextOn(size_t t, int e) const { return next_on[t * static_cast<size_t>(count()) + static_cast<size_t>(e)]; }
+};
+
+// Whether an event from step `first` through step t is still shorter than min_on_s (the
+// metrics' tolerance: an event counts as short below min_on_s − 1e-9).
+bool EventShort(const std::vector<StepInput>& steps, size_t first, size_t t, double min_on_s) {
+  return steps[t].t_end_s - steps[first].t_start_s < min_on_s - kShortEventToleranceS;
+}
+
+EngineStates BuildEngineStates(const std::vector<StepInput>& steps, double min_on_s) {
+  EngineStates es;
+  if (min_on_s > 0) {
+    for (size_t first = 0; first < steps.size(); ++first) {
+      int j = 0;
+      for (size_t t = first; t < steps.size() && EventShort(steps, first, t, min_on_s); ++t) ++j;
+      es.locked = std::max(es.locked, j);
+    }
+  }
+  const int count = es.count();
+  es.next_on.assign(steps.size() * static_cast<size_t>(count), es.free_on());
+  for (size_t t = 0; t < steps.size(); ++t) {
+    for (int e = 0; e < es.free_on(); ++e) {
+      // State e at step t's start: the event began e steps before (a state that cannot
+      // occur this early stays free).
+      if (static_cast<size_t>(e) > t) continue;
+      if (EventShort(steps, t - static_cast<size_t>(e), t, min_on_s)) {
+        es.next_on[t * static_cast<size_t>(count) + static_cast<size_t>(e)] = e + 1;
+      }
+    }
+  }
+  return es;
 }
 
 // The SOC grid's extent: k_down points below the initial SOC and k_up above, soc_step apart,
@@ -225,21 +269,22 @@ struct ValueFunction {
 // penalties and V at b'. A boundary at or below the grid's lowest point is that point
 // (the window's lower edge), whose value the grid pass computes.
 void StepBoundaries(const Powertrain& pt, const StepInput& s, const StepCandidates& c, const DpParams& params,
-                    int gears, ValueFunction* vf, size_t t) {
-  const int slots = 2 * gears;
+                    int gears, const EngineStates& es, ValueFunction* vf, size_t t) {
+  const int states = es.count();
+  const int slots = states * gears;
   const double capacity_as = pt.vehicle().battery().capacity_as();
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<double> reach(static_cast<size_t>(slots), kInf);   // r(g', e')
   std::vector<double> reach_v(static_cast<size_t>(slots), 0.0);
   std::vector<std::pair<double, int>> order;
   for (int slot = 0; slot < slots; ++slot) {
-    const int g = slot / 2 + 1;
-    const int e = slot % 2;
+    const int g = slot / states + 1;
+    const int e = slot % states;
     if (!c.gear_ok[static_cast<size_t>(g - 1)]) continue;
     const double b_next = vf->bound[(t + 1) * static_cast<size_t>(slots) + static_cast<size_t>(slot)];
     const double v_next = vf->BoundV(t + 1, slot);
-    const int k0 = e == 1 ? c.on_begin[static_cast<size_t>(g - 1)] : 0;
-    const int k1 = e == 1 ? c.on_begin[static_cast<size_t>(g)] : c.off_count();
+    const int k0 = e > 0 ? c.on_begin[static_cast<size_t>(g - 1)] : 0;
+    const int k1 = e > 0 ? c.on_begin[static_cast<size_t>(g)] : c.off_count();
     if (k0 >= k1 || b_next == kInf || !(v_next < kInfeasibleThresholdG)) continue;
     const BatteryPoint at_next = pt.Battery(b_next, s.dt_s);
     order.clear();
@@ -297,21 +342,22 @@ void StepBoundaries(const Powertrain& pt, const StepInput& s, const StepCandidat
     }
   }
   for (int g = 1; g <= gears; ++g) {
-    for (int e = 0; e < 2; ++e) {
+    for (int e = 0; e < states; ++e) {
       double best = kInf;
       double best_v = 0.0;
+      const int on_next = es.NextOn(t, e);
       for (int g2 = std::max(1, g - 1); g2 <= std::min(gears, g + 1); ++g2) {
-        for (int e2 = 0; e2 < 2; ++e2) {
-          const size_t slot2 = static_cast<size_t>(2 * (g2 - 1) + e2);
+        for (int on = es.MayStop(e) ? 0 : 1; on < 2; ++on) {
+          const size_t slot2 = static_cast<size_t>(states * (g2 - 1) + (on == 1 ? on_next : 0));
           const double pen = (g2 == g ? 0.0 : params.shift_penalty_g) +
-                             (e2 == 1 && e == 0 ? params.engine_start_penalty_g : 0.0);
+                             (on == 1 && e == 0 ? params.engine_start_penalty_g : 0.0);
           if (reach[slot2] < best || (reach[slot2] == best && reach_v[slot2] + pen < best_v)) {
             best = reach[slot2];
             best_v = reach_v[slot2] + pen;
           }
         }
       }
-      const size_t at = t * static_cast<size_t>(slots) + static_cast<size_t>(2 * (g - 1) + e);
+      const size_t at = t * static_cast<size_t>(slots) + static_cast<size_t>(states * (g - 1) + e);
       if (best <= vf->lo) {
         vf->bound[at] = vf->lo;
         vf->bound_v[at] = std::numeric_limits<double>::quiet_NaN();
@@ -329,7 +375,7 @@ std::string StepContext(size_t t, const StepInput& s) {
 
 // The forward pass of the header comment; fills res->run, votes and objective.
 Status RunForward(const Powertrain& pt, const std::vector<StepInput>& steps, const std::vector<StepCandidates>& cands,
-                  const ValueFunction& vf, const DpParams& params, DpResult* res) {
+                  const EngineStates& es, const ValueFunction& vf, const DpParams& params, DpResult* res) {
   const Vehicle& veh = pt.vehicle();
   const int gears = veh.gear_count();
   const double m_eff = veh.effective_mass_kg();
@@ -342,7 +388,7 @@ Status RunForward(const Powertrain& pt, const std::vector<StepInput>& steps, con
 
   double soc = params.initial_soc;
   int gear = params.initial_gear;
-  bool engine_on = false;
+  int state = 0;  // engine state (EngineStates)
   size_t span = 0;
   {
     TimeSeriesRow r;
@@ -368,14 +414,15 @@ Status RunForward(const Powertrain& pt, const std::vector<StepInput>& steps, con
     int fallback_k = -1;
     int fallback_g = gear;
     int fallback_e = 0;
+    const bool engine_on = state > 0;
     for (int g2 = std::max(1, gear - 1); g2 <= std::min(gears, gear + 1); ++g2) {
       if (!c.gear_ok[static_cast<size_t>(g2 - 1)]) continue;
-      for (int e2 = 0; e2 < 2; ++e2) {
+      for (int e2 = es.MayStop(state) ? 0 : 1; e2 < 2; ++e2) {
         const int k0 = e2 == 1 ? c.on_begin[static_cast<size_t>(g2 - 1)] : 0;
         const int k1 = e2 == 1 ? c.on_begin[static_cast<size_t>(g2)] : c.off_count();
         const double pen = (g2 == gear ? 0.0 : params.shift_penalty_g) +
                            (e2 == 1 && !engine_on ? params.engine_start_penalty_g : 0.0);
-        const int slot = 2 * (g2 - 1) + e2;
+        const int slot = es.count() * (g2 - 1) + (e2 == 1 ? es.NextOn(t, state) : 0);
         for (int k = k0; k < k1; ++k) {
           const double p = c.power_w[static_cast<size_t>(k)];
           if (!Powertrain::BatteryPowerFeasible(b, p)) continue;
@@ -434,7 +481,7 @@ Status RunForward(const Powertrain& pt, const std::vector<StepInput>& steps, con
     run.timeseries.push_back(StepRow(s.t_end_s, s.v_end_mps, d, app, best_g, o));
     soc = o.soc_end;
     gear = best_g;
-    engine_on = o.mech.engine_on;
+    state = best_e == 1 ? es.NextOn(t, state) : 0;
   }
   run.summary = Summarize(run.totals, veh, params.metrics);
   run.segment_summaries.reserve(run.segment_totals.size());
@@ -463,6 +510,7 @@ Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle) {
     return Status::FieldError("/initial_gear", "must be from 1 to " + std::to_string(vehicle.gear_count()));
   }
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/max_step_s", p.max_step_s, 0, 3600, false, true));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_engine_on_s", p.min_engine_on_s, 0, 60));
   if (p.threads < 0 || p.threads > ActiveLimits().job_threads) {
     return ParameterOverLimit("/threads", "job_threads", 0, "(0 = all cores)");
   }
@@ -491,13 +539,24 @@ DpEstimate EstimateDp(const Vehicle& vehicle, const DriveCycle& cycle, const DpP
   e.soc_points = span.k_down + span.k_up + 1;
   const std::vector<double>& ts = cycle.time_s();
   for (size_t i = 1; i < ts.size(); ++i) e.steps += std::max(1.0, std::ceil((ts[i] - ts[i - 1]) / params.max_step_s - 1e-9));
-  const double slots = 2.0 * vehicle.gear_count();
+  // Engine states: an upper bound on the locked ones from the shortest (sub-)step.
+  double shortest_step_s = std::numeric_limits<double>::infinity();
+  for (size_t i = 1; i < ts.size(); ++i) {
+    const double interval = ts[i] - ts[i - 1];
+    shortest_step_s = std::min(shortest_step_s, interval / std::max(1.0, std::ceil(interval / params.max_step_s - 1e-9)));
+  }
+  const double locked = params.min_engine_on_s > 0 && shortest_step_s > 0 && std::isfinite(shortest_step_s)
+                            ? std::ceil(params.min_engine_on_s / shortest_step_s)
+                            : 0.0;
+  const double slots = (locked + 2.0) * vehicle.gear_count();
   const double candidates_per_step = (vehicle.gear_count() + 1.0) * (params.motor_torque_levels + 2.0);
+  // Each engine-on candidate is interpolated in every engine-on state of the next step.
+  const double lookups_per_step = (vehicle.gear_count() * (locked + 1.0) + 1.0) * (params.motor_torque_levels + 2.0);
   e.memory_bytes = (e.steps + 1) * slots * e.soc_points * sizeof(float) +       // value function
                    (e.steps + 1) * slots * 2 * sizeof(double) +                   // boundaries
                    e.steps * (candidates_per_step * 3 * sizeof(double) +          // candidates
                               sizeof(StepCandidates) + sizeof(StepInput) + (slots + 1) * sizeof(int));
-  e.evaluations = e.steps * e.soc_points * candidates_per_step;
+  e.evaluations = e.steps * e.soc_points * lookups_per_step;
   return e;
 }
 
@@ -521,7 +580,10 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
   // intervals divided by max_step_s).
   HEVCAL_RETURN_IF_ERROR(CheckDpSize(veh, cycle, params));
   const int gears = veh.gear_count();
-  const int slots = 2 * gears;  // slot (g, e) = 2·(g − 1) + e
+  const std::vector<StepInput> steps = BuildSteps(cycle, params.max_step_s);
+  const EngineStates es = BuildEngineStates(steps, params.min_engine_on_s);
+  const int states = es.count();
+  const int slots = states * gears;  // slot (g, e) = states·(g − 1) + e
 
   // SOC grid anchored at the initial SOC.
   const double s0 = params.initial_soc;
@@ -535,7 +597,6 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
   const double soc_lo = soc_grid.front();
   const double inv_step = 1.0 / step;
 
-  const std::vector<StepInput> steps = BuildSteps(cycle, params.max_step_s);
   const size_t nsteps = steps.size();
   const size_t layer = static_cast<size_t>(slots) * static_cast<size_t>(n);
   const long long value_bytes = static_cast<long long>((nsteps + 1) * layer * sizeof(float));
@@ -673,7 +734,7 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
     const int m = i1 - i0;
     std::vector<double> q(static_cast<size_t>(slots) * static_cast<size_t>(m));
     std::vector<BatteryPoint> bp(static_cast<size_t>(m));
-    std::vector<double> x_off(static_cast<size_t>(m));
+    std::vector<double> x_next(static_cast<size_t>(m));
     double bp_dt = -1.0;
     long long local_evals = 0;
     for (size_t tt = nsteps; tt-- > 0;) {
@@ -685,64 +746,69 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
       }
       const double dt = s.dt_s;
       const StepCandidates& c = cands[tt];
-      if (w == 0) StepBoundaries(pt, s, c, params, gears, &vf, tt);
+      if (w == 0) StepBoundaries(pt, s, c, params, gears, es, &vf, tt);
       std::fill(q.begin(), q.end(), kDpInfeasibleG);
-      // Engine off: SOC' is the same in every gear; only V_{t+1} differs.
-      for (int k = 0; k < c.off_count(); ++k) {
-        const double p = c.power_w[static_cast<size_t>(k)];
-        const double f = c.fuel_g[static_cast<size_t>(k)];
+      // x_next: the grid coordinate every SOC point of the share reaches with battery power
+      // p (−1e9, below any boundary, where the battery cannot deliver it); relax: Q of one
+      // next slot from those, at stage fuel f.
+      auto next_soc = [&](double p) {
         for (int i = 0; i < m; ++i) {
           const BatteryPoint& b = bp[static_cast<size_t>(i)];
-          x_off[static_cast<size_t>(i)] =
+          x_next[static_cast<size_t>(i)] =
               Powertrain::BatteryPowerFeasible(b, p) ? (pt.SocAfter(b, p, dt) - soc_lo) * inv_step : -1e9;
         }
-        local_evals += m;
-        for (int g = 1; g <= gears; ++g) {
-          if (!c.gear_ok[static_cast<size_t>(g - 1)]) continue;
-          const int slot = 2 * (g - 1);
-          const float* v = vf.Layer(tt + 1, slot);
-          const double bx = vf.BoundX(tt + 1, slot);
-          const double bv = vf.BoundV(tt + 1, slot);
-          double* qq = &q[static_cast<size_t>(slot) * static_cast<size_t>(m)];
-          for (int i = 0; i < m; ++i) {
-            const double val = Interpolate(v, x_off[static_cast<size_t>(i)], n, bx, bv);
-            if (val < kInfeasibleThresholdG) qq[i] = std::min(qq[i], f + val);
-          }
-        }
-      }
-      // Engine on, gear by gear.
-      for (int g = 1; g <= gears; ++g) {
-        const int slot = 2 * (g - 1) + 1;
+      };
+      auto relax = [&](int slot, double f) {
         const float* v = vf.Layer(tt + 1, slot);
         const double bx = vf.BoundX(tt + 1, slot);
         const double bv = vf.BoundV(tt + 1, slot);
         double* qq = &q[static_cast<size_t>(slot) * static_cast<size_t>(m)];
+        for (int i = 0; i < m; ++i) {
+          const double val = Interpolate(v, x_next[static_cast<size_t>(i)], n, bx, bv);
+          if (val < kInfeasibleThresholdG) qq[i] = std::min(qq[i], f + val);
+        }
+      };
+      // Engine off: SOC' is the same in every gear; only V_{t+1} differs.
+      for (int k = 0; k < c.off_count(); ++k) {
+        const double p = c.power_w[static_cast<size_t>(k)];
+        const double f = c.fuel_g[static_cast<size_t>(k)];
+        next_soc(p);
+        local_evals += m;
+        for (int g = 1; g <= gears; ++g) {
+          if (c.gear_ok[static_cast<size_t>(g - 1)]) relax(states * (g - 1), f);
+        }
+      }
+      // Engine on, gear by gear, into each engine-on state of step t+1 (one without a
+      // minimum on-time; with it the locked states and the free one).
+      for (int g = 1; g <= gears; ++g) {
         for (int k = c.on_begin[static_cast<size_t>(g - 1)]; k < c.on_begin[static_cast<size_t>(g)]; ++k) {
           const double p = c.power_w[static_cast<size_t>(k)];
           const double f = c.fuel_g[static_cast<size_t>(k)];
-          for (int i = 0; i < m; ++i) {
-            const BatteryPoint& b = bp[static_cast<size_t>(i)];
-            if (!Powertrain::BatteryPowerFeasible(b, p)) continue;
-            const double val = Interpolate(v, (pt.SocAfter(b, p, dt) - soc_lo) * inv_step, n, bx, bv);
-            if (val < kInfeasibleThresholdG) qq[i] = std::min(qq[i], f + val);
-          }
+          next_soc(p);
+          for (int e = 1; e < states; ++e) relax(states * (g - 1) + e, f);
           local_evals += m;
         }
       }
-      // V_t: the best next gear (hold, ±1) and engine state, with their penalties.
+      // V_t: the best next gear (hold, ±1) and engine state, with their penalties; a
+      // locked engine-on state cannot stop.
       for (int g = 1; g <= gears; ++g) {
-        for (int e = 0; e < 2; ++e) {
-          float* out = vf.v + (tt * static_cast<size_t>(slots) + static_cast<size_t>(2 * (g - 1) + e)) *
+        for (int e = 0; e < states; ++e) {
+          float* out = vf.v + (tt * static_cast<size_t>(slots) + static_cast<size_t>(states * (g - 1) + e)) *
                                   static_cast<size_t>(n) + static_cast<size_t>(i0);
+          const int on_next = es.NextOn(tt, e);
+          const double start = e == 0 ? params.engine_start_penalty_g : 0.0;
+          const bool may_stop = es.MayStop(e);
           for (int i = 0; i < m; ++i) {
             double best = kDpInfeasibleG;
             for (int g2 = std::max(1, g - 1); g2 <= std::min(gears, g + 1); ++g2) {
               const double shift = g2 == g ? 0.0 : params.shift_penalty_g;
-              for (int e2 = 0; e2 < 2; ++e2) {
-                const double val = q[static_cast<size_t>(2 * (g2 - 1) + e2) * static_cast<size_t>(m) + static_cast<size_t>(i)];
-                if (val >= kInfeasibleThresholdG) continue;
-                best = std::min(best, val + shift + (e2 == 1 && e == 0 ? params.engine_start_penalty_g : 0.0));
+              const size_t base = static_cast<size_t>(states * (g2 - 1));
+              if (may_stop) {
+                const double off = q[base * static_cast<size_t>(m) + static_cast<size_t>(i)];
+                if (off < kInfeasibleThresholdG) best = std::min(best, off + shift);
               }
+              const double on = q[(base + static_cast<size_t>(on_next)) * static_cast<size_t>(m) + static_cast<size_t>(i)];
+              if (on < kInfeasibleThresholdG) best = std::min(best, on + shift + start);
             }
             out[i] = static_cast<float>(best);
           }
@@ -765,7 +831,7 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
   res.memory_bytes = value_bytes + candidates * static_cast<long long>(3 * sizeof(double)) +
                      static_cast<long long>(2 * vf.bound.size() * sizeof(double));
 
-  const int start_slot = 2 * (params.initial_gear - 1);
+  const int start_slot = states * (params.initial_gear - 1);
   res.value_estimate_g = vf.At(0, start_slot, s0);
   if (res.value_estimate_g >= kInfeasibleThresholdG) {
     std::string where;
@@ -784,7 +850,7 @@ Result<DpResult> SolveDp(const Powertrain& pt, const DriveCycle& cycle, const Dp
   }
 
   // Forward: the optimal trajectory from the exact initial SOC, through the shared step.
-  HEVCAL_RETURN_IF_ERROR(RunForward(pt, steps, cands, vf, params, &res));
+  HEVCAL_RETURN_IF_ERROR(RunForward(pt, steps, cands, es, vf, params, &res));
   report(1.0);
   return res;
 }

@@ -4,7 +4,8 @@
 //
 // Problem. Time = the cycle's steps (sub-stepped like the simulator: at most max_step_s,
 // trace interpolated linearly); the vehicle follows the trace exactly. State before step t:
-// SOC (on a grid), the gear and the engine state of step t−1. Control for step t: the gear
+// SOC (on a grid), the gear and the engine state of step t−1 (with min_engine_on_s, also
+// how long the engine has been on; below). Control for step t: the gear
 // (hold, one up, one down), the engine on or off, the motor torque on a grid. Stage cost:
 // fuel mass ṁ_f·dt + shift_penalty_g per gear change + engine_start_penalty_g per off→on.
 // Every operating point is evaluated by the shared powertrain step
@@ -26,8 +27,20 @@
 //   transmission can follow; at standstill every gear is allowed.
 // - The initial state is initial_gear with the engine off (as the simulator starts).
 // - The engine on/off dwell and the minimum time in gear of the rule-based controller are
-//   not constraints here; the shift and start penalties price chattering instead.
+//   not constraints by default; the shift and start penalties price chattering instead.
 //   Defaults 0.05 g per shift and 0.2 g per start (roughly the fuel of a start).
+// - min_engine_on_s > 0 makes the driveability line a constraint: every engine-on event
+//   (start to stop) lasts at least that long, in time (sub-steps summed), with the
+//   metrics' tolerance (an event is short below min_engine_on_s − 1e-9 s, core/metrics.h);
+//   an event still running when the cycle ends is not held to it, as the metrics do not
+//   count it. The engine state then has 2 + L values per gear: off, on and L steps into an
+//   event that is still shorter than the minimum (L the most steps any such event can
+//   span: 4 for 5 s at 1-s steps), and on and free to stop; a start enters the first
+//   locked state (or the free one when its step alone is long enough), a locked state
+//   moves to the next or to free and cannot stop. Memory and time grow by about (2 + L)/2
+//   (eec2 on the demo: 213 MB, 1.6 s instead of 74 MB, 0.5 s). It prices the line at the
+//   optimum: on the demo's eec2 from 35 % the held optimum burns 0.35 % more, with no
+//   engine-on event under 5 s where the free one has 54.
 //
 // SOC grid and boundaries. Points soc_step apart (default 0.1 %), anchored at the initial
 // SOC (which is a grid point), over [SOC_0 − soc_window, SOC_0 + soc_window] (default
@@ -77,7 +90,8 @@
 //
 // Algorithm (backward, then forward). For each step t from the last down, with
 // Q_t(s, g', e') = min over T_m [fuel(t, g', T_m, e')·dt + V_{t+1}(SOC'(s, P_batt), g', e')]
-// V_t(s, g, e) = min over g' ∈ {g−1, g, g+1}, e' [Q_t(s, g', e') + penalties(g→g', e→e')].
+// V_t(s, g, e) = min over g' ∈ {g−1, g, g+1}, e' [Q_t(s, g', e') + penalties(g→g', e→e')]
+// (e' over the states e may move to: off or the engine-on state that follows e).
 // The mechanical part of every candidate (fuel, battery terminal power) does not depend
 // on SOC and is computed once per step before the backward pass (in parallel over steps);
 // only the battery current and so SOC' is evaluated per grid point. The backward pass
@@ -97,7 +111,7 @@
 // (0..1) is reported from the calling thread; the cancel flag is polled every 16 steps.
 //
 // Memory: the value function of every step is kept for the forward pass, as float:
-// (steps + 1) · 2K · soc_points · 4 bytes (eec, 301 points, 8 gears: 36 MB), plus the
+// (steps + 1) · (2 + L)·K · soc_points · 4 bytes (eec, 301 points, 8 gears, L = 0: 36 MB), plus the
 // candidates (24 bytes each, ≈ 50 per step) and the boundaries (16 bytes per step and
 // state). Before anything is allocated, EstimateDp bounds the run from the params, the
 // vehicle and the cycle's times (upper bounds: every gear's full torque grid counted), and
@@ -145,6 +159,8 @@ struct DpParams {
                                          // initial SOC [final_soc_min_pct]
   int initial_gear = 1;                  // [initial_gear]
   double max_step_s = 1.0;               // longer cycle steps are sub-stepped [max_step_s]
+  double min_engine_on_s = 0.0;          // every engine-on event lasts this long, s, 0..60;
+                                         // 0 = no such constraint [min_engine_on_s]
   int threads = 0;                       // threads, 0..job_threads (core/limits.h); 0 = all cores
   MetricsParams metrics;
   std::vector<SegmentSpan> segments;     // composites, as SimulationOptions::segments

@@ -132,7 +132,7 @@ void RegisterJobRoutes(http::Router& router, const ApiServices& services) {
       "timeseries} -> result {run_id, summary}; sweep {vehicle?, calibrations[], cycles[], "
       "initial_soc_pct (number or array), reference} -> result {table, csv}; dp {vehicle?, cycle, "
       "initial_soc_pct, params (DP params: soc_step_pct, soc_window_pct, motor_torque_levels, "
-      "shift_penalty_g, engine_start_penalty_g, final_soc_min_pct, schedule), calibration? (its gap to the "
+      "shift_penalty_g, engine_start_penalty_g, final_soc_min_pct, min_engine_on_s, schedule), calibration? (its gap to the "
       "optimum), derived_calibration? (name: the DP-derived schedule stored as its next version), note} -> "
       "result {summary (fuel_g, initial_soc_pct, final_soc_pct, ..., dp), calibration?, derived?}; optimize "
       "{vehicle?, calibration (the start), cycles[], initial_soc_pct, options (algorithm, max_evaluations, "

@@ -57,7 +57,7 @@ constexpr Command kCommands[] = {
     {"dp",
      "dp --vehicle VEHICLE.json --cycle CYCLE [--initial-soc-pct 35] [--params DP_PARAMS.json] "
      "[--soc-step-pct 0.1] [--soc-window-pct 15] [--torque-levels 41] [--shift-penalty-g G] [--start-penalty-g G] "
-     "[--final-soc-min-pct P] [--threads N] [--cycles-dir DIR] --out DP.json [--timeseries TS.csv] "
+     "[--final-soc-min-pct P] [--min-engine-on-s S] [--threads N] [--cycles-dir DIR] --out DP.json [--timeseries TS.csv] "
      "[--schedule-out SCHEDULE.json [--soc-dependent-schedule] [--calibration CALIBRATION.json]]",
      "dynamic-programming optimum of a cycle (the best fuel the model allows) and the DP-derived schedule",
      RunDpCommand},

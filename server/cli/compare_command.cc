@@ -19,7 +19,8 @@ constexpr std::string_view kWhere = "hevcal compare";
 constexpr const char* kUsage =
     "hevcal compare --vehicle VEHICLE.json [--strategies cost,ecms,aecms] [--schedules eq12-2d,eq12-3d,dp-2d] "
     "[--calibrations NAME=CAL.json[,...]] [--cycles eec2,udds,hwfet,us06,sc03,nycc] [--initial-soc-pct 30,35,40] "
-    "[--dp-cycles udds,hwfet,us06,eec2] [--soc-target-pct 35] [--threads N] [--cycles-dir DIR] [--out TABLE.json] "
+    "[--dp-cycles udds,hwfet,us06,eec2] [--dp-min-engine-on-s S] [--soc-target-pct 35] [--threads N] [--cycles-dir DIR] "
+    "[--out TABLE.json] "
     "[--csv TABLE.csv]";
 
 int Fail(const Status& s, std::ostream& err) { return ReportStatus(s, err); }
@@ -45,7 +46,7 @@ int RunCompareCommand(const std::vector<std::string>& argv, std::ostream& out, s
     return kExitOk;
   }
   auto args = Args::Parse(argv, {"vehicle", "strategies", "schedules", "calibrations", "cycles", "initial-soc-pct",
-                                 "dp-cycles", "soc-target-pct", "threads", "cycles-dir", "out", "csv"});
+                                 "dp-cycles", "dp-min-engine-on-s", "soc-target-pct", "threads", "cycles-dir", "out", "csv"});
   if (!args.ok()) return Usage(args.status().message(), err);
   if (!args->positional().empty()) return Usage("unexpected argument " + args->positional().front(), err);
   if (!args->Has("vehicle")) return Usage(std::string("--vehicle is required (") + kUsage + ")", err);
@@ -64,6 +65,9 @@ int RunCompareCommand(const std::vector<std::string>& argv, std::ostream& out, s
     if (**threads < 1 || **threads > 256) return Usage("--threads must be from 1 to 256", err);
     spec.threads = static_cast<int>(**threads);
   }
+  auto min_on = args->GetDouble("dp-min-engine-on-s");
+  if (!min_on.ok()) return Usage(min_on.status().message(), err);
+  if (*min_on && !(**min_on >= 0 && **min_on <= 60)) return Usage("--dp-min-engine-on-s must be from 0 to 60", err);
   const std::vector<std::string> strategies = SplitCommaList(args->GetOr("strategies", "cost,ecms,aecms"));
   const std::vector<std::string> schedules = SplitCommaList(args->GetOr("schedules", "eq12-2d,eq12-3d,dp-2d"));
   if (const Status s = optimize::CheckStrategiesAndSchedules(strategies, schedules); !s.ok()) {
@@ -91,6 +95,9 @@ int RunCompareCommand(const std::vector<std::string>& argv, std::ostream& out, s
     if (!v.ok()) return Fail(v.status(), err);
     votes = std::move(v).value();
   }
+  // The rows' optimum keeps the driveability line when asked; the dp-* schedules' votes
+  // above come from the free one, as in calibrate.
+  if (*min_on) spec.dp.min_engine_on_s = **min_on;
   auto entries = optimize::StrategyScheduleEntries(**vehicle, strategies, schedules, spec.soc_target, votes);
   if (!entries.ok()) return Fail(entries.status().WithContext(std::string(kWhere)), err);
   spec.entries = std::move(entries).value();

@@ -23,7 +23,8 @@ constexpr std::string_view kWhere = "hevcal dp";
 constexpr const char* kUsage =
     "hevcal dp --vehicle VEHICLE.json --cycle CYCLE [--initial-soc-pct 35] [--cycles-dir DIR] "
     "[--params DP_PARAMS.json] [--soc-step-pct 0.1] [--soc-window-pct 15] [--torque-levels 41] "
-    "[--shift-penalty-g 0.05] [--start-penalty-g 0.2] [--final-soc-min-pct P] [--threads N] --out DP.json "
+    "[--shift-penalty-g 0.05] [--start-penalty-g 0.2] [--final-soc-min-pct P] [--min-engine-on-s S] [--threads N] "
+    "--out DP.json "
     "[--timeseries TS.csv] [--schedule-out SCHEDULE.json [--soc-dependent-schedule] [--calibration CALIBRATION.json]] "
     "[--gap-decomposition --calibration CALIBRATION.json]";
 
@@ -45,6 +46,8 @@ Status ApplyFlags(const Args& args, codec::DpOptions* o) {
   if (start) p.engine_start_penalty_g = *start;
   HEVCAL_ASSIGN_OR_RETURN(auto final_soc, args.GetDouble("final-soc-min-pct"));
   if (final_soc) p.final_soc_min = units::PctToFraction(*final_soc);
+  HEVCAL_ASSIGN_OR_RETURN(auto min_on, args.GetDouble("min-engine-on-s"));
+  if (min_on) p.min_engine_on_s = *min_on;
   HEVCAL_ASSIGN_OR_RETURN(auto threads, args.GetInt("threads"));
   if (threads) p.threads = static_cast<int>(std::clamp<long long>(*threads, -1, 1024));
   if (args.Has("soc-dependent-schedule") && o->schedule.soc_layers.empty()) {
@@ -62,6 +65,7 @@ std::string FlagFor(const std::string& pointer) {
   if (pointer == "/shift_penalty_g") return "--shift-penalty-g";
   if (pointer == "/engine_start_penalty_g") return "--start-penalty-g";
   if (pointer == "/final_soc_min_pct") return "--final-soc-min-pct";
+  if (pointer == "/min_engine_on_s") return "--min-engine-on-s";
   if (pointer == "/threads") return "--threads";
   return pointer;
 }
@@ -76,7 +80,7 @@ int RunDpCommand(const std::vector<std::string>& argv, std::ostream& out, std::o
   auto args = Args::Parse(argv,
                           {"vehicle", "cycle", "initial-soc-pct", "cycles-dir", "params", "soc-step-pct",
                            "soc-window-pct", "torque-levels", "shift-penalty-g", "start-penalty-g",
-                           "final-soc-min-pct", "threads", "out", "timeseries", "schedule-out", "calibration"},
+                           "final-soc-min-pct", "min-engine-on-s", "threads", "out", "timeseries", "schedule-out", "calibration"},
                           {"soc-dependent-schedule", "gap-decomposition"});
   if (!args.ok()) return Usage(args.status().message(), err);
   if (!args->positional().empty()) return Usage("unexpected argument " + args->positional().front(), err);

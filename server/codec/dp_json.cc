@@ -50,6 +50,7 @@ Result<DpOptions> DpOptionsFromJson(const Json& j, const Vehicle& vehicle, const
   if (auto v = r.OptNumber("final_soc_min_pct")) p.final_soc_min = units::PctToFraction(*v);
   p.initial_gear = r.OptInteger("initial_gear").value_or(p.initial_gear);
   p.max_step_s = r.NumberOr("max_step_s", p.max_step_s);
+  p.min_engine_on_s = r.NumberOr("min_engine_on_s", p.min_engine_on_s);
   p.threads = r.OptInteger("threads").value_or(p.threads);
   r.Object("schedule", false, [&](ObjectReader& s) { ReadSchedule(s, &o.schedule); });
   HEVCAL_RETURN_IF_ERROR(r.Finish());
@@ -72,6 +73,7 @@ Json DpOptionsToJson(const DpOptions& o) {
             {"initial_gear", p.initial_gear},
             {"max_step_s", p.max_step_s},
             {"threads", p.threads}};
+  if (p.min_engine_on_s > 0) j["min_engine_on_s"] = p.min_engine_on_s;
   if (p.final_soc_min) j["final_soc_min_pct"] = RoundSignificant(units::FractionToPct(*p.final_soc_min));
   const DpScheduleParams& s = o.schedule;
   Json sj = {{"soc_dependent", !s.soc_layers.empty()},
@@ -103,6 +105,7 @@ Json DpResultToJson(const DpResult& r, const DpParams& params, const Vehicle& ve
              {"motor_torque_levels", params.motor_torque_levels},
              {"shift_penalty_g", params.shift_penalty_g},
              {"engine_start_penalty_g", params.engine_start_penalty_g},
+             {"min_engine_on_s", params.min_engine_on_s},
              {"steps", r.steps},
              {"candidates", r.candidates},
              {"evaluations", r.evaluations},
@@ -117,7 +120,7 @@ Json DpResultSchema() {
   Json schema = SimulationSummarySchema();
   Json dp = Json{{"type", "object"}, {"properties", Json::object()}};
   for (const char* name : {"objective_g", "value_estimate_g", "soc_corrected_fuel_g", "final_soc_min_pct", "soc_min_pct",
-                           "soc_max_pct", "soc_step_pct", "shift_penalty_g", "engine_start_penalty_g", "memory_mib",
+                           "soc_max_pct", "soc_step_pct", "shift_penalty_g", "engine_start_penalty_g", "min_engine_on_s", "memory_mib",
                            "elapsed_s"}) {
     dp["properties"][name] = Json{{"type", "number"}};
   }

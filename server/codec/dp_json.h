@@ -4,7 +4,7 @@
 // DP params JSON, every field optional (defaults of DpParams / DpScheduleParams):
 //   {"soc_step_pct": 0.1, "soc_window_pct": 15, "motor_torque_levels": 41,
 //    "shift_penalty_g": 0.05, "engine_start_penalty_g": 0.2, "final_soc_min_pct": 35,
-//    "initial_gear": 1, "max_step_s": 1, "threads": 0,
+//    "initial_gear": 1, "max_step_s": 1, "min_engine_on_s": 0, "threads": 0,
 //    "schedule": {"soc_dependent": false, "soc_pct": [30, 32, 34, 35, 36, 38, 40],
 //                 "soc_target_pct": 35, "hysteresis_kph": 5, "neighbour_weight": 0.5,
 //                 "ev_vote_weight": 0, "app_pct": [...], "speed_kph": [...]}}
@@ -18,7 +18,7 @@
 // composites) with "strategy": "dp" and a "dp" object:
 //   {"objective_g", "value_estimate_g", "final_soc_min_pct", "soc_min_pct", "soc_max_pct",
 //    "soc_points", "soc_step_pct", "gears", "motor_torque_levels", "shift_penalty_g",
-//    "engine_start_penalty_g", "steps", "candidates", "evaluations", "memory_mib",
+//    "engine_start_penalty_g", "min_engine_on_s", "steps", "candidates", "evaluations", "memory_mib",
 //    "threads", "forward_fallback_steps", "soc_corrected_fuel_g", "elapsed_s"}
 //
 // Gap decomposition JSON (core/comparison.h DecomposeCalibrationGap):

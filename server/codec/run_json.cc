@@ -377,6 +377,7 @@ Json ComparisonTableToJson(const ComparisonTable& t, double soc_target, double s
           {"soc_target_pct", Num(units::FractionToPct(soc_target))},
           {"soc_band_pct", Num(units::FractionToPct(soc_band))},
           {"dp_solves", t.dp_solves},
+          {"dp_min_engine_on_s", t.dp_min_engine_on_s},
           {"columns", std::move(columns)},
           {"rows", std::move(rows)}};
 }

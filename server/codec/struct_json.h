@@ -210,6 +210,16 @@ inline ValueType<double> OpenIntervalType(double lo, double hi, std::string mess
           Json{{"type", "number"}, {"exclusiveMinimum", lo}, {"exclusiveMaximum", hi}}};
 }
 
+// A number in the closed interval [lo, hi].
+inline ValueType<double> ClosedIntervalType(double lo, double hi, std::string message) {
+  return {[lo, hi, message](const Json& v, const std::string& p, double& out) {
+            if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= hi)) return Status::FieldError(p, message);
+            out = v.get<double>();
+            return Status::Ok();
+          },
+          [](const double& v) { return Json(v); }, Json{{"type", "number"}, {"minimum", lo}, {"maximum", hi}}};
+}
+
 // A number >= lo.
 inline ValueType<double> AtLeastType(double lo, std::string message) {
   return {[lo, message](const Json& v, const std::string& p, double& out) {

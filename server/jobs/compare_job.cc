@@ -9,7 +9,8 @@
 //           "cycles": [CYCLE, ...] (default eec2, udds, hwfet, us06, sc03, nycc),
 //           "initial_soc_pct": [30, 35, 40] (default), "dp_cycles": [CYCLE, ...] (the DP
 //           runs the dp-* schedules are derived from; default udds, hwfet, us06, eec2),
-//           "soc_target_pct": 35, "threads": 1}
+//           "soc_target_pct": 35, "dp_min_engine_on_s": 0 (the rows' DP held to engine-on
+//           events of at least this many seconds, core/dp.h; 0 = free), "threads": 1}
 // Inputs:  {"vehicle", "calibrations", "cycles", "dp_cycles", "initial_soc_pct"}
 // Result:  {"table": {comparison table JSON, codec/run_json.h: "rows" with strategy,
 //           schedule, cycle, initial SOC, fuel, SOC-corrected fuel, final SOC, DP fuel, the
@@ -73,6 +74,7 @@ struct CompareRequest : JobRequest {
   std::vector<double> initial_soc_pct = {30.0, 35.0, 40.0};
   std::vector<VersionReference> dp_cycles = Names({"udds", "hwfet", "us06", "eec2"});
   double soc_target_pct = 35.0;
+  double dp_min_engine_on_s = 0.0;
   std::int64_t threads = 1;
 };
 
@@ -116,6 +118,9 @@ const StructCodec<CompareRequest>& RequestFields() {
         .Member("soc_target_pct", &CompareRequest::soc_target_pct,
                 codec::OpenIntervalType(0, 100, "expected a number between 0 and 100 (exclusive)"), Optional(),
                 "the charge-sustaining target, %; default 35")
+        .Member("dp_min_engine_on_s", &CompareRequest::dp_min_engine_on_s,
+                codec::ClosedIntervalType(0, 60, "expected a number of seconds from 0 to 60"), Optional(),
+                "the rows' DP optimum holds every engine-on event this long (the driveability line); default 0")
         .Member("threads", &CompareRequest::threads, codec::IntegerType(1, "expected a count >= 1"), Optional(),
                 "threads of the job; default 1 (the worker's own)");
     return c;
@@ -225,6 +230,7 @@ class CompareRunner final : public TypedJobRunner<CompareRequest, CompareInputs,
                                                              spec.threads, spec.cancel));
     }
     context.ReportProgress(inputs.dp_cycles.empty() ? 0.0 : 0.1);
+    spec.dp.min_engine_on_s = request.dp_min_engine_on_s;
     HEVCAL_ASSIGN_OR_RETURN(spec.entries,
                             optimize::StrategyScheduleEntries(*vehicle->model, request.strategies, request.schedules,
                                                               spec.soc_target, votes, spec.cancel));

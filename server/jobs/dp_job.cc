@@ -124,7 +124,7 @@ const StructCodec<DpRequest>& RequestFields() {
         .Member("params", &DpRequest::params,
                 codec::ObjectType("DP params (server/codec/dp_json.h): soc_step_pct, soc_window_pct, "
                                   "motor_torque_levels, shift_penalty_g, engine_start_penalty_g, final_soc_min_pct, "
-                                  "initial_gear, max_step_s, threads, schedule"),
+                                  "initial_gear, max_step_s, min_engine_on_s, threads, schedule"),
                 "DP params; checked against the vehicle at submit");
     return c;
   }();

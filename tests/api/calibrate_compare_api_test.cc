@@ -138,6 +138,8 @@ TEST_F(CalibrateCompareApiTest, CalibrateAndCompareRequestsAreValidatedAtSubmitE
   const Json compare = {{"type", "compare"},          {"vehicle", kDemoVehicle}, {"strategies", {"cost"}},
                         {"schedules", {"eq12-2d"}},   {"cycles", {"udds-300"}},  {"initial_soc_pct", {35}}};
   EXPECT_EQ(Pointers(with(compare, "strategies", {"cost", "x", "cost"})), (V{"/strategies/1", "/strategies/2"}));
+  EXPECT_EQ(Pointers(with(compare, "dp_min_engine_on_s", 61)), V{"/dp_min_engine_on_s"});
+  EXPECT_EQ(Pointers(with(compare, "dp_min_engine_on_s", "5")), V{"/dp_min_engine_on_s"});
   EXPECT_EQ(Pointers(with(compare, "schedules", {"own"})), V{"/schedules/0"});
   EXPECT_EQ(Pointers(with(compare, "strategies", Json::array())), V{"/strategies"});
   EXPECT_EQ(Pointers(with(compare, "calibrations", {"nope"})), V{"/calibrations/0"});

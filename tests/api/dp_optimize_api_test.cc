@@ -119,6 +119,18 @@ TEST_F(DpOptimizeApiTest, ADpJobSplitsACalibrationsGapIntoItsGearsAndItsTorqueSp
   EXPECT_EQ(job["progress"], 1.0);
 }
 
+TEST_F(DpOptimizeApiTest, ADpJobHeldToAMinimumEngineOnTimeHasNoShortEvent) {
+  Json params = kSmallDp;
+  params["min_engine_on_s"] = 5;
+  const std::int64_t id =
+      SubmitJob(server(), {{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "udds"}, {"params", params}});
+  const Json job = WaitForJob(server(), id);
+  ASSERT_EQ(job["status"], "succeeded") << job.dump();
+  EXPECT_EQ(job["result"]["summary"]["short_engine_on_events"], 0) << job["result"]["summary"].dump();
+  EXPECT_EQ(job["result"]["summary"]["dp"]["min_engine_on_s"], 5.0);
+  EXPECT_GT(job["result"]["summary"]["engine_starts"].get<int>(), 0);
+}
+
 TEST_F(DpOptimizeApiTest, ADpJobKeepsItsOptimalTrajectoryAndItsOperatingPoints) {
   const std::int64_t id =
       SubmitJob(server(), {{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "udds"}, {"params", kSmallDp}});
@@ -184,6 +196,8 @@ TEST_F(DpOptimizeApiTest, DpAndOptimizeRequestsAreValidatedAtSubmit) {
   EXPECT_EQ(pointer({{"type", "dp"}, {"calibration", "cal"}, {"cycle", "udds"}, {"gap_decomposition", true},
                      {"params", {{"final_soc_min_pct", 35}}}}),
             "/params/final_soc_min_pct");
+  EXPECT_EQ(pointer({{"type", "dp"}, {"vehicle", kDemoVehicle}, {"cycle", "udds"}, {"params", {{"min_engine_on_s", -1}}}}),
+            "/params/min_engine_on_s");
   EXPECT_EQ(pointer({{"type", "optimize"}, {"calibration", "cal"}}), "/cycles");
   EXPECT_EQ(pointer({{"type", "optimize"}, {"calibration", "cal"}, {"cycles", {"udds"}},
                      {"options", {{"algorithm", "simplex"}}}}),

@@ -114,6 +114,29 @@ TEST_F(CalibrateCommands, CompareWritesOneRowPerStrategyScheduleCycleAndSoc) {
   EXPECT_EQ(std::count(lines.begin(), lines.end(), '\n'), 4);
 }
 
+TEST_F(CalibrateCommands, CompareHoldsTheRowsOptimumToTheDriveabilityLineWhenAsked) {
+  const std::vector<std::string> base = {"--vehicle", compact_, "--strategies", "aecms", "--schedules", "eq12-2d",
+                                         "--cycles", "udds", "--initial-soc-pct", "35"};
+  std::vector<std::string> free = base;
+  free.insert(free.end(), {"--out", Path("free.json")});
+  ASSERT_EQ(Compare(free), 0) << err_.str();
+  std::vector<std::string> held = base;
+  held.insert(held.end(), {"--dp-min-engine-on-s", "5", "--out", Path("held.json")});
+  ASSERT_EQ(Compare(held), 0) << err_.str();
+  const Json f = Json::parse(testing::ReadFile(Path("free.json")));
+  const Json h = Json::parse(testing::ReadFile(Path("held.json")));
+  EXPECT_EQ(f["dp_min_engine_on_s"], 0.0);
+  EXPECT_EQ(h["dp_min_engine_on_s"], 5.0);
+  // The same run, another optimum: the free DP's short engine-on events are not allowed.
+  EXPECT_EQ(h["rows"][0]["fuel_g"], f["rows"][0]["fuel_g"]);
+  EXPECT_NE(h["rows"][0]["dp_same_end_soc_fuel_g"], f["rows"][0]["dp_same_end_soc_fuel_g"]);
+  std::vector<std::string> bad = base;
+  bad.insert(bad.end(), {"--dp-min-engine-on-s", "61", "--out", Path("bad.json")});
+  EXPECT_EQ(Compare(bad), kExitBadInput);
+  EXPECT_EQ(OneLine(), "hevcal compare: --dp-min-engine-on-s must be from 0 to 60\n");
+  EXPECT_FALSE(std::filesystem::exists(Path("bad.json")));
+}
+
 TEST_F(CalibrateCommands, BadInputIsOneLineWithExit2) {
   EXPECT_EQ(Calibrate({"--vehicle", compact_, "--strategy", "fuzzy", "--out", Path("c.json")}), kExitBadInput);
   EXPECT_EQ(OneLine(), "hevcal calibrate: --strategy: must be aecms, ecms or cost, got 'fuzzy'\n");

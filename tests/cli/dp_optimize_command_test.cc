@@ -121,6 +121,34 @@ TEST_F(DpOptimizeCommands, DpReadsItsParamsFileAndTheFlagsOverrideIt) {
   EXPECT_EQ(s["soc_pct"], Json::parse("[33, 35, 37]"));
 }
 
+TEST_F(DpOptimizeCommands, DpHoldsEveryEngineOnEventToTheMinimumFromTheFlagOrTheParamsFile) {
+  ASSERT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "udds", "--soc-step-pct", "0.2", "--soc-window-pct", "6",
+                "--out", Path("free.json")}),
+            0)
+      << err_.str();
+  ASSERT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "udds", "--soc-step-pct", "0.2", "--soc-window-pct", "6",
+                "--min-engine-on-s", "5", "--out", Path("held.json")}),
+            0)
+      << err_.str();
+  const Json free = Json::parse(testing::ReadFile(Path("free.json")));
+  const Json held = Json::parse(testing::ReadFile(Path("held.json")));
+  EXPECT_GT(free["short_engine_on_events"].get<int>(), 0);
+  EXPECT_EQ(free["dp"]["min_engine_on_s"], 0.0);
+  EXPECT_EQ(held["short_engine_on_events"], 0);
+  EXPECT_EQ(held["dp"]["min_engine_on_s"], 5.0);
+  EXPECT_GE(held["dp"]["value_estimate_g"].get<double>(), free["dp"]["value_estimate_g"].get<double>() - 1e-9);
+  const std::string params = Write("p.json", R"({"soc_step_pct": 0.2, "soc_window_pct": 6, "min_engine_on_s": 5})");
+  ASSERT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "udds", "--params", params, "--out", Path("file.json")}), 0)
+      << err_.str();
+  EXPECT_EQ(Json::parse(testing::ReadFile(Path("file.json")))["fuel_g"], held["fuel_g"]);
+  EXPECT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "udds", "--min-engine-on-s", "-1", "--out", Path("x.json")}), 2);
+  EXPECT_EQ(OneLine().rfind("hevcal dp: --min-engine-on-s: ", 0), 0u);
+  const std::string bad = Write("bad_on.json", R"({"min_engine_on_s": 100})");
+  EXPECT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "udds", "--params", bad, "--out", Path("x.json")}), 2);
+  EXPECT_EQ(OneLine().rfind(bad + ": /min_engine_on_s: ", 0), 0u);
+  EXPECT_FALSE(fs::exists(Path("x.json")));
+}
+
 TEST_F(DpOptimizeCommands, DpBadInputIsOneLineNamingFileFieldAndReasonWithExit2) {
   const std::string params = Write("bad.json", R"({"soc_step_pct": -1})");
   EXPECT_EQ(Dp({"--vehicle", vehicle_, "--cycle", "udds", "--params", params, "--out", Path("dp.json")}), 2);

@@ -311,6 +311,81 @@ TEST(Dp, RejectsFixedGearsOutOfRangeOrOutOfOrder) {
             std::string::npos);
 }
 
+// The hand problem started at the battery's floor (soc_min = SOC_0 = 0.5): the motor may
+// not discharge there, so the engine must run on step 1. Free, it runs that one step,
+// charging 2u for the two EV steps (0.406886 g, an engine-on event of 1 s). Held to
+// events of at least 2 s, it must run steps 1 and 2: the cheapest such plan charges 2u
+// on one of them (the grid's next charge level above the u the EV step needs), ends at
+// SOC_0 + u and burns 2 · 7333.33 J of running plus 2.5 · (4000 + 1333.33) J of work =
+// 28 000 J = 0.657277 g. The event of the free DP would count as short; this one not.
+TEST(Dp, AMinimumEngineOnTimeHoldsEveryEventThatLong) {
+  VehicleSpec v = HandVehicleSpec();
+  v.battery.soc_min = 0.5;
+  const Powertrain pt = Powertrain::Create(HandVehicle(v)).value();
+  DpParams p = HandParams();
+  p.metrics.short_engine_on_s = 2.0;  // what the metrics count as short
+  const auto free = SolveDp(pt, Constant(kSpeedMps, 3), p);
+  ASSERT_TRUE(free.ok()) << free.status().ToString();
+  EXPECT_NEAR(free->run.summary.fuel_g, 17333.333333 / kLhv, 1e-9);
+  EXPECT_EQ(free->run.summary.short_engine_on_events, 1);
+  p.min_engine_on_s = 2.0;
+  const auto held = SolveDp(pt, Constant(kSpeedMps, 3), p);
+  ASSERT_TRUE(held.ok()) << held.status().ToString();
+  EXPECT_NEAR(held->run.summary.fuel_g, 28000.0 / kLhv, 1e-9);
+  EXPECT_NEAR(held->objective_g, 28000.0 / kLhv + 0.2 + 0.05, 1e-9);
+  EXPECT_NEAR(held->run.summary.final_soc, 0.5 + p.soc_step, 1e-12);
+  EXPECT_EQ(held->run.summary.short_engine_on_events, 0);
+  EXPECT_EQ(held->run.totals.engine_starts, 1);
+  const std::vector<TimeSeriesRow>& ts = held->run.timeseries;
+  ASSERT_EQ(ts.size(), 4u);
+  EXPECT_TRUE(ts[1].engine_on);
+  EXPECT_TRUE(ts[2].engine_on);
+  EXPECT_FALSE(ts[3].engine_on);
+  // The size estimate bounds what the run takes with its extra engine states.
+  EXPECT_GE(EstimateDp(pt.vehicle(), Constant(kSpeedMps, 3), p).memory_bytes, static_cast<double>(held->memory_bytes));
+  EXPECT_GT(held->memory_bytes, free->memory_bytes);
+}
+
+// Time, not steps: with half-second sub-steps the 2-s event spans four of them. Each then
+// charges j·u (the grid is u/2), so one of the four at j = 1 repays the EV second exactly:
+// 2 · 7333.33 J of running plus 2.5 · 4000 J = 24 666.67 J, ending at SOC_0.
+TEST(Dp, TheMinimumEngineOnTimeCountsSecondsOverSubSteps) {
+  VehicleSpec v = HandVehicleSpec();
+  v.battery.soc_min = 0.5;
+  const Powertrain pt = Powertrain::Create(HandVehicle(v)).value();
+  DpParams p = HandParams();
+  p.soc_step /= 2;
+  p.max_step_s = 0.5;
+  p.min_engine_on_s = 2.0;
+  p.metrics.short_engine_on_s = 2.0;
+  const auto r = SolveDp(pt, Constant(kSpeedMps, 3), p);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->steps, 6);
+  EXPECT_NEAR(r->run.summary.fuel_g, 24666.666667 / kLhv, 1e-9);
+  EXPECT_NEAR(r->run.summary.final_soc, 0.5, 1e-12);
+  EXPECT_EQ(r->run.summary.short_engine_on_events, 0);
+  EXPECT_NEAR(r->run.summary.engine_on_time_s, 2.0, 1e-9);
+}
+
+// An event still running when the cycle ends is not short (the metrics' rule), so the
+// constraint leaves a last-second start alone: with the floor below SOC_0 the free and the
+// held DP both find the 0.406886-g plan, whatever its event's position.
+TEST(Dp, AnEventRunningAtTheEndIsNotHeldToTheMinimum) {
+  const Powertrain pt = Powertrain::Create(HandVehicle()).value();
+  DpParams p = HandParams();
+  p.min_engine_on_s = 3.0;
+  p.metrics.short_engine_on_s = 3.0;
+  const auto r = SolveDp(pt, Constant(kSpeedMps, 3), p);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_NEAR(r->run.summary.fuel_g, 17333.333333 / kLhv, 1e-9);
+  EXPECT_EQ(r->run.summary.short_engine_on_events, 0);
+  EXPECT_TRUE(r->run.timeseries.back().engine_on);
+  p.min_engine_on_s = -1;
+  EXPECT_EQ(SolveDp(pt, Constant(kSpeedMps, 3), p).status().message().rfind("/min_engine_on_s: ", 0), 0u);
+  p.min_engine_on_s = 61;
+  EXPECT_EQ(SolveDp(pt, Constant(kSpeedMps, 3), p).status().message().rfind("/min_engine_on_s: ", 0), 0u);
+}
+
 TEST(Dp, AGapDecomposesIntoTheScheduleAndTheTorqueSplit) {
   // Run 110 g, the DP with its gears 104 g, the free DP 100 g: 10 % = 4 % + 6 %.
   const GapDecomposition g = DecomposeGap(110.0, 104.0, 100.0);

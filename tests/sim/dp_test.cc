@@ -113,6 +113,35 @@ TEST(DpOnDemo, ThreadsGiveTheSameOptimum) {
   EXPECT_EQ(one->value_estimate_g, two->value_estimate_g);
 }
 
+// The driveability line at the optimum: held to engine-on events of at least 5 s (the
+// metrics' short event), the DP on UDDS has none under 5 s where the free one has many,
+// its objective (same grid, fewer choices) is no lower, and it still follows the trace and
+// sustains charge. Its threads, too, give the same optimum.
+TEST(DpOnDemo, AFiveSecondMinimumEngineOnTimeLeavesNoShortEventAtALowPrice) {
+  const DriveCycle udds = testing::SharedCycle("udds");
+  DpParams p = ReducedParams();
+  const auto free = SolveDp(DemoPowertrain(), udds, p);
+  ASSERT_TRUE(free.ok()) << free.status().ToString();
+  EXPECT_GT(free->run.summary.short_engine_on_events, 5);
+  p.min_engine_on_s = 5.0;
+  p.threads = 1;
+  const auto held = SolveDp(DemoPowertrain(), udds, p);
+  ASSERT_TRUE(held.ok()) << held.status().ToString();
+  const RunSummary& s = held->run.summary;
+  EXPECT_EQ(s.short_engine_on_events, 0);
+  EXPECT_EQ(s.trace_miss_steps, 0);
+  EXPECT_GE(s.final_soc, 0.35 - 1e-12);
+  EXPECT_EQ(held->forward_fallback_steps, 0);
+  EXPECT_GE(held->value_estimate_g, free->value_estimate_g - 1e-9);
+  EXPECT_NEAR(held->objective_g, s.fuel_g + 0.05 * s.shifts + 0.2 * s.engine_starts, 1e-6);
+  EXPECT_LT(GapToOptimumPct(s.fuel_g, free->run.summary.fuel_g), 5.0);
+  p.threads = 2;
+  const auto two = SolveDp(DemoPowertrain(), udds, p);
+  ASSERT_TRUE(two.ok());
+  EXPECT_EQ(two->run.summary.fuel_g, s.fuel_g);
+  EXPECT_EQ(two->value_estimate_g, held->value_estimate_g);
+}
+
 TEST(DpOnDemo, DerivedScheduleKeepsTheEngineWithinLimitsAndRunsWithTheOnlineSplit) {
   const ResolvedComposite eec = testing::SharedComposite("eec");
   const auto dp = SolveDp(DemoPowertrain(), eec.cycle, ReducedParams());

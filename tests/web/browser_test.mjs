@@ -813,9 +813,15 @@ async function main() {
       await screenshot(page, 'study-refused');
       allowedConsole = [];
       await form.locator('input[name=initial_soc_pct]').fill('35');
+      await form.locator('input[name=dp_min_engine_on_s]').fill('5');
       await form.getByRole('button', {name: 'Start compare'}).click();
       const compared = await waitJob(page, 120000);
       check(compared.status === 'succeeded', `the compare job succeeded (${compared.status})`);
+      const compareId = await page.locator('[data-testid=job-panel]').last().getAttribute('data-job');
+      const heldTo = await page.evaluate(async (id) => (await (await fetch(`/api/v1/jobs/${id}`,
+        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).result.table.dp_min_engine_on_s, compareId);
+      check(heldTo === 5, `the rows' optimum keeps the form's 5-s engine-on line (${heldTo})`);
+      await page.locator('[data-testid=study-result] .msg', {hasText: 'at least 5.0 s'}).first().waitFor();
       const gaps = page.locator('[data-testid=gap-per-cycle] tbody tr');
       await gaps.first().waitFor();
       check(await gaps.count() === 3, `one row per strategy (${await gaps.count()})`);
@@ -864,6 +870,7 @@ async function main() {
       await dpForm.locator('select[name=calibration]').selectOption('p3-web-aecms');
       await dpForm.locator('select[name=cycle]').selectOption('hwfet');
       await dpForm.locator('input[name="params.soc_step_pct"]').fill('0.5');
+      await dpForm.locator('input[name="params.min_engine_on_s"]').fill('5');
       await dpForm.getByLabel('Split it into the schedule\'s share and the torque split\'s').check();
       await dpForm.getByRole('button', {name: 'Start dp'}).click();
       const split = await waitJob(page, 120000);
@@ -872,6 +879,11 @@ async function main() {
       const d = await page.evaluate(async (id) => (await (await fetch(`/api/v1/jobs/${id}`,
         {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).result.calibration.decomposition, jobId);
       check(d && d.valid === true, `the job split the gap (${JSON.stringify(d)})`);
+      const held = await page.evaluate(async (id) => (await (await fetch(`/api/v1/jobs/${id}`,
+        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).result.summary, jobId);
+      check(held.dp.min_engine_on_s === 5 && held.short_engine_on_events === 0,
+        `the optimum kept the form's 5-s engine-on line (${held.dp.min_engine_on_s} s, ${held.short_engine_on_events} short events)`);
+      await page.locator('[data-testid=study-result] h2', {hasText: 'engine-on events ≥ 5.0 s'}).waitFor();
       const bar = page.locator('[data-testid=study-result] [data-testid=gap-decomposition]');
       await bar.waitFor();
       const widths = await bar.locator('[data-share]').evaluateAll((els) => els.map((e) => parseFloat(e.style.width)));

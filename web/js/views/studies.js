@@ -123,12 +123,15 @@ function formFor(kind, lists) {
     if (kind === 'compare') {
       const strat = checks('Strategies (default parameters)', 'strategies', STRATEGIES, ['cost', 'ecms', 'aecms']);
       const cals = checks('Stored calibrations (their own schedule and parameters)', 'calibrations', calibrations.map((c) => [c.name, c.name]), []);
-      pieces.push(field('Vehicle', vehicle).row, strat.row, sched.row, cals.row, cyc.row, field('Initial SOCs (%)', socs, 'comma-separated').row);
+      const minOn = h('input', {type: 'number', name: 'dp_min_engine_on_s', value: 0, min: 0, max: 60, step: 0.5});
+      pieces.push(field('Vehicle', vehicle).row, strat.row, sched.row, cals.row, cyc.row, field('Initial SOCs (%)', socs, 'comma-separated').row,
+        field('Optimum\'s least engine-on time (s)', minOn, '5 holds the DP to the driveability line (no engine-on event under 5 s), like the strategies; 0 = free').row);
       body = () => ({type: 'compare', vehicle: vehicle.value, strategies: strat.values(), schedules: sched.values(),
         ...(cals.values().length ? {calibrations: cals.values(), allow_other_vehicle: true} : {}),
-        cycles: cyc.values(), initial_soc_pct: numberList(socs.value)});
+        cycles: cyc.values(), initial_soc_pct: numberList(socs.value), dp_min_engine_on_s: Number(minOn.value)});
       show = (done) => h('section', {class: 'card', 'data-testid': 'study-result'}, h('h2', {}, `Comparison on ${done.result.vehicle.name} v${done.result.vehicle.version}`),
         done.result.vehicle_mismatch ? message('error', `Vehicle mismatch: ${done.result.vehicle_mismatch}`) : null,
+        done.result.table.dp_min_engine_on_s > 0 ? message('info', `The DP optimum of every row keeps each engine-on event at least ${fmt(done.result.table.dp_min_engine_on_s, 1)} s.`) : null,
         comparisonView(done.result.table.rows, done.result.table.columns));
     } else {
       const strategy = h('select', {name: 'strategy'}, STRATEGIES.map(([v, t]) => h('option', {value: v, selected: v === 'aecms'}, t)));
@@ -164,16 +167,18 @@ function formFor(kind, lists) {
     if (kind === 'dp') {
       const cycle = h('select', {name: 'cycle'}, cycleOptions(cycles).map(([v, t]) => h('option', {value: v, selected: v === 'udds'}, t)));
       const step = h('input', {type: 'number', name: 'params.soc_step_pct', value: 0.1, min: 0.01, step: 0.01});
+      const minOn = h('input', {type: 'number', name: 'params.min_engine_on_s', value: 0, min: 0, max: 60, step: 0.5});
       const split = checks('Gap', 'gap_decomposition', [['yes', 'Split it into the schedule\'s share and the torque split\'s']], [],
         'a second DP held to the calibration\'s gears; the optimum is then the one at the calibration\'s end SOC');
       pieces.push(...picker.rows, field('Cycle', cycle).row, field('Initial SOC (%)', socs).row,
-        field('SOC step (%)', step, 'of the DP grid; smaller is finer and slower').row, split.row);
+        field('SOC step (%)', step, 'of the DP grid; smaller is finer and slower').row,
+        field('Least engine-on time (s)', minOn, 'every engine-on event of the optimum lasts this long (5: the driveability line); 0 = free').row, split.row);
       body = () => ({type: 'dp', calibration: picker.value(), cycle: cycle.value, initial_soc_pct: Number(socs.value),
-        params: {soc_step_pct: Number(step.value)}, gap_decomposition: split.values().length > 0});
+        params: {soc_step_pct: Number(step.value), min_engine_on_s: Number(minOn.value)}, gap_decomposition: split.values().length > 0});
       show = (done) => {
         const r = done.result;
         return h('section', {class: 'card', 'data-testid': 'study-result'},
-          h('h2', {}, `DP optimum on ${done.inputs.cycle.name} from ${r.summary.initial_soc_pct} %`),
+          h('h2', {}, `DP optimum on ${done.inputs.cycle.name} from ${r.summary.initial_soc_pct} %${r.summary.dp.min_engine_on_s > 0 ? `, engine-on events ≥ ${fmt(r.summary.dp.min_engine_on_s, 1)} s` : ''}`),
           r.calibration ? message('info', `${r.calibration.name} v${r.calibration.version} is ${fmt(r.calibration.gap_to_dp_pct, 2)} % behind the optimum (SOC-corrected fuel).`) : null,
           r.calibration && r.calibration.decomposition ? decompositionView(r.calibration.decomposition) : null,
           summaryTable([{label: 'DP optimum', summary: r.summary}, ...(r.calibration ? [{label: `${r.calibration.name} v${r.calibration.version}`, summary: r.calibration}] : [])], {allMetrics: false}));
