@@ -79,6 +79,22 @@ constexpr ComparisonColumn kColumns[] = {
 
 std::span<const ComparisonColumn> ComparisonColumns() { return kColumns; }
 
+bool TouchesNarrowedWindow(const DpResult& r, const BatteryModel& battery, double soc_step) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const TimeSeriesRow& row : r.run.timeseries) {
+    lo = std::min(lo, row.soc);
+    hi = std::max(hi, row.soc);
+  }
+  // Not only at the edge: near it the DP cannot charge (or discharge) as it would, so an
+  // optimum the window bounds keeps away from it (compact vehicle, eec2: 0.4 % below a
+  // 39 % edge, where the battery's window lets it reach 43.8 %).
+  const double edge = std::max(2.0 * soc_step, kNarrowedWindowEdge);
+  const bool low = r.soc_lo > battery.soc_min() + soc_step && lo <= r.soc_lo + edge;
+  const bool high = r.soc_hi < battery.soc_max() - soc_step && hi >= r.soc_hi - edge;
+  return low || high;
+}
+
 Result<DpResult> SolveDpAtEndSoc(const Powertrain& powertrain, const ReadyCycle& cycle, const DpParams& base,
                                  double initial_soc, double final_soc, double soc_target, double window_margin) {
   DpParams p = base;
@@ -87,10 +103,14 @@ Result<DpResult> SolveDpAtEndSoc(const Powertrain& powertrain, const ReadyCycle&
   p.segments = cycle.segments;
   p.soc_window = std::max(std::abs(final_soc - initial_soc), std::abs(soc_target - initial_soc)) + window_margin;
   auto r = SolveDp(powertrain, cycle.cycle, p);
-  if (!r.ok() && r.status().code() == StatusCode::kFailedPrecondition && p.soc_window > 0) {
+  const bool failed = !r.ok() && r.status().code() == StatusCode::kFailedPrecondition;
+  if (p.soc_window > 0 &&
+      (failed || (r.ok() && TouchesNarrowedWindow(*r, powertrain.vehicle().battery(), p.soc_step)))) {
     // A small pack can need a wider swing than the margin allows: the battery's window.
+    // (An optimum that runs along the margin's edge is the window's, not the model's.)
     p.soc_window = 0.0;
-    return SolveDp(powertrain, cycle.cycle, p);
+    auto wide = SolveDp(powertrain, cycle.cycle, p);
+    if (failed || wide.ok()) return wide;
   }
   return r;
 }

@@ -11,8 +11,11 @@
 //   min_engine_on_s: the optimum that keeps the driveability line) from the run's initial
 //   SOC, terminal constraint SOC_N ≥ the run's final SOC, SOC window = the larger distance
 //   from the initial SOC to the final SOC or the target, plus dp_window_margin (the
-//   battery's whole window when that one has no solution: a small pack may need to swing
-//   further); gap =
+//   battery's whole window when that one has no solution, or when the optimal trajectory
+//   comes within kNarrowedWindowEdge (1 % SOC) of an edge of that window that is not the
+//   battery's own:
+//   a small pack may need to swing further, and an optimum along the window's edge is the
+//   window's, not the model's; TouchesNarrowedWindow); gap =
 //   (fuel / DP fuel − 1)·100. Runs with the same cycle, initial and final SOC share one DP.
 //   A DP that fails (e.g. a trace the vehicle cannot follow) leaves NaN and its message in
 //   dp_error; the table is still returned;
@@ -155,6 +158,11 @@ Result<std::vector<ReachableEnds>> ReachableEndSocs(const std::shared_ptr<const 
 
 // The DP at the same end SOC for one run (the per-row DP above), exposed for callers that
 // compare single runs: SolveDp from initial_soc with SOC_N ≥ final_soc.
+// TouchesNarrowedWindow: whether r's trajectory comes within kNarrowedWindowEdge (at least
+// two soc_steps) of an edge of its grid that lies inside the battery's window (the
+// header's widening rule).
+inline constexpr double kNarrowedWindowEdge = 0.01;
+bool TouchesNarrowedWindow(const DpResult& r, const BatteryModel& battery, double soc_step);
 Result<DpResult> SolveDpAtEndSoc(const Powertrain& powertrain, const ReadyCycle& cycle, const DpParams& base,
                                  double initial_soc, double final_soc, double soc_target, double window_margin);
 

@@ -84,7 +84,7 @@ DpResult SolveOrThrow(const DriveCycle& cycle, const DpParams& p) {
 // regenerating. `engine_off` also switches engine_off_cost on.
 Calibration OptimizedCalibration(const ResolvedComposite& eec2, bool engine_off) {
   const std::string path = kGolden + (engine_off ? "optimized_engine_off_calibration.json" : "optimized_calibration.json");
-  if (testing::Regenerating()) {
+  if (testing::RegeneratingCalibrations()) {
     optimize::OptimizeSpec spec;
     spec.vehicle = testing::DemoVehicle();
     spec.start = testing::GeneratedCalibration(true);

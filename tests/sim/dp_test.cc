@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/baseline_schedule.h"
+#include "core/comparison.h"
 #include "core/dp.h"
 #include "core/dp_schedule.h"
 #include "tests/sim/sim_fixture.h"
@@ -140,6 +141,37 @@ TEST(DpOnDemo, AFiveSecondMinimumEngineOnTimeLeavesNoShortEventAtALowPrice) {
   ASSERT_TRUE(two.ok());
   EXPECT_EQ(two->run.summary.fuel_g, s.fuel_g);
   EXPECT_EQ(two->value_estimate_g, held->value_estimate_g);
+}
+
+// The comparison's DP window (the SOC swing plus a margin) must not bound the optimum. The
+// compact vehicle's small pack swings further on eec2 than the 4-% margin allows: held to
+// it the DP keeps away from the window's top and burns more; SolveDpAtEndSoc sees the
+// trajectory near an edge that is not the battery's and solves again in the battery's
+// window, which gives the optimum of the battery's window itself.
+TEST(DpOnCompact, TheComparisonsWindowWidensWhereItWouldBoundTheOptimum) {
+  const Powertrain pt = Powertrain::Create(testing::CompactVehicle()).value();
+  const ReadyCycle eec2 = testing::SharedReadyCycle("eec2");
+  DpParams p;
+  p.soc_step = 0.002;
+  p.initial_soc = 0.35;
+  p.final_soc_min = 0.35;
+  p.segments = eec2.segments;
+  p.soc_window = 0.04;
+  const auto narrow = SolveDp(pt, eec2.cycle, p);
+  ASSERT_TRUE(narrow.ok()) << narrow.status().ToString();
+  EXPECT_TRUE(TouchesNarrowedWindow(*narrow, pt.vehicle().battery(), p.soc_step));
+  p.soc_window = 0.0;
+  const auto battery = SolveDp(pt, eec2.cycle, p);
+  ASSERT_TRUE(battery.ok()) << battery.status().ToString();
+  EXPECT_FALSE(TouchesNarrowedWindow(*battery, pt.vehicle().battery(), p.soc_step));
+  EXPECT_LT(battery->run.summary.fuel_g, narrow->run.summary.fuel_g - 0.5);
+  const auto compared = SolveDpAtEndSoc(pt, eec2, p, 0.35, 0.35, 0.35, 0.04);
+  ASSERT_TRUE(compared.ok()) << compared.status().ToString();
+  EXPECT_EQ(compared->run.summary.fuel_g, battery->run.summary.fuel_g);
+  // The demo's larger pack stays well inside the same window: no second solve.
+  const auto demo = SolveDp(DemoPowertrain(), testing::SharedReadyCycle("udds").cycle, ReducedParams());
+  ASSERT_TRUE(demo.ok());
+  EXPECT_FALSE(TouchesNarrowedWindow(*demo, testing::DemoVehicle()->battery(), 0.002));
 }
 
 TEST(DpOnDemo, DerivedScheduleKeepsTheEngineWithinLimitsAndRunsWithTheOnlineSplit) {

@@ -21,8 +21,14 @@
 
 namespace hevcal::testing {
 
-// Whether the golden tests rewrite their tables (HEVCAL_REGENERATE_GOLDEN=1).
+// Whether the golden tests rewrite their tables: HEVCAL_REGENERATE_GOLDEN=1 re-runs the
+// searches whose calibrations are checked in too; =tables rewrites the tables from the
+// checked-in calibrations (when the yardstick changed, not the search).
 inline bool Regenerating() {
+  const char* regen = std::getenv("HEVCAL_REGENERATE_GOLDEN");
+  return regen != nullptr && (std::string(regen) == "1" || std::string(regen) == "tables");
+}
+inline bool RegeneratingCalibrations() {
   const char* regen = std::getenv("HEVCAL_REGENERATE_GOLDEN");
   return regen != nullptr && std::string(regen) == "1";
 }

@@ -80,7 +80,7 @@ inline Calibration CalibratedCalibration(const StrategyVehicle& v) {
   std::lock_guard<std::mutex> lock(mu);
   if (auto it = cache.find(v.key); it != cache.end()) return it->second;
   const std::string path = GoldenPath("calibrated_" + v.key + "_calibration.json");
-  if (Regenerating()) {
+  if (RegeneratingCalibrations()) {
     const optimize::CalibrateSpec spec = DefaultCalibrateSpec(v.vehicle);
     auto r = optimize::CalibrateStrategy(spec);
     if (!r.ok()) throw std::runtime_error(r.status().ToString());

@@ -12,7 +12,8 @@
 // The calibrations are checked in (tests/sim/golden/calibrated_*_calibration.json), so
 // this test only simulates them. Regenerate deliberately: HEVCAL_REGENERATE_GOLDEN=1
 // re-runs both calibrations, rewrites them, the JSON and the Markdown, and the test then
-// passes trivially; review the diff before committing it.
+// passes trivially (=tables rewrites the JSON and the Markdown from the checked-in
+// calibrations); review the diff before committing it.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
