@@ -13,6 +13,8 @@ Status ValidateAdaptiveEcmsParams(const AdaptiveEcmsParams& p) {
   if (!(p.s_max > p.s_min)) return Status::FieldError("/adaptive_ecms/s_max", "must be > s_min");
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/equivalence_factor", p.equivalence_factor, p.s_min, p.s_max));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/kp_per_pct", p.kp_per_pct, 0, 100));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/kp_outside_band_per_pct", p.kp_outside_band_per_pct, 0, 100));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/feedback_band_pct", p.feedback_band_pct, 0, 100));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/k3_per_pct3", p.k3_per_pct3, 0, 100));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/ki_per_pct_s", p.ki_per_pct_s, 0, 10));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/start_threshold_gps", p.start_threshold_gps, 0, 100));
@@ -27,8 +29,9 @@ Status ValidateAdaptiveEcmsParams(const AdaptiveEcmsParams& p) {
 namespace {
 
 double Unclamped(const AdaptiveEcmsParams& p, const EquivalenceState& state, double e_pct) {
-  return p.equivalence_factor + p.kp_per_pct * e_pct + p.k3_per_pct3 * e_pct * e_pct * e_pct +
-         p.ki_per_pct_s * state.soc_error_integral_pct_s;
+  const double beyond = std::max(0.0, std::abs(e_pct) - p.feedback_band_pct);
+  return p.equivalence_factor + p.kp_per_pct * e_pct + p.kp_outside_band_per_pct * std::copysign(beyond, e_pct) +
+         p.k3_per_pct3 * e_pct * e_pct * e_pct + p.ki_per_pct_s * state.soc_error_integral_pct_s;
 }
 
 }  // namespace

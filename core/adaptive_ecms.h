@@ -14,7 +14,8 @@
 //   SOC_ref(t) = SOC_target − w_kin · ½·m_eff·v(t)² / (Q·V_nom)
 //   e(t)   = (SOC_ref(t) − SOC(t)) · 100                      SOC error in % SOC
 //   E(t)   = Σ e·dt over the steps before t                   % SOC · s
-//   s(t)   = clamp(s0 + K_p·e + K_3·e³ + K_i·E, s_min, s_max)
+//   s(t)   = clamp(s0 + K_p·e + K_o·dz(e) + K_3·e³ + K_i·E, s_min, s_max)
+//   dz(e)  = sign(e)·max(0, |e| − b)                          the error beyond a band of ±b
 // with v(t) the speed at the step's start, m_eff the vehicle's mass with its rotating
 // inertia, Q the battery capacity (A·s) and V_nom its nominal voltage; w_kin is the share of
 // the kinetic energy expected back through regeneration. Every drive ends at a stop, where
@@ -24,7 +25,12 @@
 // Below the target (e > 0) battery energy gets dearer, so the engine charges more and the
 // motor assists less; above it cheaper. The proportional and cubic terms bring the SOC back
 // from an initial SOC away from the target (K_3 acts mostly far from it, so the SOC may
-// swing freely near the target, as the optimum does); the integral finds, on the cycle
+// swing freely near the target, as the optimum does); K_o adds feedback only beyond ±b, a
+// flat-bottomed penalty: inside the band the factor stays near s0 and the split near the
+// optimum's (a near-constant equivalence factor is what the DP's co-state is), outside it
+// the SOC is pulled back hard. (`hevcal calibrate` on the demo: K_p 2.8 with one gain,
+// K_p 1.2 with K_o 4.0 beyond ±0.33 % with the band; eec2 from 35 % 4.6 → 3.9 % from the
+// DP, every run still within ±0.5 % of the target at the end.) The integral finds, on the cycle
 // being driven, the factor that sustains charge, which depends on the cycle (≈ 3.1–4.1 on
 // the demo vehicle across the EPA cycles), so that s0 need not be tuned to one cycle.
 // Anti-windup: E is integrated only while |e| ≤ integral_band_pct (the integral trims the
@@ -66,6 +72,8 @@ namespace hevcal {
 struct AdaptiveEcmsParams {
   double equivalence_factor = 3.5;     // s0, dimensionless [equivalence_factor]
   double kp_per_pct = 1.0;             // K_p, per % SOC of error [kp_per_pct]
+  double kp_outside_band_per_pct = 0.0;  // K_o, per % SOC beyond the band, ≥ 0 [kp_outside_band_per_pct]
+  double feedback_band_pct = 0.0;      // b, % SOC, ≥ 0 [feedback_band_pct]
   double k3_per_pct3 = 0.0;            // K_3, per (% SOC)³ [k3_per_pct3]
   double ki_per_pct_s = 0.0005;        // K_i, per % SOC · s [ki_per_pct_s]
   double s_min = 0.0;                  // lower clamp of s, ≥ 0 [s_min]

@@ -32,6 +32,8 @@ void ReadEcms(ObjectReader& r, EcmsParams* p) {
 void ReadAdaptiveEcms(ObjectReader& r, AdaptiveEcmsParams* p) {
   p->equivalence_factor = r.NumberOr("equivalence_factor", p->equivalence_factor);
   p->kp_per_pct = r.NumberOr("kp_per_pct", p->kp_per_pct);
+  p->kp_outside_band_per_pct = r.NumberOr("kp_outside_band_per_pct", p->kp_outside_band_per_pct);
+  p->feedback_band_pct = r.NumberOr("feedback_band_pct", p->feedback_band_pct);
   p->k3_per_pct3 = r.NumberOr("k3_per_pct3", p->k3_per_pct3);
   p->ki_per_pct_s = r.NumberOr("ki_per_pct_s", p->ki_per_pct_s);
   p->s_min = r.NumberOr("s_min", p->s_min);
@@ -52,6 +54,8 @@ constexpr const char* kStrategyObjects[] = {"cost_function", "ecms", "adaptive_e
 Json AdaptiveEcmsParamsToJson(const AdaptiveEcmsParams& a) {
   return {{"equivalence_factor", a.equivalence_factor},
           {"kp_per_pct", a.kp_per_pct},
+          {"kp_outside_band_per_pct", a.kp_outside_band_per_pct},
+          {"feedback_band_pct", a.feedback_band_pct},
           {"k3_per_pct3", a.k3_per_pct3},
           {"ki_per_pct_s", a.ki_per_pct_s},
           {"s_min", a.s_min},

@@ -36,6 +36,8 @@ constexpr Entry kEntries[] = {
        return nullptr;
      }},
     {"kp_per_pct", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, kp_per_pct)},
+    {"kp_outside_band_per_pct", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, kp_outside_band_per_pct)},
+    {"feedback_band_pct", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, feedback_band_pct)},
     {"k3_per_pct3", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, k3_per_pct3)},
     {"ki_per_pct_s", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, ki_per_pct_s)},
     {"start_threshold_gps", false, HEVCAL_STRATEGY_FIELD(AdaptiveEcmsParams, start_threshold_gps)},

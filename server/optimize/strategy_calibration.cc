@@ -367,7 +367,8 @@ std::vector<StrategyParameter> StrategySearchBounds(const std::string& strategy)
     return {{"equivalence_factor", {0.5, 8.0, false}}, {"kp_per_pct", {0.05, 5.0, true}},
             {"k3_per_pct3", {1e-4, 0.2, true}},        {"ki_per_pct_s", {1e-5, 0.01, true}},
             {"start_threshold_gps", {0.0, 0.5, false}}, {"stop_threshold_gps", {0.0, 0.5, false}},
-            {"kinetic_energy_share", {0.0, 1.0, false}}, {"integral_band_pct", {0.2, 5.0, true}}};
+            {"kinetic_energy_share", {0.0, 1.0, false}}, {"integral_band_pct", {0.2, 5.0, true}},
+            {"kp_outside_band_per_pct", {0.0, 6.0, false}}, {"feedback_band_pct", {0.0, 1.0, false}}};
   }
   if (strategy == "ecms") return {{"equivalence_factor", {0.5, 8.0, false}}};
   if (strategy == "cost_function") {

@@ -28,7 +28,7 @@
 // 4. Parameters searched (bounds in StrategySearchBounds):
 //      adaptive_ecms  equivalence_factor, kp_per_pct, k3_per_pct3, ki_per_pct_s,
 //                     start_threshold_gps, stop_threshold_gps, kinetic_energy_share,
-//                     integral_band_pct
+//                     integral_band_pct, kp_outside_band_per_pct, feedback_band_pct
 //                     (min_engine_on_s is a
 //                     driveability requirement, not a tuning knob: kept);
 //      ecms           equivalence_factor;

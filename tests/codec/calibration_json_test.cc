@@ -76,6 +76,8 @@ TEST(CalibrationJson, RoundTripsTheAdaptiveEcms) {
   AdaptiveEcmsParams a;
   a.equivalence_factor = 2.8;
   a.kp_per_pct = 0.7;
+  a.kp_outside_band_per_pct = 3.5;
+  a.feedback_band_pct = 0.4;
   a.k3_per_pct3 = 0.02;
   a.ki_per_pct_s = 0.0003;
   a.s_min = 0.5;
@@ -89,12 +91,14 @@ TEST(CalibrationJson, RoundTripsTheAdaptiveEcms) {
   c.torque_split.strategy = a;
   const Json j = CalibrationToJson(c);
   EXPECT_EQ(j["torque_split"]["strategy"], "adaptive_ecms");
-  EXPECT_EQ(j["torque_split"]["adaptive_ecms"].size(), 12u);
+  EXPECT_EQ(j["torque_split"]["adaptive_ecms"].size(), 14u);
   auto back = CalibrationDocumentFromJson(Json::parse(j.dump()));
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   const auto& b = std::get<AdaptiveEcmsParams>(back->calibration.torque_split.strategy);
   EXPECT_DOUBLE_EQ(b.equivalence_factor, 2.8);
   EXPECT_DOUBLE_EQ(b.kp_per_pct, 0.7);
+  EXPECT_DOUBLE_EQ(b.kp_outside_band_per_pct, 3.5);
+  EXPECT_DOUBLE_EQ(b.feedback_band_pct, 0.4);
   EXPECT_DOUBLE_EQ(b.k3_per_pct3, 0.02);
   EXPECT_DOUBLE_EQ(b.ki_per_pct_s, 0.0003);
   EXPECT_DOUBLE_EQ(b.s_min, 0.5);

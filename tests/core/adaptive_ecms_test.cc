@@ -106,6 +106,28 @@ TEST(AdaptiveEcms, EngineStateChangesOnlyWhenItSavesMoreThanTheThreshold) {
   EXPECT_FALSE(ChooseEngineOn(p, true, kInf, 5.0));
 }
 
+// The flat-bottomed feedback: K_o acts only on the error beyond ±b, with its sign.
+TEST(AdaptiveEcms, TheOutsideGainActsOnlyBeyondTheBand) {
+  AdaptiveEcmsParams p{.equivalence_factor = 3.0, .kp_per_pct = 1.0, .kp_outside_band_per_pct = 2.0,
+                       .feedback_band_pct = 0.5, .k3_per_pct3 = 0.0, .ki_per_pct_s = 0.0};
+  const EquivalenceState st;
+  // 0.3 % below the reference, inside the band: K_p alone.
+  EXPECT_NEAR(EquivalenceFactor(p, st, 0.347, 0.35), 3.0 + 0.3, 1e-9);
+  // 2 % below: K_p on all of it, K_o on the 1.5 % beyond the band.
+  EXPECT_NEAR(EquivalenceFactor(p, st, 0.33, 0.35), 3.0 + 2.0 + 2.0 * 1.5, 1e-9);
+  // 1 % above: falling by K_p on 1 % and K_o on 0.5 %.
+  EXPECT_NEAR(EquivalenceFactor(p, st, 0.36, 0.35), 3.0 - 1.0 - 2.0 * 0.5, 1e-9);
+  // No band: K_o adds to K_p everywhere.
+  p.feedback_band_pct = 0.0;
+  EXPECT_NEAR(EquivalenceFactor(p, st, 0.349, 0.35), 3.0 + 3.0 * 0.1, 1e-9);
+  p = {};
+  p.kp_outside_band_per_pct = -1.0;
+  EXPECT_EQ(ValidateAdaptiveEcmsParams(p).Pointer(), "/adaptive_ecms/kp_outside_band_per_pct");
+  p = {};
+  p.feedback_band_pct = -0.1;
+  EXPECT_EQ(ValidateAdaptiveEcmsParams(p).Pointer(), "/adaptive_ecms/feedback_band_pct");
+}
+
 TEST(AdaptiveEcms, RejectsBadParametersWithTheirJsonNames) {
   AdaptiveEcmsParams p;
   p.s_min = 5.0;
