@@ -510,7 +510,7 @@ Status ValidateDpParams(const DpParams& p, const Vehicle& vehicle) {
     return Status::FieldError("/initial_gear", "must be from 1 to " + std::to_string(vehicle.gear_count()));
   }
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/max_step_s", p.max_step_s, 0, 3600, false, true));
-  HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_engine_on_s", p.min_engine_on_s, 0, 60));
+  HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_engine_on_s", p.min_engine_on_s, 0, kDpMaxMinEngineOnS));
   if (p.threads < 0 || p.threads > ActiveLimits().job_threads) {
     return ParameterOverLimit("/threads", "job_threads", 0, "(0 = all cores)");
   }

@@ -138,6 +138,7 @@
 namespace hevcal {
 
 inline constexpr double kDpInfeasibleG = 1e30;
+inline constexpr double kDpMaxMinEngineOnS = 60.0;  // the largest DpParams::min_engine_on_s
 
 // A gear the trajectory must use on the step that ends at t_end_s (see the header).
 struct FixedGear {
@@ -159,7 +160,8 @@ struct DpParams {
                                          // initial SOC [final_soc_min_pct]
   int initial_gear = 1;                  // [initial_gear]
   double max_step_s = 1.0;               // longer cycle steps are sub-stepped [max_step_s]
-  double min_engine_on_s = 0.0;          // every engine-on event lasts this long, s, 0..60;
+  double min_engine_on_s = 0.0;          // every engine-on event lasts this long, s,
+                                         // 0..kDpMaxMinEngineOnS;
                                          // 0 = no such constraint [min_engine_on_s]
   int threads = 0;                       // threads, 0..job_threads (core/limits.h); 0 = all cores
   MetricsParams metrics;

@@ -67,7 +67,9 @@ int RunCompareCommand(const std::vector<std::string>& argv, std::ostream& out, s
   }
   auto min_on = args->GetDouble("dp-min-engine-on-s");
   if (!min_on.ok()) return Usage(min_on.status().message(), err);
-  if (*min_on && !(**min_on >= 0 && **min_on <= 60)) return Usage("--dp-min-engine-on-s must be from 0 to 60", err);
+  if (*min_on && !(**min_on >= 0 && **min_on <= kDpMaxMinEngineOnS)) {
+    return Usage("--dp-min-engine-on-s must be from 0 to " + FormatNumber(kDpMaxMinEngineOnS), err);
+  }
   const std::vector<std::string> strategies = SplitCommaList(args->GetOr("strategies", "cost,ecms,aecms"));
   const std::vector<std::string> schedules = SplitCommaList(args->GetOr("schedules", "eq12-2d,eq12-3d,dp-2d"));
   if (const Status s = optimize::CheckStrategiesAndSchedules(strategies, schedules); !s.ok()) {

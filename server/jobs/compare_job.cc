@@ -119,7 +119,7 @@ const StructCodec<CompareRequest>& RequestFields() {
                 codec::OpenIntervalType(0, 100, "expected a number between 0 and 100 (exclusive)"), Optional(),
                 "the charge-sustaining target, %; default 35")
         .Member("dp_min_engine_on_s", &CompareRequest::dp_min_engine_on_s,
-                codec::ClosedIntervalType(0, 60, "expected a number of seconds from 0 to 60"), Optional(),
+                codec::ClosedIntervalType(0, kDpMaxMinEngineOnS, "expected a number of seconds from 0 to " + FormatNumber(kDpMaxMinEngineOnS)), Optional(),
                 "the rows' DP optimum holds every engine-on event this long (the driveability line); default 0")
         .Member("threads", &CompareRequest::threads, codec::IntegerType(1, "expected a count >= 1"), Optional(),
                 "threads of the job; default 1 (the worker's own)");

@@ -92,6 +92,11 @@ async function dropFiles(page, selector, files) {
 
 const fileOf = (path) => ({name: basename(path), text: readFileSync(path, 'utf8')});
 
+// GET `path` with the signed-in page's token; the parsed JSON.
+async function getJson(page, path) {
+  return page.evaluate(async (p) => (await fetch(p, {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json(), path);
+}
+
 async function waitJob(page, timeoutMs) {
   const panel = page.locator('[data-testid=job-panel]').last();
   await panel.waitFor({timeout: 15000});
@@ -479,7 +484,7 @@ async function main() {
       check(shiftCount > 10 && (await shifts.locator('tbody tr').count()) === shiftCount, `one row per shift (${shiftCount})`);
       const highlighted = await shifts.locator('tbody tr.hunting').count();
       check(hunting === 0 ? highlighted === 0 : highlighted >= hunting + 1, `hunting rows highlighted (${highlighted} rows, ${hunting} events)`);
-      const run = await page.evaluate(async (id) => (await fetch(`/api/v1/runs/${id}`, {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json(), runIds[0]);
+      const run = await getJson(page, `/api/v1/runs/${runIds[0]}`);
       // The summary counts gears changed (a two-gear jump counts two).
       const gearsChanged = await shifts.locator('tbody tr').evaluateAll((rows) => rows.reduce((n, r) => n + Math.abs(Number(r.cells[2].textContent) - Number(r.cells[1].textContent)), 0));
       check(run.summary.shifts === undefined || run.summary.shifts === gearsChanged, `the summary's shifts (${run.summary.shifts}) = the table's gear changes (${gearsChanged})`);
@@ -818,8 +823,7 @@ async function main() {
       const compared = await waitJob(page, 120000);
       check(compared.status === 'succeeded', `the compare job succeeded (${compared.status})`);
       const compareId = await page.locator('[data-testid=job-panel]').last().getAttribute('data-job');
-      const heldTo = await page.evaluate(async (id) => (await (await fetch(`/api/v1/jobs/${id}`,
-        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).result.table.dp_min_engine_on_s, compareId);
+      const heldTo = (await getJson(page, `/api/v1/jobs/${compareId}`)).result.table.dp_min_engine_on_s;
       check(heldTo === 5, `the rows' optimum keeps the form's 5-s engine-on line (${heldTo})`);
       await page.locator('[data-testid=study-result] .msg', {hasText: 'at least 5.0 s'}).first().waitFor();
       const gaps = page.locator('[data-testid=gap-per-cycle] tbody tr');
@@ -848,8 +852,7 @@ async function main() {
       await screenshot(page, 'study-calibrate');
       await page.locator('[data-testid=open-calibration]').click();
       await page.waitForURL(/#\/calibrations\/p3-web-aecms\/1$/);
-      const stored = await page.evaluate(async () => (await fetch('/api/v1/calibrations/p3-web-aecms/versions/1',
-        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json());
+      const stored = await getJson(page, '/api/v1/calibrations/p3-web-aecms/versions/1');
       const offDwell = stored.calibration.torque_split.adaptive_ecms.min_engine_off_s;
       check(offDwell === 1.5, `the form's engine-off dwell is the calibration's (${offDwell})`);
       // The adaptive ECMS's parameters are explained like the cost function's.
@@ -876,11 +879,10 @@ async function main() {
       const split = await waitJob(page, 120000);
       check(split.status === 'succeeded', `the dp job succeeded (${split.status})`);
       const jobId = await page.locator('[data-testid=job-panel]').last().getAttribute('data-job');
-      const d = await page.evaluate(async (id) => (await (await fetch(`/api/v1/jobs/${id}`,
-        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).result.calibration.decomposition, jobId);
+      const splitJob = await getJson(page, `/api/v1/jobs/${jobId}`);
+      const d = splitJob.result.calibration.decomposition;
       check(d && d.valid === true, `the job split the gap (${JSON.stringify(d)})`);
-      const held = await page.evaluate(async (id) => (await (await fetch(`/api/v1/jobs/${id}`,
-        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).result.summary, jobId);
+      const held = splitJob.result.summary;
       check(held.dp.min_engine_on_s === 5 && held.short_engine_on_events === 0,
         `the optimum kept the form's 5-s engine-on line (${held.dp.min_engine_on_s} s, ${held.short_engine_on_events} short events)`);
       await page.locator('[data-testid=study-result] h2', {hasText: 'engine-on events ≥ 5.0 s'}).waitFor();
@@ -949,8 +951,7 @@ async function main() {
       check(/the document names 'other'; must equal the name in the URL \('p3-upload'\)/.test(nameError), `the name error at the name (${nameError})`);
       check(await page.locator('[data-testid=calibration-upload] .has-error').count() === 2, 'two fields marked (name, shift_logic)');
       await screenshot(page, 'calibration-upload-errors');
-      const names = await page.evaluate(async () => (await (await fetch('/api/v1/calibrations',
-        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).calibrations.map((c) => c.name));
+      const names = (await getJson(page, '/api/v1/calibrations')).calibrations.map((c) => c.name);
       check(!names.includes('p3-upload'), `nothing stored (${names})`);
       const good = structuredClone(exported);
       good.name = 'p3-upload';
@@ -973,8 +974,7 @@ async function main() {
       await page.goto(`${base}/#/calibrations`);
       const web = page.locator('[data-testid=calibrations] tr[data-name="p3-web"]');
       await web.waitFor();
-      const listed = await page.evaluate(async () => (await (await fetch('/api/v1/calibrations',
-        {headers: {Authorization: `Bearer ${sessionStorage.getItem('hevcal.token')}`}})).json()).calibrations);
+      const listed = (await getJson(page, '/api/v1/calibrations')).calibrations;
       const p3web = listed.find((c) => c.name === 'p3-web');
       const cell = web.locator('td[data-validation]');
       if (p3web.validation) {
