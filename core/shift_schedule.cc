@@ -180,7 +180,9 @@ ShiftDecision ShiftLogic::Update(const ShiftInput& in) {
   const double need = reach.demand_nm * (1.0 - 1e-9) - 1e-6;
   // In an under-speed gear the engine cannot run, so reach.current_nm is the motor's alone.
   const bool motor_suffices = check && reach.current_nm >= need;
-  if (gear_ < top && v > window(gear_).max_mps) {
+  if (params_.first_gear_at_standstill && v <= 0.0 && !in.traction && gear_ > 1) {
+    Shift(1);
+  } else if (gear_ < top && v > window(gear_).max_mps) {
     Shift(gear_ + 1);
     d.forced = true;
   } else if (in.traction && gear_ > 1 && v < window(gear_).min_mps && !motor_suffices) {

@@ -85,6 +85,9 @@ struct ShiftLogicParams {
   double upshift_torque_reserve = 0.2;  // an upshift in traction needs the next gear to
                                         // deliver the demand with this margin (fraction,
                                         // ≥ 0) [upshift_torque_reserve]
+  bool first_gear_at_standstill = false;  // at standstill, gear 1 at once whatever the
+                                          // clock (false: MODEL.md, one gear per
+                                          // decision) [first_gear_at_standstill]
 };
 // Field errors use the JSON names ("/min_time_in_gear_s: must be >= 0").
 Status ValidateShiftLogicParams(const ShiftLogicParams& p);
@@ -134,7 +137,17 @@ struct ShiftDecision {
 // The shift-logic state machine of MODEL.md §3, the same in every mode (traction, EV,
 // charging, regeneration, braking, standstill). Each step (Update):
 // 1. The clock (time since the last shift) advances by dt.
-// 2. Protection, only when the engine would leave its speed range in the current gear k
+// 2. Standstill, with first_gear_at_standstill only: a step that does not move (mean speed
+//    0, no traction) in a gear above 1 shifts to gear 1 at once, whatever the clock (the
+//    metrics count the gears it drops), and the clock restarts. This is what a transmission
+//    controller does when the vehicle stops in a higher gear. Without it, with one gear per
+//    decision and a long min_time_in_gear_s, a short stop after a hard stop can leave the
+//    vehicle in gear 3 or 4 for the next launch: the engine is below its speed range there,
+//    the motor alone falls behind a hard launch, and protection then walks down one gear a
+//    step (on a 10-speed demo variant with a 6-s clock, 4 s of trace miss per eec2 run).
+//    Off by default: MODEL.md §3 has one gear per decision and the clock between shifts.
+//    `hevcal calibrate` tries it (server/optimize/strategy_calibration.h, step 7).
+// 3. Protection, only when the engine would leave its speed range in the current gear k
 //    at the step's mean speed v: an upshift when v > max(k) (over-speed), a downshift
 //    when k > 1, v < min(k) and the step needs traction that the motor alone cannot give
 //    (the engine is needed and could not run coupled; with TorqueReach unknown, whenever
@@ -146,7 +159,7 @@ struct ShiftDecision {
 //    counts it in forced_shifts). With a shaped schedule (core/schedule_generator.h)
 //    whose lines keep both gears of each pair inside their windows, forced shifts happen
 //    only when the clock holds a gear the speed has already left.
-// 3. Otherwise, once the clock has reached min_time_in_gear_s:
+// 4. Otherwise, once the clock has reached min_time_in_gear_s:
 //    a. Kickdown (MODEL.md is silent; what a transmission controller does): in traction,
 //       when gear k cannot deliver the demand (TorqueReach) and gear k-1 can deliver more
 //       and is not above its window at v, downshift. The schedule assumes the motor's

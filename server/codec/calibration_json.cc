@@ -138,7 +138,8 @@ Json CalibrationToJson(const Calibration& c, const Json& source, const Json& sch
           {"shift_logic",
            {{"min_time_in_gear_s", c.shift_logic.min_time_in_gear_s},
             {"kickdown_horizon_s", c.shift_logic.kickdown_horizon_s},
-            {"upshift_torque_reserve", c.shift_logic.upshift_torque_reserve}}},
+            {"upshift_torque_reserve", c.shift_logic.upshift_torque_reserve},
+            {"first_gear_at_standstill", c.shift_logic.first_gear_at_standstill}}},
           {"torque_split", TorqueSplitParamsToJson(c.torque_split)},
           {"source", source}};
 }
@@ -177,6 +178,7 @@ Result<CalibrationDocument> CalibrationDocumentFromJson(const Json& j) {
     sl.min_time_in_gear_s = o.NumberOr("min_time_in_gear_s", sl.min_time_in_gear_s);
     sl.kickdown_horizon_s = o.NumberOr("kickdown_horizon_s", sl.kickdown_horizon_s);
     sl.upshift_torque_reserve = o.NumberOr("upshift_torque_reserve", sl.upshift_torque_reserve);
+    sl.first_gear_at_standstill = o.BoolOr("first_gear_at_standstill", sl.first_gear_at_standstill);
   });
   if (const Json* ts = r.Raw("torque_split")) {
     auto p = TorqueSplitParamsFromJson(*ts, "/torque_split");

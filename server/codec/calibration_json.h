@@ -26,7 +26,8 @@
 //    "schedule": {schedule JSON, server/codec/schedule_json.h},
 //    "shift_logic": {"min_time_in_gear_s": 2,          optional; every field optional
 //                    "kickdown_horizon_s": 10,         (core/shift_schedule.h)
-//                    "upshift_torque_reserve": 0.2},
+//                    "upshift_torque_reserve": 0.2,
+//                    "first_gear_at_standstill": false},
 //    "torque_split": {torque-split params JSON},       optional
 //    "source": {...}}                                  optional free object: the versions
 //                                                      of the vehicle and maps it came from

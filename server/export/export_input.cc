@@ -36,7 +36,7 @@ std::string UnitOf(std::string_view name) {
 // Descriptions of the generation parameters (core/schedule_generator.h); others are
 // described by their path.
 std::string Describe(const std::string& name) {
-  static const std::array<std::pair<std::string_view, std::string_view>, 19> kKnown = {{
+  static const std::array<std::pair<std::string_view, std::string_view>, 22> kKnown = {{
       {"soc_target_pct", "target state of charge"},
       {"motor_torque_candidates", "motor torques tried per step"},
       {"min_engine_state_s", "least time between engine on/off changes"},
@@ -56,6 +56,9 @@ std::string Describe(const std::string& name) {
       {"current_saturation_a", "I_sat: saturation of the minimum battery current sigmoid"},
       {"soc_sigma_pct", "sigma: width of the minimum battery current sigmoid"},
       {"min_time_in_gear_s", "least time between two shifts"},
+      {"kickdown_horizon_s", "battery discharge time the kickdown counts on"},
+      {"upshift_torque_reserve", "torque margin the next gear needs for an upshift in traction"},
+      {"first_gear_at_standstill", "1: gear 1 at once at standstill, whatever the clock"},
   }};
   for (const auto& [key, text] : kKnown) {
     if (name == key) return std::string(text);
@@ -106,8 +109,13 @@ Result<CalibrationExport> CalibrationExportFromDocument(codec::CalibrationDocume
   c.source = d.source;
   const nlohmann::json split = codec::TorqueSplitParamsToJson(d.calibration.torque_split);
   for (ExportScalar& p : ScalarsFromParams(split)) c.params.push_back(Prefixed("ts_", std::move(p)));
-  c.params.push_back({"shift_min_time_in_gear_s", d.calibration.shift_logic.min_time_in_gear_s, "s",
-                      Describe("min_time_in_gear_s")});
+  const ShiftLogicParams& logic = d.calibration.shift_logic;
+  c.params.push_back({"shift_min_time_in_gear_s", logic.min_time_in_gear_s, "s", Describe("min_time_in_gear_s")});
+  c.params.push_back({"shift_kickdown_horizon_s", logic.kickdown_horizon_s, "s", Describe("kickdown_horizon_s")});
+  c.params.push_back({"shift_upshift_torque_reserve", logic.upshift_torque_reserve, "-",
+                      Describe("upshift_torque_reserve")});
+  c.params.push_back({"shift_first_gear_at_standstill", logic.first_gear_at_standstill ? 1.0 : 0.0, "-",
+                      Describe("first_gear_at_standstill")});
   for (ExportScalar& p : ScalarsFromParams(d.schedule_params)) c.params.push_back(Prefixed("gen_", std::move(p)));
   if (split.contains("strategy") && split["strategy"].is_string()) {
     c.notes.push_back("torque split strategy: " + split["strategy"].get<std::string>() +

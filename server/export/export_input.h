@@ -8,8 +8,10 @@
 // of its bytes (nlohmann's dump(), sorted keys: what storage hashes), so a stored
 // calibration and the json export of it give the same hash and bytes.
 // Scalars, in this order: the torque-split parameters "ts_*" (e.g.
-// "ts_cost_function_w1_ev_loss"), the shift logic "shift_min_time_in_gear_s", the
-// schedule's generation parameters "gen_*"; the strategy's name goes into the notes.
+// "ts_cost_function_w1_ev_loss"), the shift logic "shift_min_time_in_gear_s",
+// "shift_kickdown_horizon_s", "shift_upshift_torque_reserve" and
+// "shift_first_gear_at_standstill" (0/1), the schedule's generation parameters "gen_*";
+// the strategy's name goes into the notes.
 //
 // Scalars from a parameter object: every number, nested objects flattened with '_'
 // ("cost_function": {"w1_ev_loss": 1} → "cost_function_w1_ev_loss"), booleans as 0/1;

@@ -21,6 +21,11 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMinReferenceFuelG = 1.0;  // gap denominators below this are noise
 constexpr double kShiftExcessPerRatio = 100.0;  // shift excess in % of the paper's shifts per km
+// Step 7: the whole seconds tried around the best point's minimum time in gear (relative
+// to it rounded up), and the most points the step takes (the offsets with the standstill
+// rule as found, then the clock as found and the offsets with it switched).
+constexpr double kShiftClockOffsetsS[] = {1.0, 2.0, -1.0};
+constexpr int kShiftLogicPoints = 7;
 
 const char* const kScheduleNames[] = {"eq12-2d", "eq12-3d", "dp-2d", "dp-3d"};
 
@@ -509,7 +514,10 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   // The samples of step 4 take at most half of what the scans leave.
   const int samples = std::max(
       0, std::min(spec.samples_per_candidate, (spec.max_evaluations - ncand * (scans + 1)) / (2 * ncand)));
-  const int budget_total = spec.max_evaluations - ncand * (scans + samples);
+  // Step 7's points come out of the budget too, as far as every candidate keeps a search.
+  const int searches_budget = spec.max_evaluations - ncand * (scans + samples);
+  const int shift_logic_reserve = std::clamp(searches_budget - ncand, 0, kShiftLogicPoints);
+  const int budget_total = searches_budget - shift_logic_reserve;
 
   std::mutex mu;
   int done = 0;
@@ -682,17 +690,58 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
     res.candidates.push_back(std::move(cr));
   }
   if (best == nullptr) return Status::Internal("calibrate: no evaluation");
-  const Candidate& chosen = candidates[static_cast<size_t>(best_candidate)];
-  HEVCAL_ASSIGN_OR_RETURN(CalibrationPoint point, runners[static_cast<size_t>(best_candidate)].PointAt(best->values));
+  const size_t bi = static_cast<size_t>(best_candidate);
+  const Candidate& chosen = candidates[bi];
+
+  // Step 7: the shift logic around the best point: its clock at whole seconds next to it,
+  // and the standstill rule switched (core/shift_schedule.h), with the clock as found and
+  // at those whole seconds.
+  Candidate switched = chosen;
+  ShiftLogicParams& switched_logic = switched.start.calibration.shift_logic;
+  switched_logic.first_gear_at_standstill = !switched_logic.first_gear_at_standstill;
+  PointRunner switched_runner(ctx, switched, threads);
+  Outcome final_outcome = *best;
+  PointRunner* final_runner = &runners[bi];
+  const auto clock = std::find_if(chosen.params.begin(), chosen.params.end(),
+                                  [](const StrategyParameter& p) { return p.name == "min_time_in_gear_s"; });
+  const size_t ci_clock = static_cast<size_t>(clock - chosen.params.begin());
+  for (PointRunner* runner : {&runners[bi], &switched_runner}) {
+    std::vector<std::vector<double>> points;
+    if (runner == &switched_runner) points.push_back(best->values);
+    if (clock != chosen.params.end()) {
+      const double whole = std::ceil(best->values[ci_clock] - 1e-9);
+      for (const double offset : kShiftClockOffsetsS) {
+        if (whole + offset < clock->bounds.lo) continue;
+        points.push_back(best->values);
+        points.back()[ci_clock] = whole + offset;
+      }
+    }
+    for (const std::vector<double>& values : points) {
+      if (res.evaluations >= spec.max_evaluations) break;
+      HEVCAL_ASSIGN_OR_RETURN(Outcome o, runner->Evaluate(values));
+      tick();
+      ++res.candidates[bi].evaluations;
+      ++res.evaluations;
+      if (Better(o, final_outcome)) {
+        final_outcome = std::move(o);
+        final_runner = runner;
+      }
+    }
+  }
+  res.candidates[bi].best_objective = final_outcome.value.objective;
+  res.candidates[bi].best_constraint = final_outcome.value.constraint;
+  res.candidates[bi].feasible = final_outcome.feasible;
+
+  HEVCAL_ASSIGN_OR_RETURN(CalibrationPoint point, final_runner->PointAt(final_outcome.values));
   res.calibration = std::move(point.calibration);
   res.calibration.name = "calibrated";
   res.schedule = chosen.schedule;
   res.generation = point.generation;
   res.parameters = chosen.params;
-  res.values = best->values;
-  res.objective = best->value.objective;
-  res.constraint = best->value.constraint;
-  res.feasible = best->feasible;
+  res.values = final_outcome.values;
+  res.objective = final_outcome.value.objective;
+  res.constraint = final_outcome.value.constraint;
+  res.feasible = final_outcome.feasible;
   res.targets = ctx.targets;
 
   // The report: every tuning run with the exact DP at its end SOC.

@@ -57,8 +57,20 @@
 //    the shifts within the paper's; (1) the same within the report's band (feasible: the
 //    report's constraints hold); (2) charge and trace held, the shifts above the paper's;
 //    (3) the rest. Within levels 0–2 the lower objective, within 3 the smaller violation.
-//    The report (core/comparison.h RunComparison) runs it on every tuning run with the
-//    exact DP at the same end SOC.
+// 7. The shift logic around the winner, by the same order: its min_time_in_gear_s at the
+//    whole seconds next to it (rounded up, then −1, +1, +2 s, not below the bound), and
+//    the standstill rule (core/shift_schedule.h first_gear_at_standstill) switched, with
+//    the clock as found and at those seconds: up to 7 evaluations, kept out of the
+//    searches' budget (max_evaluations stays the most the whole calibration takes).
+//    Why: with 1-s steps the clock acts in whole seconds, so the objective is flat between
+//    them and the local search does not cross to the next one. On a 10-speed variant of the
+//    demo the search ended at 4.5 s (5 s in effect) with 2 % more shifts per km than the
+//    paper's; 6 s meets them but, one gear per decision, leaves the car in 3rd or 4th after
+//    short stops (4 s of trace miss per eec2 run); 6 s with the standstill rule holds
+//    charge, trace and shifts (tests/sim/online_strategy_test.cc). On the demo and the
+//    compact vehicles the winner stays.
+//    The report (core/comparison.h RunComparison) runs the result on every tuning run with
+//    the exact DP at the same end SOC.
 // Budget: the scans, then the samples (at most half of what the scans leave), then 2/5 of
 // the rest go evenly to a search per candidate; the best continued_searches candidates (2)
 // continue from their best points with the rest and half the first step (with no more

@@ -30,6 +30,7 @@ TEST(CalibrationJson, RoundTripsEveryParameter) {
   c.schedule = TwoGear();
   c.shift_logic.min_time_in_gear_s = 1.5;
   c.shift_logic.kickdown_horizon_s = 4;
+  c.shift_logic.first_gear_at_standstill = true;
   c.shift_logic.upshift_torque_reserve = 0.35;
   c.torque_split.soc_target = 0.4;
   c.torque_split.motor_torque_candidates = 21;
@@ -50,6 +51,7 @@ TEST(CalibrationJson, RoundTripsEveryParameter) {
   EXPECT_EQ(b.name, "mine");
   EXPECT_DOUBLE_EQ(b.shift_logic.min_time_in_gear_s, 1.5);
   EXPECT_DOUBLE_EQ(b.shift_logic.kickdown_horizon_s, 4.0);
+  EXPECT_TRUE(b.shift_logic.first_gear_at_standstill);
   EXPECT_DOUBLE_EQ(b.shift_logic.upshift_torque_reserve, 0.35);
   EXPECT_DOUBLE_EQ(b.torque_split.soc_target, 0.4);
   EXPECT_EQ(b.torque_split.motor_torque_candidates, 21);

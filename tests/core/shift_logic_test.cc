@@ -50,7 +50,7 @@ std::vector<GearSpeedWindow> Wide() { return {{0, 100}, {0, 100}, {0, 100}, {0, 
 
 TEST(ShiftLogic, OneGearPerDecisionAndTheMinimumTimeBetweenShifts) {
   const ShiftLookup lookup = Lookup();
-  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0}, Wide(), 1);
+  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, Wide(), 1);
   // At 20 m/s the schedule wants 4th: it gets there one gear per decision, 2 s apart.
   std::vector<int> gears;
   for (int t = 0; t < 7; ++t) gears.push_back(Step(logic, 20.0, 0.3, 0.35, true, 1.0).gear);
@@ -61,9 +61,36 @@ TEST(ShiftLogic, OneGearPerDecisionAndTheMinimumTimeBetweenShifts) {
   EXPECT_EQ(gears, (std::vector<int>{3, 3, 2, 2, 1, 1, 1}));
 }
 
+// first_gear_at_standstill: a step that does not move drops to 1st at once, whatever the
+// clock; while the vehicle moves the rule does nothing (one gear per decision, the clock).
+TEST(ShiftLogic, FirstGearAtStandstillDropsToFirstAtOnceOnlyWhenStanding) {
+  const ShiftLookup lookup = Lookup();
+  const ShiftLogicParams p{2.0, 10.0, 0.0, true};
+  ShiftLogic logic(&lookup, p, Wide(), 1);
+  for (int t = 0; t < 5; ++t) Step(logic, 20.0, 0.3, 0.35, true, 1.0);
+  ASSERT_EQ(logic.gear(), 4);
+  // Braking at 3 m/s, 1 s after the last shift: still moving, so the clock holds 4th,
+  // then one gear.
+  EXPECT_EQ(Step(logic, 3.0, 0.0, 0.35, false, 1.0, {}, true).gear, 4);
+  EXPECT_EQ(Step(logic, 3.0, 0.0, 0.35, false, 1.0, {}, true).gear, 3);
+  // Standing, 1 s after that shift: 1st at once, and the clock restarts.
+  const ShiftDecision d = Step(logic, 0.0, 0.0, 0.35, false, 1.0);
+  EXPECT_EQ(d.from, 3);
+  EXPECT_EQ(d.gear, 1);
+  EXPECT_FALSE(d.forced);
+  EXPECT_DOUBLE_EQ(logic.time_in_gear_s(), 0.0);
+  EXPECT_EQ(Step(logic, 0.0, 0.0, 0.35, false, 1.0).gear, 1);
+  // Without the rule the same stop in 3rd walks down one gear per clock.
+  ShiftLogic model(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, Wide(), 3);
+  std::vector<int> gears;
+  Step(model, 3.0, 0.0, 0.35, false, 1.0, {}, true);  // the clock starts full: 2nd
+  for (int t = 0; t < 3; ++t) gears.push_back(Step(model, 0.0, 0.0, 0.35, false, 1.0).gear);
+  EXPECT_EQ(gears, (std::vector<int>{2, 1, 1}));
+}
+
 TEST(ShiftLogic, ReportsEachDecision) {
   const ShiftLookup lookup = Lookup();
-  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0}, Wide(), 2);
+  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, Wide(), 2);
   ShiftDecision d = Step(logic, 3.0, 0.3, 0.35, true, 1.0);
   EXPECT_EQ(d.from, 2);
   EXPECT_EQ(d.gear, 1);
@@ -79,7 +106,7 @@ TEST(ShiftLogic, ForcesOneGearOnOverSpeedInAnyModeAndOnUnderSpeedOnlyInTraction)
   const ShiftLookup lookup = Lookup();
   // 1st ends at 8 m/s, 2nd runs 3..16, 3rd 6..24, 4th 9..32.
   const std::vector<GearSpeedWindow> w = {{0, 8}, {3, 16}, {6, 24}, {9, 32}};
-  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0}, w, 1);
+  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, w, 1);
   ShiftDecision d = Step(logic, 4.0, 0.3, 0.35, true, 1.0);  // schedule: below 5, stays in 1st
   EXPECT_EQ(d.gear, 1);
   // Coasting at 9 m/s in 1st: over-speed, forced up one gear though 2nd was not due by time.
@@ -108,7 +135,7 @@ TEST(ShiftLogic, ForcesOneGearOnOverSpeedInAnyModeAndOnUnderSpeedOnlyInTraction)
 TEST(ShiftLogic, KicksDownWhenTheGearCannotDeliverAndLetsTheMotorDriveAnUnderSpeedGear) {
   const ShiftLookup lookup = Lookup();
   const std::vector<GearSpeedWindow> w = {{0, 8}, {3, 16}, {6, 24}, {9, 32}};
-  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0}, w, 3);
+  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, w, 3);
   // 3rd at 12 m/s can give 300 N·m, the step needs 400, 2nd gives 500: kickdown.
   TorqueReach reach{true, 400.0, 500.0, 300.0, 200.0};
   ShiftDecision d = Step(logic, 12.0, 0.3, 0.35, true, 1.0, reach);
@@ -127,12 +154,12 @@ TEST(ShiftLogic, KicksDownWhenTheGearCannotDeliverAndLetsTheMotorDriveAnUnderSpe
   reach.higher_nm = 361.0;
   EXPECT_EQ(Step(reserve, 12.0, 0.3, 0.35, true, 1.0, reach).gear, 3);
   // No kickdown when the lower gear gives no more.
-  ShiftLogic flat(&lookup, ShiftLogicParams{2.0, 10.0, 0.0}, w, 3);
+  ShiftLogic flat(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, w, 3);
   reach = {true, 400.0, 300.0, 300.0, 200.0};
   EXPECT_EQ(Step(flat, 12.0, 0.3, 0.35, true, 1.0, reach).gear, 3);
   // 3rd at 4 m/s is below its window; in traction the motor alone gives the 100 N·m the
   // step needs (reach.current_nm): nothing is forced, the schedule steps down in time.
-  ShiftLogic ev(&lookup, ShiftLogicParams{2.0, 10.0, 0.0}, w, 3);
+  ShiftLogic ev(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, w, 3);
   reach = {true, 100.0, 150.0, 120.0, 0.0};
   d = Step(ev, 5.0, 0.3, 0.35, true, 0.5, reach);
   EXPECT_EQ(d.gear, 2);  // the schedule's 3→2 (below 9 m/s)
@@ -150,12 +177,12 @@ TEST(ShiftLogic, NeverSchedulesAGearItsWindowWouldForceOutAgain) {
   const ShiftLookup lookup = Lookup();
   // 2nd starts at 7 m/s: the schedule's 1→2 at 5 m/s must wait until 7.
   const std::vector<GearSpeedWindow> w = {{0, 100}, {7, 100}, {0, 100}, {0, 100}};
-  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0}, w, 1);
+  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, w, 1);
   EXPECT_EQ(Step(logic, 6.0, 0.3, 0.35, true, 1.0).gear, 1);
   EXPECT_EQ(Step(logic, 7.0, 0.3, 0.35, true, 1.0).gear, 2);
   // 1st ends at 3 m/s in this one: the 2→1 downshift (below 4) waits until 3.
   const std::vector<GearSpeedWindow> w2 = {{0, 3}, {0, 100}, {0, 100}, {0, 100}};
-  ShiftLogic down(&lookup, ShiftLogicParams{2.0, 10.0, 0.0}, w2, 2);
+  ShiftLogic down(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, w2, 2);
   EXPECT_EQ(Step(down, 3.5, 0.3, 0.35, false, 1.0).gear, 2);
   EXPECT_EQ(Step(down, 3.0, 0.3, 0.35, false, 1.0).gear, 1);
 }
@@ -194,7 +221,7 @@ TEST(ShiftLogic, NeverLinesHoldTheGearBelowAndLeaveTheGearAbove) {
   s.downshift_mps = {{{kNaN, kNaN}}};
   auto lookup = ShiftLookup::Create(s);
   ASSERT_TRUE(lookup.ok());
-  ShiftLogic logic(&*lookup, ShiftLogicParams{2.0, 10.0, 0.0}, {{0, 100}, {0, 100}}, 2);
+  ShiftLogic logic(&*lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, {{0, 100}, {0, 100}}, 2);
   EXPECT_EQ(Step(logic, 50.0, 0.3, 0.35, true, 1.0).gear, 1);
   EXPECT_EQ(Step(logic, 50.0, 0.3, 0.35, true, 5.0).gear, 1);
 }

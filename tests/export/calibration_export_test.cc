@@ -195,6 +195,12 @@ TEST(CalibrationExportFromJson, ReadsAScheduleJsonAsACalibrationWithDefaultParam
   ASSERT_NE(dwell, nullptr);
   EXPECT_EQ(dwell->value, 2.0);
   EXPECT_EQ(dwell->unit, "s");
+  const ExportScalar* standstill = FindParam(*c, "shift_first_gear_at_standstill");
+  ASSERT_NE(standstill, nullptr);
+  EXPECT_EQ(standstill->value, 0.0);
+  const ExportScalar* reserve = FindParam(*c, "shift_upshift_torque_reserve");
+  ASSERT_NE(reserve, nullptr);
+  EXPECT_EQ(reserve->value, 0.2);
   const ExportScalar* hysteresis = FindParam(*c, "gen_hysteresis_kph");
   ASSERT_NE(hysteresis, nullptr);
   EXPECT_EQ(hysteresis->value, 5.0);

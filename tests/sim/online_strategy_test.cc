@@ -152,6 +152,24 @@ TEST(StrategyCalibration, TheSocDependentScheduleIsGeneratedAroundTheTarget) {
   EXPECT_EQ(r->calibration.torque_split.soc_target, 0.50);
 }
 
+// A calibration that meets the search's constraints: feasible, every report run charge
+// sustaining (and, with trace_too, without trace miss), and no more shifts per km over the
+// runs than the paper's controller.
+void ExpectChargeAndShiftsHeld(const optimize::CalibrateResult& r, bool trace_too) {
+  EXPECT_TRUE(r.feasible);
+  double shifts = 0.0;
+  double km = 0.0;
+  for (const ComparisonRow& row : r.report.rows) {
+    EXPECT_TRUE(row.charge_sustaining) << row.cycle << " from " << row.initial_soc * 100 << " %";
+    if (trace_too) {
+      EXPECT_EQ(row.summary.trace_miss_time_s, 0.0) << row.cycle << " from " << row.initial_soc * 100 << " %";
+    }
+    shifts += row.summary.shifts;
+    km += row.summary.distance_m / 1000.0;
+  }
+  EXPECT_LE(shifts / km, r.reference_shifts_per_km);
+}
+
 // A vehicle whose only charge-sustaining candidate is the DP-derived schedule, which shifts
 // more than the paper's: the demo with an 8 A·h pack run at 60 % in a 45–75 % window. The
 // search must bring the shifts down to the paper's: with 1 % more shifts priced like 0.1 %
@@ -172,15 +190,26 @@ TEST(StrategyCalibration, ASmallPackAtAnotherTargetKeepsThePapersShifts) {
   spec.initial_socs = {0.55, 0.60, 0.65};
   auto r = optimize::CalibrateStrategy(spec);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  EXPECT_TRUE(r->feasible);
-  double shifts = 0.0;
-  double km = 0.0;
-  for (const ComparisonRow& row : r->report.rows) {
-    EXPECT_TRUE(row.charge_sustaining) << row.cycle << " from " << row.initial_soc * 100 << " %";
-    shifts += row.summary.shifts;
-    km += row.summary.distance_m / 1000.0;
-  }
-  EXPECT_LE(shifts / km, r->reference_shifts_per_km);
+  ExpectChargeAndShiftsHeld(*r, /*trace_too=*/false);
+}
+
+// A vehicle with another gear count: the demo with a 10-speed box (ratios 4.70 … 0.64). The
+// search's best point on the DP-derived schedule has a 4.5-s clock (5 s at 1-s steps) and
+// shifts 2 % more per km than the paper's controller ("constraints not met"); the clock is
+// flat between whole seconds, so the search cannot see that 6 s meets the shifts. At 6 s the
+// vehicle stops in 3rd or 4th and falls behind the next hard launch (4 s of trace miss per
+// eec2 run), unless the gear drops to 1st at standstill. Step 7 of the search tries both and
+// must find the calibration that holds charge, trace and shifts.
+TEST(StrategyCalibration, ATenSpeedVariantKeepsThePapersShiftsAndTheTrace) {
+  nlohmann::json j = nlohmann::json::parse(testing::ReadShared("data/json/vehicles/p3-camaro-demo.json"));
+  j["gear_ratios"] = {4.70, 2.99, 2.15, 1.77, 1.52, 1.28, 1.00, 0.85, 0.69, 0.64};
+  j["gear_efficiency"] = {0.96, 0.965, 0.97, 0.97, 0.975, 0.975, 0.98, 0.975, 0.97, 0.97};
+  auto vehicle = codec::VehicleModelFromJson(j);
+  ASSERT_TRUE(vehicle.ok()) << vehicle.status().ToString();
+  auto r = optimize::CalibrateStrategy(
+      testing::DefaultCalibrateSpec(std::make_shared<const Vehicle>(*std::move(vehicle))));
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectChargeAndShiftsHeld(*r, /*trace_too=*/true);
 }
 
 // `hevcal calibrate`'s defaults on the demo vehicle find a calibration that meets the

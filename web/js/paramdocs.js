@@ -54,6 +54,7 @@ export const PARAM_DOCS = {
   'shift_logic.min_time_in_gear_s': ['Shortest time between two shifts at run time.', 's', '§3 shift logic'],
   'shift_logic.kickdown_horizon_s': ['The kickdown counts on the battery discharge it could sustain for this long when it asks whether a gear can deliver the demand.', 's', '§3 shift logic, kickdown'],
   'shift_logic.upshift_torque_reserve': ['An upshift under traction needs the next gear to deliver the demand with this margin to spare.', 'fraction', '§3 shift logic'],
+  'shift_logic.first_gear_at_standstill': ['At standstill the gear drops to 1st at once, whatever the time since the last shift (off: one gear per decision, as MODEL.md §3). hevcal calibrate switches it on where that is better.', '—', '§3 shift logic; not in MODEL.md'],
 };
 
 // [words, unit, equation] of a dotted parameter name, or null.
