@@ -29,6 +29,9 @@ Json SocList(const CalibrateSpec& spec) {
   return socs;
 }
 
+// Events per km over distance_m (0 without distance).
+double PerKm(double events, double distance_m) { return distance_m > 0 ? events / (distance_m / 1000.0) : 0.0; }
+
 }  // namespace
 
 ReportSummary SummarizeReport(const ComparisonTable& report) {
@@ -83,7 +86,30 @@ Json CalibrateReportToJson(const CalibrateResult& r, const CalibrateSpec& spec) 
                        {"dp_lo_soc_pct", Pct(t.dp_lo_soc)},
                        {"dp_lo_fuel_g", Num(t.dp_lo_fuel_g)},
                        {"dp_hi_soc_pct", Pct(t.dp_hi_soc)},
-                       {"dp_hi_fuel_g", Num(t.dp_hi_fuel_g)}});
+                       {"dp_hi_fuel_g", Num(t.dp_hi_fuel_g)},
+                       {"paper_shifts_per_km", Num(PerKm(t.paper_shifts, t.paper_distance_m))},
+                       {"paper_trace_miss_s", Num(t.paper_trace_miss_s)}});
+  }
+  // Per cycle, over its initial SOCs: the calibration's shifts per km and the paper's.
+  Json by_cycle = Json::array();
+  for (const ReadyCycle& c : spec.cycles) {
+    double shifts = 0.0;
+    double distance_m = 0.0;
+    double paper_shifts = 0.0;
+    double paper_distance_m = 0.0;
+    for (const ComparisonRow& row : r.report.rows) {
+      if (row.cycle != c.name) continue;
+      shifts += row.summary.shifts;
+      distance_m += row.summary.distance_m;
+    }
+    for (const RunTarget& t : r.targets) {
+      if (t.cycle != c.name) continue;
+      paper_shifts += t.paper_shifts;
+      paper_distance_m += t.paper_distance_m;
+    }
+    by_cycle.push_back({{"cycle", c.name},
+                        {"shifts_per_km", Num(PerKm(shifts, distance_m))},
+                        {"paper_shifts_per_km", Num(PerKm(paper_shifts, paper_distance_m))}});
   }
   const ReportSummary s = SummarizeReport(r.report);
   Json runs = Json::array();
@@ -110,7 +136,8 @@ Json CalibrateReportToJson(const CalibrateResult& r, const CalibrateSpec& spec) 
             {"charge_sustaining_runs", s.charge_sustaining_runs},
             {"mean_gap_same_end_soc_pct", Num(s.mean_gap_pct)},
             {"max_gap_same_end_soc_pct", Num(s.max_gap_pct)},
-            {"shifts_per_km", Num(s.shifts_per_km)}}},
+            {"shifts_per_km", Num(s.shifts_per_km)},
+            {"shifts_by_cycle", std::move(by_cycle)}}},
           {"runs", std::move(runs)}};
 }
 

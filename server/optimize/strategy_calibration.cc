@@ -477,8 +477,12 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
     HEVCAL_ASSIGN_OR_RETURN(SweepTable t, RunSweep(spec.vehicle, ref));
     double shifts = 0.0;
     double distance_m = 0.0;
-    for (const SweepColumn& c : t.columns) {
+    for (size_t k = 0; k < t.columns.size(); ++k) {
+      const SweepColumn& c = t.columns[k];
       ctx.reference_miss_s.push_back(c.summary.trace_miss_time_s);
+      ctx.targets[k].paper_shifts = c.summary.shifts;
+      ctx.targets[k].paper_distance_m = c.summary.distance_m;
+      ctx.targets[k].paper_trace_miss_s = c.summary.trace_miss_time_s;
       shifts += c.summary.shifts;
       distance_m += c.summary.distance_m;
     }

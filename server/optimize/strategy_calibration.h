@@ -206,6 +206,11 @@ struct RunTarget {
   double dp_hi_soc = 0.0;
   double dp_lo_fuel_g = 0.0;
   double dp_hi_fuel_g = 0.0;
+  // The paper's controller on the same run (the cost function on the Eq 12 3-D schedule):
+  // the driveability yardstick of step 5.
+  double paper_shifts = 0.0;
+  double paper_distance_m = 0.0;
+  double paper_trace_miss_s = 0.0;
 };
 
 struct CalibrateResult {

@@ -80,6 +80,21 @@ TEST_F(CalibrateCommands, CalibratesTheCompactVehicleIntoACalibrationEveryToolTa
       EXPECT_TRUE(run.contains(field)) << field;
     }
   }
+  // Per cycle, the calibration's shifts per km over its runs beside the paper controller's.
+  const Json& by_cycle = report["summary"]["shifts_by_cycle"];
+  ASSERT_EQ(by_cycle.size(), 2u);
+  for (const Json& c : by_cycle) {
+    double shifts = 0.0;
+    double km = 0.0;
+    for (const Json& run : report["runs"]) {
+      if (run["cycle"] != c["cycle"]) continue;
+      shifts += run["shifts_per_km"].get<double>() * run["distance_km"].get<double>();
+      km += run["distance_km"].get<double>();
+    }
+    EXPECT_NEAR(c["shifts_per_km"].get<double>(), shifts / km, 1e-6) << c["cycle"];
+    EXPECT_GT(c["paper_shifts_per_km"].get<double>(), 0.0) << c["cycle"];
+  }
+  for (const Json& t : report["targets"]) EXPECT_GT(t["paper_shifts_per_km"].get<double>(), 0.0) << t["cycle"];
   // Every tool takes it: simulate, compare, the exports.
   ASSERT_EQ(Capture(RunSimulate, {"--vehicle", compact_, "--calibration", Path("cal.json"), "--cycle", "sc03",
                                   "--cycles-dir", cycles_, "--out", Path("sum.json")}),
