@@ -172,7 +172,7 @@ struct ShiftDecision {
 //       else downshift when v < DN_{k-1}(APP, SOC) and gear k-1 is not above its window
 //       at v (so the schedule never picks a gear that protection or the kickdown would
 //       leave again).
-// One gear per decision. Thread-compatible.
+// One gear per decision, except the standstill drop of step 2. Thread-compatible.
 class ShiftLogic {
  public:
   // `windows` has one entry per gear (index k-1).
