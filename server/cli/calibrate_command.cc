@@ -20,7 +20,7 @@ constexpr std::string_view kWhere = "hevcal calibrate";
 constexpr const char* kUsage =
     "hevcal calibrate --vehicle VEHICLE.json [--cycles udds,hwfet,us06,eec2] [--initial-soc-pct 30,35,40] "
     "[--strategy aecms|ecms|cost] [--schedules eq12-2d,eq12-3d,dp-2d] [--soc-target-pct 35] "
-    "[--min-engine-off-s 1] [--max-evaluations 600] [--algorithm cobyla|sbplx|neldermead|bobyqa] [--threads N] [--cycles-dir DIR] "
+    "[--min-engine-off-s 1] [--max-evaluations 660] [--algorithm cobyla|sbplx|neldermead|bobyqa] [--threads N] [--cycles-dir DIR] "
     "--out CALIBRATION.json [--report REPORT.json]";
 
 int Fail(const Status& s, std::ostream& err) { return ReportStatus(s, err); }

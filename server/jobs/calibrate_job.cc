@@ -7,7 +7,7 @@
 //           hwfet, us06, eec2), "initial_soc_pct": [30, 35, 40] (default), "strategy":
 //           "aecms" | "ecms" | "cost" (or the full names; default aecms), "schedules":
 //           ["eq12-2d", "eq12-3d", "dp-2d"] (default; also "dp-3d"), "soc_target_pct": 35,
-//           "min_engine_off_s": 1, "max_evaluations": 600, "algorithm": "cobyla", "threads": 1,
+//           "min_engine_off_s": 1, "max_evaluations": 660, "algorithm": "cobyla", "threads": 1,
 //           "target": "NAME" (default "<vehicle>-<strategy>-calibrated"), "note": "..."}
 // Inputs:  {"vehicle", "cycles": [...], "initial_soc_pct": [...]}
 // Result:  {"calibration": {"name", "version", "sha256", "state", "created"}, "strategy",
@@ -45,7 +45,7 @@ struct CalibrateRequest : JobRequest {
   std::vector<std::string> schedules = {"eq12-2d", "eq12-3d", "dp-2d"};
   double soc_target_pct = 35.0;
   double min_engine_off_s = optimize::CalibrateSpec{}.min_engine_off_s;
-  std::int64_t max_evaluations = 600;
+  std::int64_t max_evaluations = 660;
   std::string algorithm = "cobyla";
   std::int64_t threads = 1;
   std::optional<std::string> target;
@@ -105,7 +105,7 @@ const StructCodec<CalibrateRequest>& RequestFields() {
                 codec::AtLeastType(0, "expected a number of seconds >= 0"), Optional(),
                 "the adaptive ECMS's engine-off dwell written into the calibration (kept, not searched), s; default 1")
         .Member("max_evaluations", &CalibrateRequest::max_evaluations, codec::IntegerType(1, "expected a count >= 1"),
-                Optional(), "evaluations of the scans and searches over all candidates; default 600")
+                Optional(), "evaluations of the scans, searches and final polish over all candidates; default 660")
         .Member("algorithm", &CalibrateRequest::algorithm, codec::StringType(), Optional(),
                 "NLopt's local algorithm: cobyla (default), sbplx, neldermead or bobyqa")
         .Member("threads", &CalibrateRequest::threads, codec::IntegerType(1, "expected a count >= 1"), Optional(),

@@ -25,7 +25,11 @@ constexpr double kShiftExcessPerRatio = 100.0;  // shift excess in % of the pape
 // to it rounded up), and the most points the step takes (the offsets with the standstill
 // rule as found, then the clock as found and the offsets with it switched).
 constexpr double kShiftClockOffsetsS[] = {1.0, 2.0, -1.0};
-constexpr int kShiftLogicPoints = 7;
+// Step 7's share of max_evaluations (at most a tenth of what the scans leave), and its
+// coordinate moves in the unit cube of a parameter's bounds: one step each way, then
+// either bound.
+constexpr int kPolishEvaluations = 60;
+constexpr double kCoordinateStep = 0.1;
 
 const char* const kScheduleNames[] = {"eq12-2d", "eq12-3d", "dp-2d", "dp-3d"};
 
@@ -181,6 +185,13 @@ bool Better(const Outcome& a, const Outcome& b) {
   if (a.level != b.level) return a.level < b.level;
   if (a.level == 3 && a.value.constraint != b.value.constraint) return a.value.constraint < b.value.constraint;
   return a.value.objective < b.value.objective;
+}
+
+// Step 7 takes a point that lowers the objective at no worse a level (from level 3, a
+// Better one): it polishes the objective of the level the searches reached.
+bool PolishTakes(const Outcome& a, const Outcome& b) {
+  if (b.level == 3) return Better(a, b);
+  return a.level <= b.level && a.value.objective < b.value.objective;
 }
 
 // A uniform number in [0, 1) from a 64-bit Mersenne twister, the same on every platform
@@ -515,13 +526,13 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   const int sweep_threads = std::max(1, threads / concurrent);
   const bool scan = spec.strategy != "cost_function" && !spec.s_scan_values.empty();
   const int scans = scan ? static_cast<int>(spec.s_scan_values.size()) : 0;
-  // The samples of step 4 take at most half of what the scans leave.
+  // Step 7 keeps its share of the budget as far as every candidate keeps a scan and a search;
+  // the samples of step 4 take at most half of what the scans leave of the rest.
+  const int polish_budget = std::min(kPolishEvaluations, (spec.max_evaluations - ncand * (scans + 1)) / 10);
+  const int search_evaluations = spec.max_evaluations - polish_budget;
   const int samples = std::max(
-      0, std::min(spec.samples_per_candidate, (spec.max_evaluations - ncand * (scans + 1)) / (2 * ncand)));
-  // Step 7's points come out of the budget too, as far as every candidate keeps a search.
-  const int searches_budget = spec.max_evaluations - ncand * (scans + samples);
-  const int shift_logic_reserve = std::clamp(searches_budget - ncand, 0, kShiftLogicPoints);
-  const int budget_total = searches_budget - shift_logic_reserve;
+      0, std::min(spec.samples_per_candidate, (search_evaluations - ncand * (scans + 1)) / (2 * ncand)));
+  const int budget_total = search_evaluations - ncand * (scans + samples);
 
   std::mutex mu;
   int done = 0;
@@ -700,36 +711,59 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   // Step 7: the shift logic around the best point: its clock at whole seconds next to it,
   // and the standstill rule switched (core/shift_schedule.h), with the clock as found and
   // at those whole seconds.
+  Outcome final_outcome = *best;
+  res.search_objective = best->value.objective;
+  res.search_level = best->level;
+  auto try_point = [&](PointRunner* runner, const std::vector<double>& values, bool* taken) -> Status {
+    *taken = false;
+    if (res.evaluations >= spec.max_evaluations) return Status::Ok();
+    HEVCAL_ASSIGN_OR_RETURN(Outcome o, runner->Evaluate(values));
+    tick();
+    ++res.candidates[bi].evaluations;
+    ++res.evaluations;
+    if (PolishTakes(o, final_outcome)) {
+      final_outcome = std::move(o);
+      *taken = true;
+    }
+    return Status::Ok();
+  };
+  // 7a: one pass of coordinate moves, each parameter in turn from the point so far.
+  for (size_t p = 0; p < chosen.params.size(); ++p) {
+    const SearchBounds& b = chosen.params[p].bounds;
+    const double u = ToUnit(b, final_outcome.values[p]);
+    for (const double target : {u - kCoordinateStep, u + kCoordinateStep, 0.0, 1.0}) {
+      if (target < 0.0 || target > 1.0 || std::abs(target - u) < 1e-9) continue;
+      std::vector<double> values = final_outcome.values;
+      values[p] = FromUnit(b, target);
+      bool taken = false;
+      HEVCAL_RETURN_IF_ERROR(try_point(&runners[bi], values, &taken));
+    }
+  }
+  // 7b: the shift logic.
   Candidate switched = chosen;
   ShiftLogicParams& switched_logic = switched.start.calibration.shift_logic;
   switched_logic.first_gear_at_standstill = !switched_logic.first_gear_at_standstill;
   PointRunner switched_runner(ctx, switched, threads);
-  Outcome final_outcome = *best;
+  const std::vector<double> base = final_outcome.values;
   PointRunner* final_runner = &runners[bi];
   const auto clock = std::find_if(chosen.params.begin(), chosen.params.end(),
                                   [](const StrategyParameter& p) { return p.name == "min_time_in_gear_s"; });
   const size_t ci_clock = static_cast<size_t>(clock - chosen.params.begin());
   for (PointRunner* runner : {&runners[bi], &switched_runner}) {
     std::vector<std::vector<double>> points;
-    if (runner == &switched_runner) points.push_back(best->values);
+    if (runner == &switched_runner) points.push_back(base);
     if (clock != chosen.params.end()) {
-      const double whole = std::ceil(best->values[ci_clock] - 1e-9);
+      const double whole = std::ceil(base[ci_clock] - 1e-9);
       for (const double offset : kShiftClockOffsetsS) {
         if (whole + offset < clock->bounds.lo) continue;
-        points.push_back(best->values);
+        points.push_back(base);
         points.back()[ci_clock] = whole + offset;
       }
     }
     for (const std::vector<double>& values : points) {
-      if (res.evaluations >= spec.max_evaluations) break;
-      HEVCAL_ASSIGN_OR_RETURN(Outcome o, runner->Evaluate(values));
-      tick();
-      ++res.candidates[bi].evaluations;
-      ++res.evaluations;
-      if (Better(o, final_outcome)) {
-        final_outcome = std::move(o);
-        final_runner = runner;
-      }
+      bool taken = false;
+      HEVCAL_RETURN_IF_ERROR(try_point(runner, values, &taken));
+      if (taken) final_runner = runner;
     }
   }
   res.candidates[bi].best_objective = final_outcome.value.objective;
@@ -746,6 +780,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   res.objective = final_outcome.value.objective;
   res.constraint = final_outcome.value.constraint;
   res.feasible = final_outcome.feasible;
+  res.level = final_outcome.level;
   res.targets = ctx.targets;
 
   // The report: every tuning run with the exact DP at its end SOC.

@@ -57,22 +57,30 @@
 //    the shifts within the paper's; (1) the same within the report's band (feasible: the
 //    report's constraints hold); (2) charge and trace held, the shifts above the paper's;
 //    (3) the rest. Within levels 0–2 the lower objective, within 3 the smaller violation.
-// 7. The shift logic around the winner, by the same order: its min_time_in_gear_s at the
-//    whole seconds next to it (rounded up, then −1, +1, +2 s, not below the bound), and
-//    the standstill rule (core/shift_schedule.h first_gear_at_standstill) switched, with
-//    the clock as found and at those seconds: up to 7 evaluations, kept out of the
-//    searches' budget (max_evaluations stays the most the whole calibration takes).
-//    Why: with 1-s steps the clock acts in whole seconds, so the objective is flat between
-//    them and the local search does not cross to the next one. On a 10-speed variant of the
-//    demo the search ended at 4.5 s (5 s in effect) with 2 % more shifts per km than the
-//    paper's; 6 s meets them but, one gear per decision, leaves the car in 3rd or 4th after
-//    short stops (4 s of trace miss per eec2 run); 6 s with the standstill rule holds
-//    charge, trace and shifts (tests/sim/online_strategy_test.cc). On the demo and the
-//    compact vehicles the winner stays.
+// 7. A polish of the winner, in its candidate. A point is taken when it lowers the
+//    objective at no worse a level; from level 3, when it is better by step 6's order.
+//    a. One pass of coordinate moves: each searched parameter in turn, from the point so
+//       far, moved ±0.1 of its bounds' unit range and to either bound.
+//    b. The shift logic: min_time_in_gear_s at the whole seconds next to it (rounded up,
+//       then +1, +2, −1 s, not below the bound), and the standstill rule
+//       (core/shift_schedule.h first_gear_at_standstill) switched, with the clock as found
+//       and at those seconds.
+//    Why a: COBYLA ends short of points its own objective ranks better. On the demo it ended
+//    at a feedback band of 0.33 %; at the band's bound (1 %) the objective is 4.48 against
+//    4.57 (sc03 from 35 %: 4.7 % from the DP instead of 5.9). Why "no worse a level" and not
+//    step 6's order: on a 10-speed variant a move into level 0 (the search's tighter band)
+//    at a higher objective took sc03 from 4.8 to 6.0 %; the polish is for the objective.
+//    Why b: with 1-s steps the clock acts in whole seconds, so the objective is flat
+//    between them and the local search does not cross to the next one. On the 10-speed
+//    variant the search ended at 4.5 s (5 s in effect) with 2 % more shifts per km than
+//    the paper's; 6 s meets them but, one gear per decision, leaves the car in 3rd or 4th
+//    after short stops (4 s of trace miss per eec2 run); 6 s with the standstill rule holds
+//    charge, trace and shifts (tests/sim/online_strategy_test.cc).
 //    The report (core/comparison.h RunComparison) runs the result on every tuning run with
 //    the exact DP at the same end SOC.
-// Budget: the scans, then the samples (at most half of what the scans leave), then 2/5 of
-// the rest go evenly to a search per candidate; the best continued_searches candidates (2)
+// Budget: step 7 keeps a tenth of what the scans leave, at most 60 (so the default 660 leaves
+// the searches 600); of the rest, the scans, then the samples (at most half of what the
+// scans leave), then 2/5 of the rest go evenly to a search per candidate; the best continued_searches candidates (2)
 // continue from their best points with the rest and half the first step (with no more
 // candidates than that, one round has the whole budget). Searches run concurrently, each
 // evaluation's runs through RunSweep on the remaining threads; the thread count changes the
@@ -168,7 +176,7 @@ struct CalibrateSpec {
   DpParams dp;                                             // the report's DP (default resolution)
   DpParams reference_dp = CoarseDpParams();                // step 2's references
   std::string algorithm = "cobyla";
-  int max_evaluations = 600;                               // scans and searches, all candidates
+  int max_evaluations = 660;                               // scans, searches and step 7, all candidates
   int continued_searches = 2;                              // candidates searched again, ≥ 1
   int samples_per_candidate = 100;                         // random points before the search, ≥ 0
   double sample_s0_share = 0.15;                           // their s0 within ± this share of the scan's
@@ -222,6 +230,9 @@ struct CalibrateResult {
   double objective = 0.0;
   double constraint = 0.0;
   bool feasible = false;
+  int level = 3;                           // step 6's level of the result
+  double search_objective = 0.0;           // the searches' best, before step 7
+  int search_level = 3;
   double reference_shifts_per_km = 0.0;    // the paper controller's, over the tuning runs
   std::vector<CandidateResult> candidates;
   std::vector<RunTarget> targets;

@@ -70,6 +70,9 @@ TEST_F(CalibrateCommands, CalibratesTheCompactVehicleIntoACalibrationEveryToolTa
   EXPECT_EQ(report["kind"], "calibrate_report");
   EXPECT_EQ(report["candidates"].size(), 2u);
   EXPECT_LE(report["evaluations"].get<int>(), 40);
+  // Step 7's polish never leaves the searches' best worse.
+  EXPECT_LE(report["objective_pct"].get<double>(), report["search_objective_pct"].get<double>());
+  EXPECT_LE(report["level"].get<int>(), report["search_level"].get<int>());
   ASSERT_EQ(report["runs"].size(), 4u);
   for (const Json& run : report["runs"]) {
     EXPECT_GT(run["fuel_g"].get<double>(), 0.0);

@@ -219,9 +219,15 @@ TEST(StrategyCalibration, ATenSpeedVariantKeepsThePapersShiftsAndTheTrace) {
 // them on this vehicle; before the level for "charge and trace held" it ended with 2 of 12
 // runs outside the band.
 TEST(StrategyCalibration, TheDefaultSearchHoldsChargeTraceAndShiftsOnTheDemoVehicle) {
-  auto r = optimize::CalibrateStrategy(testing::DefaultCalibrateSpec(testing::DemoVehicle()));
+  const optimize::CalibrateSpec spec = testing::DefaultCalibrateSpec(testing::DemoVehicle());
+  auto r = optimize::CalibrateStrategy(spec);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_TRUE(r->feasible);
+  EXPECT_LE(r->evaluations, spec.max_evaluations);
+  // Step 7's polish: on the demo the searches end at a feedback band of 0.33 %, short of a
+  // point their own objective ranks better (4.48 against 4.57 at the band's bound).
+  EXPECT_LT(r->objective, r->search_objective - 0.05);
+  EXPECT_LE(r->level, r->search_level);
   ASSERT_EQ(r->report.rows.size(), 12u);
   for (const ComparisonRow& row : r->report.rows) {
     EXPECT_TRUE(row.charge_sustaining) << row.cycle << " from " << row.initial_soc * 100 << " %: ends at "
