@@ -21,9 +21,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMinReferenceFuelG = 1.0;  // gap denominators below this are noise
 constexpr double kShiftExcessPerRatio = 100.0;  // shift excess in % of the paper's shifts per km
-// Step 7: the whole seconds tried around the best point's minimum time in gear (relative
-// to it rounded up), and the most points the step takes (the offsets with the standstill
-// rule as found, then the clock as found and the offsets with it switched).
+// Step 7b: the whole seconds tried around the point's minimum time in gear, relative to it
+// rounded up (with the standstill rule as found; switched, the clock as found first).
 constexpr double kShiftClockOffsetsS[] = {1.0, 2.0, -1.0};
 // Step 7's share of max_evaluations (at most a tenth of what the scans leave), and its
 // coordinate moves in the unit cube of a parameter's bounds: one step each way, then
@@ -708,9 +707,9 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   const size_t bi = static_cast<size_t>(best_candidate);
   const Candidate& chosen = candidates[bi];
 
-  // Step 7: the shift logic around the best point: its clock at whole seconds next to it,
-  // and the standstill rule switched (core/shift_schedule.h), with the clock as found and
-  // at those whole seconds.
+  // Step 7: the polish of the winner (header): a, coordinate moves; b, the shift logic (its
+  // clock at whole seconds next to it, and the standstill rule switched, with the clock as
+  // found and at those whole seconds). A point is taken by PolishTakes.
   Outcome final_outcome = *best;
   res.search_objective = best->value.objective;
   res.search_level = best->level;
