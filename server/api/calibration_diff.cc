@@ -33,11 +33,7 @@ void Flatten(const Json& j, const std::string& prefix, std::map<std::string, Jso
 std::map<std::string, Json> Parameters(const codec::CalibrationDocument& d) {
   std::map<std::string, Json> out;
   Flatten(d.schedule_params, "params", out);
-  const ShiftLogicParams& logic = d.calibration.shift_logic;
-  out["shift_logic/min_time_in_gear_s"] = logic.min_time_in_gear_s;
-  out["shift_logic/kickdown_horizon_s"] = logic.kickdown_horizon_s;
-  out["shift_logic/upshift_torque_reserve"] = logic.upshift_torque_reserve;
-  out["shift_logic/first_gear_at_standstill"] = logic.first_gear_at_standstill;
+  Flatten(codec::ShiftLogicParamsToJson(d.calibration.shift_logic), "shift_logic", out);
   Flatten(codec::TorqueSplitParamsToJson(d.calibration.torque_split), "torque_split", out);
   return out;
 }

@@ -131,15 +131,18 @@ Result<TorqueSplitParams> TorqueSplitParamsFromJson(const Json& j, const std::st
   return p;
 }
 
+Json ShiftLogicParamsToJson(const ShiftLogicParams& p) {
+  return {{"min_time_in_gear_s", p.min_time_in_gear_s},
+          {"kickdown_horizon_s", p.kickdown_horizon_s},
+          {"upshift_torque_reserve", p.upshift_torque_reserve},
+          {"first_gear_at_standstill", p.first_gear_at_standstill}};
+}
+
 Json CalibrationToJson(const Calibration& c, const Json& source, const Json& schedule_params) {
   return {{"kind", "calibration"},
           {"name", c.name},
           {"schedule", ScheduleToJson(c.schedule, schedule_params)},
-          {"shift_logic",
-           {{"min_time_in_gear_s", c.shift_logic.min_time_in_gear_s},
-            {"kickdown_horizon_s", c.shift_logic.kickdown_horizon_s},
-            {"upshift_torque_reserve", c.shift_logic.upshift_torque_reserve},
-            {"first_gear_at_standstill", c.shift_logic.first_gear_at_standstill}}},
+          {"shift_logic", ShiftLogicParamsToJson(c.shift_logic)},
           {"torque_split", TorqueSplitParamsToJson(c.torque_split)},
           {"source", source}};
 }

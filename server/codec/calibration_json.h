@@ -53,6 +53,8 @@ namespace hevcal::codec {
 using Json = nlohmann::json;
 
 Json TorqueSplitParamsToJson(const TorqueSplitParams& p);
+// The calibration's "shift_logic" object: every ShiftLogicParams field.
+Json ShiftLogicParamsToJson(const ShiftLogicParams& p);
 // The "adaptive_ecms" object alone (also the calibrate report's parameter echo).
 Json AdaptiveEcmsParamsToJson(const AdaptiveEcmsParams& p);
 // `pointer` is where the object sits in its document ("" at the root).

@@ -109,13 +109,9 @@ Result<CalibrationExport> CalibrationExportFromDocument(codec::CalibrationDocume
   c.source = d.source;
   const nlohmann::json split = codec::TorqueSplitParamsToJson(d.calibration.torque_split);
   for (ExportScalar& p : ScalarsFromParams(split)) c.params.push_back(Prefixed("ts_", std::move(p)));
-  const ShiftLogicParams& logic = d.calibration.shift_logic;
-  c.params.push_back({"shift_min_time_in_gear_s", logic.min_time_in_gear_s, "s", Describe("min_time_in_gear_s")});
-  c.params.push_back({"shift_kickdown_horizon_s", logic.kickdown_horizon_s, "s", Describe("kickdown_horizon_s")});
-  c.params.push_back({"shift_upshift_torque_reserve", logic.upshift_torque_reserve, "-",
-                      Describe("upshift_torque_reserve")});
-  c.params.push_back({"shift_first_gear_at_standstill", logic.first_gear_at_standstill ? 1.0 : 0.0, "-",
-                      Describe("first_gear_at_standstill")});
+  for (ExportScalar& p : ScalarsFromParams(codec::ShiftLogicParamsToJson(d.calibration.shift_logic))) {
+    c.params.push_back(Prefixed("shift_", std::move(p)));
+  }
   for (ExportScalar& p : ScalarsFromParams(d.schedule_params)) c.params.push_back(Prefixed("gen_", std::move(p)));
   if (split.contains("strategy") && split["strategy"].is_string()) {
     c.notes.push_back("torque split strategy: " + split["strategy"].get<std::string>() +

@@ -52,7 +52,7 @@ ReportSummary SummarizeReport(const ComparisonTable& report) {
     distance_m += row.summary.distance_m;
   }
   s.mean_gap_pct = gaps > 0 ? gap_sum / gaps : 0.0;
-  s.shifts_per_km = distance_m > 0 ? shifts / (distance_m / 1000.0) : 0.0;
+  s.shifts_per_km = PerKm(shifts, distance_m);
   return s;
 }
 

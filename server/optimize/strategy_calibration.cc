@@ -713,18 +713,16 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   Outcome final_outcome = *best;
   res.search_objective = best->value.objective;
   res.search_level = best->level;
-  auto try_point = [&](PointRunner* runner, const std::vector<double>& values, bool* taken) -> Status {
-    *taken = false;
-    if (res.evaluations >= spec.max_evaluations) return Status::Ok();
+  // Whether the point was taken (false once the budget is spent).
+  auto try_point = [&](PointRunner* runner, const std::vector<double>& values) -> Result<bool> {
+    if (res.evaluations >= spec.max_evaluations) return false;
     HEVCAL_ASSIGN_OR_RETURN(Outcome o, runner->Evaluate(values));
     tick();
     ++res.candidates[bi].evaluations;
     ++res.evaluations;
-    if (PolishTakes(o, final_outcome)) {
-      final_outcome = std::move(o);
-      *taken = true;
-    }
-    return Status::Ok();
+    if (!PolishTakes(o, final_outcome)) return false;
+    final_outcome = std::move(o);
+    return true;
   };
   // 7a: one pass of coordinate moves, each parameter in turn from the point so far.
   for (size_t p = 0; p < chosen.params.size(); ++p) {
@@ -734,8 +732,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
       if (target < 0.0 || target > 1.0 || std::abs(target - u) < 1e-9) continue;
       std::vector<double> values = final_outcome.values;
       values[p] = FromUnit(b, target);
-      bool taken = false;
-      HEVCAL_RETURN_IF_ERROR(try_point(&runners[bi], values, &taken));
+      HEVCAL_RETURN_IF_ERROR(try_point(&runners[bi], values).status());
     }
   }
   // 7b: the shift logic.
@@ -760,8 +757,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
       }
     }
     for (const std::vector<double>& values : points) {
-      bool taken = false;
-      HEVCAL_RETURN_IF_ERROR(try_point(runner, values, &taken));
+      HEVCAL_ASSIGN_OR_RETURN(const bool taken, try_point(runner, values));
       if (taken) final_runner = runner;
     }
   }
