@@ -192,9 +192,7 @@ MechanicalPoint Powertrain::EngineOff(const StepDemand& d, const BatteryPoint& b
   return Mechanical(d, kUnused, tm, false);
 }
 
-Powertrain::MaxDelivery Powertrain::MaxOutput(const StepDemand& d, const GearPoint& g,
-                                              const BatteryPoint& b) const {
-  const Vehicle& veh = *vehicle_;
+Powertrain::MaxDelivery Powertrain::MaxMotorOutput(const StepDemand& d, const BatteryPoint& b) const {
   MaxDelivery out;
   if (!d.moving) return out;
   double tm = d.motor_max_torque_nm;
@@ -202,12 +200,14 @@ Powertrain::MaxDelivery Powertrain::MaxOutput(const StepDemand& d, const GearPoi
     tm = std::clamp(MotorTorqueForBatteryPower(d, b.max_power_w), d.motor_min_torque_nm, d.motor_max_torque_nm);
   }
   out.motor_torque_nm = tm;
-  out.output_torque_nm = veh.MotorToOutput(tm);
-  if (g.engine_speed_valid) {
-    out.engine_on = true;
-    out.output_torque_nm += g.engine_max_torque_nm * g.engine_to_output;
-  }
+  out.output_torque_nm = vehicle_->MotorToOutput(tm);
   return out;
+}
+
+Powertrain::MaxDelivery Powertrain::MaxOutput(const StepDemand& d, const GearPoint& g,
+                                              const BatteryPoint& b) const {
+  if (!d.moving) return MaxDelivery{};
+  return WithEngine(MaxMotorOutput(d, b), g);
 }
 
 StepOutcome Powertrain::Complete(const StepDemand& d, const GearPoint& g, const BatteryPoint& b,

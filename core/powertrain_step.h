@@ -245,6 +245,17 @@ class Powertrain {
     bool engine_on = false;
   };
   MaxDelivery MaxOutput(const StepDemand& d, const GearPoint& g, const BatteryPoint& b) const;
+  // The same in two parts: the motor's (the same in every gear: the motor is after the
+  // transmission), then a gear's with the engine added — what the kickdown's look at three
+  // gears needs without solving the battery's limit three times.
+  MaxDelivery MaxMotorOutput(const StepDemand& d, const BatteryPoint& b) const;
+  static MaxDelivery WithEngine(MaxDelivery motor, const GearPoint& g) {
+    if (g.engine_speed_valid) {
+      motor.engine_on = true;
+      motor.output_torque_nm += g.engine_max_torque_nm * g.engine_to_output;
+    }
+    return motor;
+  }
 
   // The i-th of n motor-torque candidates evenly spaced between the limits at ω_m.
   static double CandidateTorque(const StepDemand& d, int i, int n) {

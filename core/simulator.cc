@@ -160,8 +160,10 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
         // The battery as the kickdown counts on it: what it could sustain over the horizon.
         const double horizon_s = calibration_.shift_logic.kickdown_horizon_s;
         const BatteryPoint bh = horizon_s > h ? pt.Battery(soc, horizon_s) : b;
+        const Powertrain::MaxDelivery motor = d.moving ? pt.MaxMotorOutput(d, bh) : Powertrain::MaxDelivery{};
         auto max_out = [&](int gear) {
-          return gear < 1 || gear > gears ? 0.0 : pt.MaxOutput(d, pt.AtGear(d, gear), bh).output_torque_nm;
+          if (gear < 1 || gear > gears || !d.moving) return 0.0;
+          return Powertrain::WithEngine(motor, pt.AtGear(d, gear)).output_torque_nm;
         };
         reach.known = true;
         reach.demand_nm = d.output_torque_nm;

@@ -5,6 +5,7 @@
 #include "core/battery.h"
 #include "core/engine.h"
 #include "core/motor.h"
+#include "core/synthetic_maps.h"
 #include "core/units.h"
 #include "core/vehicle.h"
 #include "tests/testing/toy_vehicle.h"
@@ -79,6 +80,43 @@ TEST(MotorModel, ElectricalPowerDividesWhenMotoringAndMultipliesWhenGenerating) 
   EXPECT_DOUBLE_EQ(m->TorqueForElectricalPower(w, 1e9), 200);  // clamped to the limit
   EXPECT_DOUBLE_EQ(m->TorqueForElectricalPower(0, 1000), 0);
   EXPECT_DOUBLE_EQ(m->MaxTorque(m->max_radps() + 1), 0);
+}
+
+// TorqueForElectricalPower steers its bisection by an estimate of the root and evaluates
+// only near it; the result must be the plain bisection's bit for bit (the simulator's
+// kickdown reach and every golden table depend on it), on a real-shaped map.
+TEST(MotorModel, TorqueForElectricalPowerIsThePlainBisectionBitForBit) {
+  auto spec = SyntheticMotor(SyntheticMotorParams{});
+  ASSERT_TRUE(spec.ok()) << spec.status().ToString();
+  auto m = MotorModel::Create(*spec);
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  auto plain = [&](double w, double p_w) {
+    double lo = m->MinTorque(w);
+    double hi = m->MaxTorque(w);
+    if (p_w <= m->ElectricalPower(w, lo)) return lo;
+    if (p_w >= m->ElectricalPower(w, hi)) return hi;
+    for (int i = 0; i < 60 && hi - lo > 1e-9; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (m->ElectricalPower(w, mid) < p_w) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+    return 0.5 * (lo + hi);
+  };
+  int inside = 0;
+  for (double w = 10; w < m->max_radps(); w += 37.3) {
+    const double p_min = m->ElectricalPower(w, m->MinTorque(w));
+    const double p_max = m->ElectricalPower(w, m->MaxTorque(w));
+    for (int k = -2; k <= 42; ++k) {
+      const double p_w = p_min + (p_max - p_min) * k / 40.0 + 0.37 * k;
+      const double t = m->TorqueForElectricalPower(w, p_w);
+      ASSERT_EQ(t, plain(w, p_w)) << "w " << w << " p " << p_w;
+      if (t > m->MinTorque(w) && t < m->MaxTorque(w)) ++inside;
+    }
+  }
+  EXPECT_GT(inside, 500);
 }
 
 TEST(MotorModel, RejectsEfficiencyOutsideZeroOne) {
