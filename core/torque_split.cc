@@ -105,6 +105,9 @@ Status ValidateTorqueSplitParams(const TorqueSplitParams& p) {
   if (p.motor_torque_candidates < 2 || p.motor_torque_candidates > 1001) {
     return Status::FieldError("/motor_torque_candidates", "must be from 2 to 1001");
   }
+  if (p.motor_torque_refinements < 0 || p.motor_torque_refinements > 20) {
+    return Status::FieldError("/motor_torque_refinements", "must be from 0 to 20");
+  }
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_engine_state_s", p.min_engine_state_s, 0, 3600));
   if (const auto* cf = std::get_if<CostFunctionParams>(&p.strategy)) {
     HEVCAL_RETURN_IF_ERROR(CheckFinite("/cost_function/w1_ev_loss", cf->w1_ev_loss));
@@ -227,6 +230,16 @@ SplitDecision TorqueSplit::Search(const StepDemand& d, const GearPoint& g, const
       const int i0 = std::max(0, static_cast<int>(std::ceil((tm_te_wot - d.motor_min_torque_nm) / step)) - 1);
       const int i1 = std::min(n - 1, static_cast<int>(std::floor((tm_te_zero - d.motor_min_torque_nm) / step)) + 1);
       for (int i = i0; i <= i1; ++i) consider(pt.Mechanical(d, g, Powertrain::CandidateTorque(d, i, n), true));
+      if (best.found) {
+        double h = step;
+        for (int k = 0; k < params_.motor_torque_refinements; ++k) {
+          h /= 2.0;
+          const double centre = best.mech.motor_torque_nm;
+          for (const double tm : {centre - h, centre + h}) {
+            if (tm >= d.motor_min_torque_nm && tm <= d.motor_max_torque_nm) consider(pt.Mechanical(d, g, tm, true));
+          }
+        }
+      }
     }
     consider(pt.Mechanical(d, g, 0.0, true));
   }

@@ -16,6 +16,17 @@
 //   (motor_torque_candidates, default 41) plus T_m = 0 with the engine on, and the
 //   engine-off point (the motor alone). Infeasible candidates (engine, motor, battery or SOC
 //   limits; see core/powertrain_step.h) are rejected; the cheapest feasible one wins.
+//   With motor_torque_refinements = k > 0 (default 0, MODEL.md's evenly spaced set), the
+//   cheapest engine-on candidate of that grid is refined by k halvings of its spacing Δ:
+//   for h = Δ/2, Δ/4, …, Δ/2^k, T_m* − h and T_m* + h are tried (within the motor's
+//   limits) and T_m* moves to the cheaper feasible one — at most 2k more candidates for
+//   the resolution of a grid 2^k times finer. The grid keeps the search global (the cost
+//   need not be convex in T_m); the halvings only place the winner within its cell
+//   (tests/core/torque_split_test.cc). On the demo vehicle's checked-in adaptive-ECMS
+//   calibration, 4 halvings take eec2 from 35 % from 3.79 to 3.58 % from the DP (161 evenly
+//   spaced candidates: 3.55 %); searches retuned with them did not end better on the test
+//   vehicles (server/optimize/strategy_calibration.h), so `hevcal calibrate` keeps 0 unless
+//   asked.
 // - Braking, coasting and standstill: the motor regenerates what its generating limit and
 //   the battery window allow (Powertrain::RegenTorque), the friction brakes take the rest;
 //   the strategy only chooses engine on (T_E = 0) or off.
@@ -96,6 +107,7 @@ struct TorqueSplitParams {
   StrategyParams strategy = CostFunctionParams{};
   double soc_target = 0.35;            // fraction (JSON soc_target_pct)
   int motor_torque_candidates = 41;    // evenly spaced between the motor's limits, ≥ 2
+  int motor_torque_refinements = 0;    // halvings of their spacing around the best engine-on one, 0..20
   double min_engine_state_s = 3.0;     // engine on/off dwell, s
 };
 

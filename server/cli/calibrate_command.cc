@@ -20,7 +20,7 @@ constexpr std::string_view kWhere = "hevcal calibrate";
 constexpr const char* kUsage =
     "hevcal calibrate --vehicle VEHICLE.json [--cycles udds,hwfet,us06,eec2] [--initial-soc-pct 30,35,40] "
     "[--strategy aecms|ecms|cost] [--schedules eq12-2d,eq12-3d,dp-2d] [--soc-target-pct 35] "
-    "[--min-engine-off-s 1] [--max-evaluations 660] [--algorithm cobyla|sbplx|neldermead|bobyqa] [--threads N] [--cycles-dir DIR] "
+    "[--min-engine-off-s 1] [--motor-torque-refinements 0] [--seed 0] [--max-evaluations 660] [--algorithm cobyla|sbplx|neldermead|bobyqa] [--threads N] [--cycles-dir DIR] "
     "--out CALIBRATION.json [--report REPORT.json]";
 
 int Fail(const Status& s, std::ostream& err) { return ReportStatus(s, err); }
@@ -33,6 +33,8 @@ std::string FlagFor(const std::string& pointer) {
   if (pointer == "/soc_target_pct") return "--soc-target-pct";
   if (pointer == "/max_evaluations") return "--max-evaluations";
   if (pointer == "/min_engine_off_s") return "--min-engine-off-s";
+  if (pointer == "/motor_torque_refinements") return "--motor-torque-refinements";
+  if (pointer == "/seed") return "--seed";
   if (pointer == "/algorithm") return "--algorithm";
   if (pointer == "/threads") return "--threads";
   if (pointer == "/strategy") return "--strategy";
@@ -52,6 +54,10 @@ Status ApplyFlags(const Args& args, optimize::CalibrateSpec* spec) {
   if (auto s = args.Get("schedules")) spec->schedules = SplitCommaList(*s);
   HEVCAL_ASSIGN_OR_RETURN(auto off, args.GetDouble("min-engine-off-s"));
   if (off) spec->min_engine_off_s = *off;
+  HEVCAL_ASSIGN_OR_RETURN(auto refinements, args.GetInt("motor-torque-refinements"));
+  if (refinements) spec->motor_torque_refinements = static_cast<int>(std::clamp<long long>(*refinements, -1, 1000));
+  HEVCAL_ASSIGN_OR_RETURN(auto seed, args.GetInt("seed"));
+  if (seed) spec->seed = static_cast<int>(std::clamp<long long>(*seed, -1, 1 << 30));
   HEVCAL_ASSIGN_OR_RETURN(auto evals, args.GetInt("max-evaluations"));
   if (evals) spec->max_evaluations = static_cast<int>(std::clamp<long long>(*evals, -1, 10000000));
   if (auto a = args.Get("algorithm")) spec->algorithm = *a;
@@ -80,7 +86,7 @@ int RunCalibrateCommand(const std::vector<std::string>& argv, std::ostream& out,
     return kExitOk;
   }
   auto args = Args::Parse(argv, {"vehicle", "cycles", "initial-soc-pct", "strategy", "schedules", "soc-target-pct",
-                                 "min-engine-off-s", "max-evaluations", "algorithm", "threads", "cycles-dir", "out", "report"});
+                                 "min-engine-off-s", "motor-torque-refinements", "seed", "max-evaluations", "algorithm", "threads", "cycles-dir", "out", "report"});
   if (!args.ok()) return Usage(args.status().message(), err);
   if (!args->positional().empty()) return Usage("unexpected argument " + args->positional().front(), err);
   for (const char* required : {"vehicle", "out"}) {

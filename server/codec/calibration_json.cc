@@ -72,6 +72,7 @@ Json TorqueSplitParamsToJson(const TorqueSplitParams& p) {
   Json j = {{"strategy", std::string(StrategyName(p.strategy))},
             {"soc_target_pct", Pct(p.soc_target)},
             {"motor_torque_candidates", p.motor_torque_candidates},
+            {"motor_torque_refinements", p.motor_torque_refinements},
             {"min_engine_state_s", p.min_engine_state_s}};
   if (const auto* cf = std::get_if<CostFunctionParams>(&p.strategy)) {
     j["cost_function"] = {{"w1_ev_loss", cf->w1_ev_loss},
@@ -104,6 +105,7 @@ Result<TorqueSplitParams> TorqueSplitParamsFromJson(const Json& j, const std::st
   const std::string strategy = r.StringOr("strategy", "cost_function");
   if (auto v = r.OptNumber("soc_target_pct")) p.soc_target = units::PctToFraction(*v);
   p.motor_torque_candidates = r.OptInteger("motor_torque_candidates").value_or(p.motor_torque_candidates);
+  p.motor_torque_refinements = r.OptInteger("motor_torque_refinements").value_or(p.motor_torque_refinements);
   p.min_engine_state_s = r.NumberOr("min_engine_state_s", p.min_engine_state_s);
   if (strategy == "cost_function") {
     CostFunctionParams cf;

@@ -3,7 +3,8 @@
 //
 // Torque-split params JSON (every field optional; defaults of core/torque_split.h):
 //   {"strategy": "cost_function" | "ecms" | "adaptive_ecms",   default "cost_function"
-//    "soc_target_pct": 35, "motor_torque_candidates": 41, "min_engine_state_s": 3,
+//    "soc_target_pct": 35, "motor_torque_candidates": 41, "motor_torque_refinements": 0,
+//    "min_engine_state_s": 3,
 //    "cost_function": {"w1_ev_loss": 1, "w2_ic_loss": 1, "w3_charge_sustaining": 2,
 //                      "w4_transient": 0.05, "cs_k_norm": 20, "cs_k_exp": 3,
 //                      "trns_k_sat_nm": 50, "trns_k_norm_per_nm": 0.02,

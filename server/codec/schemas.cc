@@ -148,6 +148,7 @@ Json CalibrationSchema() {
                          Object({{"strategy", {{"enum", {"cost_function", "ecms"}}}},
                                  {"soc_target_pct", Number()},
                                  {"motor_torque_candidates", {{"type", "integer"}}},
+                                 {"motor_torque_refinements", {{"type", "integer"}}},
                                  {"min_engine_state_s", Number()},
                                  {"cost_function", {{"type", "object"}}},
                                  {"ecms", {{"type", "object"}}}},

@@ -36,9 +36,10 @@ std::string UnitOf(std::string_view name) {
 // Descriptions of the generation parameters (core/schedule_generator.h); others are
 // described by their path.
 std::string Describe(const std::string& name) {
-  static const std::array<std::pair<std::string_view, std::string_view>, 22> kKnown = {{
+  static const std::array<std::pair<std::string_view, std::string_view>, 23> kKnown = {{
       {"soc_target_pct", "target state of charge"},
       {"motor_torque_candidates", "motor torques tried per step"},
+      {"motor_torque_refinements", "halvings of their spacing around the best engine-on one"},
       {"min_engine_state_s", "least time between engine on/off changes"},
       {"cost_function_w1_ev_loss", "W1: weight of the normalized motor/battery loss (Eq 3)"},
       {"cost_function_w2_ic_loss", "W2: weight of the normalized engine loss (Eq 3)"},

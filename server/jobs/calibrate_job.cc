@@ -7,7 +7,8 @@
 //           hwfet, us06, eec2), "initial_soc_pct": [30, 35, 40] (default), "strategy":
 //           "aecms" | "ecms" | "cost" (or the full names; default aecms), "schedules":
 //           ["eq12-2d", "eq12-3d", "dp-2d"] (default; also "dp-3d"), "soc_target_pct": 35,
-//           "min_engine_off_s": 1, "max_evaluations": 660, "algorithm": "cobyla", "threads": 1,
+//           "min_engine_off_s": 1, "motor_torque_refinements": 0, "seed": 0,
+//           "max_evaluations": 660, "algorithm": "cobyla", "threads": 1,
 //           "target": "NAME" (default "<vehicle>-<strategy>-calibrated"), "note": "..."}
 // Inputs:  {"vehicle", "cycles": [...], "initial_soc_pct": [...]}
 // Result:  {"calibration": {"name", "version", "sha256", "state", "created"}, "strategy",
@@ -19,6 +20,7 @@
 // fuel, SOC-corrected fuel, final SOC, the gap to the DP at the same end SOC and the
 // driveability metrics). Like the sweep job it runs on the worker's thread unless the
 // request asks for more (threads ≤ the limit job_threads).
+#include <algorithm>
 #include <utility>
 
 #include "core/limits.h"
@@ -45,6 +47,8 @@ struct CalibrateRequest : JobRequest {
   std::vector<std::string> schedules = {"eq12-2d", "eq12-3d", "dp-2d"};
   double soc_target_pct = 35.0;
   double min_engine_off_s = optimize::CalibrateSpec{}.min_engine_off_s;
+  std::int64_t motor_torque_refinements = optimize::CalibrateSpec{}.motor_torque_refinements;
+  std::int64_t seed = optimize::CalibrateSpec{}.seed;
   std::int64_t max_evaluations = 660;
   std::string algorithm = "cobyla";
   std::int64_t threads = 1;
@@ -104,6 +108,13 @@ const StructCodec<CalibrateRequest>& RequestFields() {
         .Member("min_engine_off_s", &CalibrateRequest::min_engine_off_s,
                 codec::AtLeastType(0, "expected a number of seconds >= 0"), Optional(),
                 "the adaptive ECMS's engine-off dwell written into the calibration (kept, not searched), s; default 1")
+        .Member("motor_torque_refinements", &CalibrateRequest::motor_torque_refinements,
+                codec::IntegerType(0, "expected a count >= 0"), Optional(),
+                "halvings of the motor-torque spacing around each step's best engine-on candidate, written into the "
+                "calibration (kept, not searched); default 0")
+        .Member("seed", &CalibrateRequest::seed, codec::IntegerType(0, "expected a count >= 0"), Optional(),
+                "the seed of the random points each candidate's search starts from: the search is path-dependent, "
+                "so another seed may find a better calibration; default 0")
         .Member("max_evaluations", &CalibrateRequest::max_evaluations, codec::IntegerType(1, "expected a count >= 1"),
                 Optional(), "evaluations of the scans, searches and final polish over all candidates; default 660")
         .Member("algorithm", &CalibrateRequest::algorithm, codec::StringType(), Optional(),
@@ -184,6 +195,8 @@ Result<optimize::CalibrateSpec> SpecOf(const CalibrateRequest& request) {
   spec.soc_target = units::PctToFraction(request.soc_target_pct);
   spec.schedules = request.schedules;
   spec.min_engine_off_s = request.min_engine_off_s;
+  spec.motor_torque_refinements = static_cast<int>(std::min<std::int64_t>(request.motor_torque_refinements, 1000));
+  spec.seed = static_cast<int>(std::min<std::int64_t>(request.seed, std::int64_t{1} << 30));
   // Both bounds against the limits before the narrowing (a 64-bit count from outside).
   if (request.max_evaluations > ActiveLimits().optimizer_evaluations) {
     return ParameterOverLimit("/max_evaluations", "optimizer_evaluations", 1);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <mutex>
 #include <random>
@@ -435,7 +436,11 @@ Status ValidateCalibrateSpec(const CalibrateSpec& spec) {
   const int scans = spec.strategy == "cost_function" ? 1 : std::max<int>(1, static_cast<int>(spec.s_scan_values.size()));
   const int minimum = static_cast<int>(spec.schedules.size()) * (scans + 1);
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_engine_off_s", spec.min_engine_off_s, 0, 3600));
+  if (spec.motor_torque_refinements < 0 || spec.motor_torque_refinements > 20) {
+    return Status::FieldError("/motor_torque_refinements", "must be from 0 to 20");
+  }
   if (spec.samples_per_candidate < 0) return Status::FieldError("/samples_per_candidate", "must be ≥ 0");
+  if (spec.seed < 0) return Status::FieldError("/seed", "must be ≥ 0");
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/sample_s0_share", spec.sample_s0_share, 0, 1, true, false));
   if (spec.continued_searches < 1) return Status::FieldError("/continued_searches", "must be ≥ 1");
   if (spec.max_evaluations < minimum || spec.max_evaluations > ActiveLimits().optimizer_evaluations) {
@@ -510,6 +515,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
     c.start.calibration.shift_logic = spec.shift_logic;
     c.start.calibration.torque_split = spec.torque_split;
     c.start.calibration.torque_split.strategy = DefaultStrategy(spec.strategy);
+    c.start.calibration.torque_split.motor_torque_refinements = spec.motor_torque_refinements;
     if (auto* a = std::get_if<AdaptiveEcmsParams>(&c.start.calibration.torque_split.strategy)) {
       a->min_engine_off_s = spec.min_engine_off_s;
     }
@@ -573,8 +579,8 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
   }
 
   // The samples: uniform in the candidate's unit cube (log-scaled where flagged), s0 within
-  // ±sample_s0_share of the scan's best; a fixed seed per candidate, so the same spec draws
-  // the same points on any machine. The best of the scan's and the samples' points starts
+  // ±sample_s0_share of the scan's best; a fixed seed per candidate and spec.seed, so the
+  // same spec draws the same points on any machine. The best of the scan's and the samples' points starts
   // the search; every sample counts in the final choice.
   std::vector<std::vector<Outcome>> outcomes(candidates.size());
   if (samples > 0) {
@@ -582,7 +588,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
         candidates.size(), concurrent,
         [&](size_t ci) -> Status {
           Candidate& c = candidates[ci];
-          std::mt19937_64 rng(0x68657663616cULL + ci);  // "hevcal"
+          std::mt19937_64 rng(0x68657663616cULL + ci + static_cast<std::uint64_t>(spec.seed) * 7919ULL);  // "hevcal"
           Outcome best = c.start_outcome;
           for (int k = 0; k < samples; ++k) {
             std::vector<double> values;

@@ -37,9 +37,16 @@
 //    Each candidate starts from the strategy's defaults with s0 (ECMS, adaptive ECMS) set by
 //    a coarse scan over s_scan_values; then samples_per_candidate points are drawn uniformly
 //    over the bounds (log-scaled where flagged; s0 within ±sample_s0_share of the scan's
-//    best), from a fixed seed per candidate, and the best of the scan and the samples starts
-//    the local search. The samples are what finds the charge-sustaining region: a COBYLA
-//    search from the scan alone ended where 2 of the 12 demo runs missed the band.
+//    best), from a fixed seed per candidate and CalibrateSpec::seed, and the best of the
+//    scan and the samples starts the local search. The samples are what finds the
+//    charge-sustaining region: a COBYLA search from the scan alone ended where 2 of the 12
+//    demo runs missed the band. The search is path-dependent: the seed moves where it ends
+//    more than anything tried on its structure (seeds 0, 1, 2: objective 4.43, 4.67, 4.21 %
+//    on the demo vehicle, 3.25, 4.61, 4.49 % on the compact one; half the samples, a single
+//    continued candidate or 1 000 evaluations moved it as much, in no consistent
+//    direction). The samples alone find little (their best 8–18 % on the compact); the
+//    local searches bring it to 3–5 %. So a team can run a few seeds and keep the best
+//    (`hevcal compare` on the files).
 // 5. Objective of a point: the mean over the runs of the gap (fuel / F̂(final SOC) − 1)·100,
 //    plus miss_penalty_pct_per_s per second of trace miss beyond the paper controller's on
 //    the same run, plus the shift excess max(0, (shifts per km / the paper's − 1)·100)
@@ -88,7 +95,10 @@
 // 16-core machine).
 // The adaptive ECMS's dwells are kept, not searched: min_engine_on_s (5 s, driveability)
 // and min_engine_off_s (CalibrateSpec::min_engine_off_s, 1 s: on both test vehicles the
-// calibrations found with 1 s are 0.7–0.9 % closer to the DP than with 3 s).
+// calibrations found with 1 s are 0.7–0.9 % closer to the DP than with 3 s). So is
+// motor_torque_refinements (core/torque_split.h; 0 by default: with 4, seeds 0–2 ended at
+// objectives 4.09, 5.19, 4.61 % on the demo, 3.97, 4.68, 3.98 % on the compact, and every
+// 10-speed search above the paper's shifts).
 //
 // CalibrateStrategy is thread-safe (it only reads its arguments); progress(done, total) is
 // called from the worker threads, one call at a time.
@@ -172,6 +182,7 @@ struct CalibrateSpec {
                                                            // by the defaults of `strategy`
   ShiftLogicParams shift_logic;
   double min_engine_off_s = 1.0;                           // the adaptive ECMS's off-dwell, s (kept)
+  int motor_torque_refinements = 0;                        // the calibration's (kept; see core/torque_split.h)
   std::vector<double> s_scan_values = {2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0};
   DpParams dp;                                             // the report's DP (default resolution)
   DpParams reference_dp = CoarseDpParams();                // step 2's references
@@ -179,6 +190,7 @@ struct CalibrateSpec {
   int max_evaluations = 660;                               // scans, searches and step 7, all candidates
   int continued_searches = 2;                              // candidates searched again, ≥ 1
   int samples_per_candidate = 100;                         // random points before the search, ≥ 0
+  int seed = 0;                                            // of the samples, ≥ 0 (see step 4)
   double sample_s0_share = 0.15;                           // their s0 within ± this share of the scan's
   double miss_penalty_pct_per_s = 0.1;
   double penalty_per_pct = 10.0;                           // non-COBYLA algorithms

@@ -69,6 +69,8 @@ TEST_F(CalibrateCompareApiTest, CalibrateStoresTheNextDraftWithTheReportInItsSou
   request["target"] = "cal";  // v1 is the generated one: this becomes v2
   request["note"] = "adaptive ECMS on the first 300 s of UDDS";
   request["min_engine_off_s"] = 1.5;
+  request["motor_torque_refinements"] = 3;
+  request["seed"] = 2;
   const std::int64_t id = SubmitJob(server(), request);
   const Json job = WaitForJob(server(), id, std::chrono::seconds(300));
   ASSERT_EQ(job["status"], "succeeded") << job.dump();
@@ -97,6 +99,9 @@ TEST_F(CalibrateCompareApiTest, CalibrateStoresTheNextDraftWithTheReportInItsSou
   const Json& cal = version["calibration"];
   EXPECT_EQ(cal["torque_split"]["strategy"], "adaptive_ecms");
   EXPECT_EQ(cal["torque_split"]["adaptive_ecms"]["min_engine_off_s"], 1.5);
+  EXPECT_EQ(cal["torque_split"]["motor_torque_refinements"], 3);
+  EXPECT_EQ(cal["source"]["seed"], 2);
+  EXPECT_EQ(result["report"]["seed"], 2);
   EXPECT_EQ(cal["schedule"]["gears"], 8);
   const Json& source = cal["source"];
   EXPECT_EQ(source["kind"], "calibrated");
@@ -131,6 +136,9 @@ TEST_F(CalibrateCompareApiTest, CalibrateAndCompareRequestsAreValidatedAtSubmitE
   EXPECT_EQ(Pointers(with(kShortCalibrate, "algorithm", "simplex")), V{"/algorithm"});
   EXPECT_EQ(Pointers(with(kShortCalibrate, "min_engine_off_s", -1)), V{"/min_engine_off_s"});
   EXPECT_EQ(Pointers(with(kShortCalibrate, "min_engine_off_s", 4000)), V{"/min_engine_off_s"});
+  EXPECT_EQ(Pointers(with(kShortCalibrate, "motor_torque_refinements", 21)), V{"/motor_torque_refinements"});
+  EXPECT_EQ(Pointers(with(kShortCalibrate, "motor_torque_refinements", -1)), V{"/motor_torque_refinements"});
+  EXPECT_EQ(Pointers(with(kShortCalibrate, "seed", -1)), V{"/seed"});
   // Shape errors of several fields come together.
   EXPECT_EQ(Pointers(with(with(kShortCalibrate, "threads", 0), "soc_target_pct", 150)),
             (V{"/soc_target_pct", "/threads"}));

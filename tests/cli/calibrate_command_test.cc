@@ -53,7 +53,8 @@ TEST_F(CalibrateCommands, CalibratesTheCompactVehicleIntoACalibrationEveryToolTa
   const Json vehicle = Json::parse(testing::ReadFile(compact_));
   ASSERT_EQ(vehicle["gear_ratios"].size(), 6u);
   ASSERT_EQ(Calibrate({"--vehicle", compact_, "--cycles", "udds,hwfet", "--initial-soc-pct", "30,40",
-                       "--schedules", "eq12-2d,dp-2d", "--min-engine-off-s", "1.5", "--max-evaluations", "40",
+                       "--schedules", "eq12-2d,dp-2d", "--min-engine-off-s", "1.5", "--motor-torque-refinements", "2",
+                       "--seed", "3", "--max-evaluations", "40",
                        "--threads", "2", "--out", Path("cal.json"), "--report", Path("report.json")}),
             0)
       << err_.str();
@@ -64,6 +65,8 @@ TEST_F(CalibrateCommands, CalibratesTheCompactVehicleIntoACalibrationEveryToolTa
   EXPECT_EQ(cal["schedule"]["gears"], 6);
   EXPECT_EQ(cal["torque_split"]["strategy"], "adaptive_ecms");
   EXPECT_EQ(cal["torque_split"]["adaptive_ecms"]["min_engine_off_s"], 1.5);  // kept, not searched
+  EXPECT_EQ(cal["torque_split"]["motor_torque_refinements"], 2);             // the same
+  EXPECT_EQ(cal["source"]["seed"], 3);
   EXPECT_EQ(cal["source"]["kind"], "calibrated");
   EXPECT_EQ(cal["source"]["cycles"], Json::array({"udds", "hwfet"}));
   const Json report = Json::parse(testing::ReadFile(Path("report.json")));
@@ -164,6 +167,11 @@ TEST_F(CalibrateCommands, BadInputIsOneLineWithExit2) {
   EXPECT_NE(OneLine().find("--initial-soc-pct"), std::string::npos);
   EXPECT_EQ(Calibrate({"--vehicle", compact_, "--min-engine-off-s", "-1", "--out", Path("c.json")}), kExitBadInput);
   EXPECT_NE(OneLine().find("--min-engine-off-s: "), std::string::npos);
+  EXPECT_EQ(Calibrate({"--vehicle", compact_, "--motor-torque-refinements", "21", "--out", Path("c.json")}),
+            kExitBadInput);
+  EXPECT_EQ(OneLine(), "hevcal calibrate: --motor-torque-refinements: must be from 0 to 20\n");
+  EXPECT_EQ(Calibrate({"--vehicle", compact_, "--seed", "-1", "--out", Path("c.json")}), kExitBadInput);
+  EXPECT_EQ(OneLine(), "hevcal calibrate: --seed: must be ≥ 0\n");
   EXPECT_EQ(Calibrate({"--vehicle", compact_, "--cycles", "nowhere", "--out", Path("c.json")}), kExitBadInput);
   OneLine();
   EXPECT_EQ(Calibrate({"--vehicle", compact_}), kExitBadInput);

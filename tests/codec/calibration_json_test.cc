@@ -34,6 +34,7 @@ TEST(CalibrationJson, RoundTripsEveryParameter) {
   c.shift_logic.upshift_torque_reserve = 0.35;
   c.torque_split.soc_target = 0.4;
   c.torque_split.motor_torque_candidates = 21;
+  c.torque_split.motor_torque_refinements = 3;
   c.torque_split.min_engine_state_s = 5;
   CostFunctionParams cf;
   cf.w1_ev_loss = 0.7;
@@ -55,6 +56,7 @@ TEST(CalibrationJson, RoundTripsEveryParameter) {
   EXPECT_DOUBLE_EQ(b.shift_logic.upshift_torque_reserve, 0.35);
   EXPECT_DOUBLE_EQ(b.torque_split.soc_target, 0.4);
   EXPECT_EQ(b.torque_split.motor_torque_candidates, 21);
+  EXPECT_EQ(b.torque_split.motor_torque_refinements, 3);
   const auto& bcf = std::get<CostFunctionParams>(b.torque_split.strategy);
   EXPECT_DOUBLE_EQ(bcf.w1_ev_loss, 0.7);
   EXPECT_EQ(bcf.cs_k_exp, 5);
@@ -153,6 +155,7 @@ TEST(CalibrationJson, AScheduleIsACalibrationWithDefaults) {
   auto d = CalibrationDocumentFromJson(ScheduleToJson(TwoGear(), {{"weight_efficiency", 0.5}}, {{"generator", "x"}}));
   ASSERT_TRUE(d.ok()) << d.status().ToString();
   EXPECT_EQ(d->calibration.torque_split.motor_torque_candidates, 41);
+  EXPECT_EQ(d->calibration.torque_split.motor_torque_refinements, 0);  // MODEL.md's evenly spaced set
   EXPECT_TRUE(std::holds_alternative<CostFunctionParams>(d->calibration.torque_split.strategy));
   EXPECT_EQ(d->source["generator"], "x");
   EXPECT_DOUBLE_EQ(d->schedule_params["weight_efficiency"].get<double>(), 0.5);

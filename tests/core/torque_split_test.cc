@@ -4,6 +4,7 @@
 #include "core/torque_split.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -97,6 +98,11 @@ TEST(TorqueSplit, RejectsAnEvenExponentAndOtherBadParameters) {
   p.motor_torque_candidates = 1;
   EXPECT_EQ(ValidateTorqueSplitParams(p).Pointer(), "/motor_torque_candidates");
   p = {};
+  p.motor_torque_refinements = -1;
+  EXPECT_EQ(ValidateTorqueSplitParams(p).Pointer(), "/motor_torque_refinements");
+  p.motor_torque_refinements = 21;
+  EXPECT_EQ(ValidateTorqueSplitParams(p).Pointer(), "/motor_torque_refinements");
+  p = {};
   p.strategy = EcmsParams{3.0, 0.4, 0.3, 3};
   EXPECT_EQ(ValidateTorqueSplitParams(p).Pointer(), "/ecms/soc_max_pct");
   EXPECT_FALSE(TorqueSplit::Create(ToyPowertrain(), p).ok());
@@ -131,6 +137,51 @@ TEST(TorqueSplit, EngineKeepsItsStateForTheDwellUnlessItMustStart) {
   EXPECT_TRUE(off.engine_on);
   EXPECT_DOUBLE_EQ(off.engine_state_time_s, 1.0);
   EXPECT_DOUBLE_EQ(off.previous_engine_torque_nm, dec.mech.engine_torque_nm);
+}
+
+// motor_torque_refinements: k halvings around the grid's best engine-on candidate find the
+// cheapest motor torque of a grid 2^k times finer (to within that grid's cost), never a
+// dearer one than the coarse grid's; k = 0 is the evenly spaced set alone.
+TEST(TorqueSplit, RefinementsPlaceTheEngineOnPointWithinTheCoarseGridsCell) {
+  for (const StrategyParams& strategy : {StrategyParams{EcmsParams{}}, StrategyParams{CostFunctionParams{}}}) {
+    TorqueSplitParams p;
+    p.strategy = strategy;
+    p.motor_torque_candidates = 11;
+    const TorqueSplit coarse = Split(p);
+    p.motor_torque_refinements = 6;
+    const TorqueSplit refined = Split(p);
+    const Powertrain& pt = coarse.powertrain();
+    ControllerState on;  // just started, so held on by the dwell: only engine-on candidates
+    on.engine_on = true;
+    on.engine_state_time_s = 1.0;
+    int better = 0;
+    for (const double v1 : {10.5, 11.0, 12.0}) {
+      for (const double soc : {0.45, 0.5, 0.55}) {
+        const StepDemand d = pt.Demand(10.0, v1, 1.0);
+        const GearPoint g = pt.AtGear(d, 2);
+        const BatteryPoint b = pt.Battery(soc, 1.0);
+        const SplitDecision c = coarse.Decide(d, g, b, on);
+        const SplitDecision r = refined.Decide(d, g, b, on);
+        ASSERT_TRUE(c.found && r.found);
+        ASSERT_TRUE(r.mech.engine_on);
+        EXPECT_LE(r.cost, c.cost);
+        // The same cost on a grid 2^6 times finer than the coarse one, by brute force.
+        const int fine_n = (11 - 1) * 64 + 1;
+        double fine_best = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < fine_n; ++i) {
+          const MechanicalPoint m = pt.Mechanical(d, g, Powertrain::CandidateTorque(d, i, fine_n), true);
+          if (!m.feasible() || !Powertrain::BatteryPowerFeasible(b, m.battery_power_w)) continue;
+          fine_best = std::min(fine_best, refined.Cost(d, g, b, on, m));
+        }
+        const MechanicalPoint zero = pt.Mechanical(d, g, 0.0, true);
+        if (zero.feasible()) fine_best = std::min(fine_best, refined.Cost(d, g, b, on, zero));
+        EXPECT_NEAR(r.cost, fine_best, 1e-3 * std::max(1.0, std::abs(fine_best)))
+            << StrategyName(strategy) << " v1 " << v1 << " soc " << soc;
+        if (r.cost < c.cost - 1e-9) ++better;
+      }
+    }
+    EXPECT_GT(better, 0) << StrategyName(strategy) << ": the refinement never found a cheaper point";
+  }
 }
 
 TEST(TorqueSplit, BrakingRegeneratesWhateverTheStrategy) {

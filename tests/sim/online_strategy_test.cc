@@ -109,7 +109,8 @@ TEST(OnlineStrategy, CalibratedAdaptiveEcmsSustainsChargeOnEverySharedCycle) {
 // The same spec writes the same calibration whatever the thread count: how many candidate
 // schedules continue to the second round is the spec's, not the machine's (it was the
 // thread count, so that a 1-core and a 4-core machine calibrated otherwise than a 2-core
-// one). Three candidates, so that a second round exists.
+// one). Three candidates, so that a second round exists. The seed (CalibrateSpec::seed) is
+// the spec's too.
 TEST(StrategyCalibration, TheThreadCountChangesTheTimeNotTheCalibration) {
   optimize::CalibrateSpec spec = testing::DefaultCalibrateSpec(testing::CompactVehicle());
   spec.cycles = {testing::SharedReadyCycle("nycc"), testing::SharedReadyCycle("sc03")};
@@ -132,6 +133,11 @@ TEST(StrategyCalibration, TheThreadCountChangesTheTimeNotTheCalibration) {
   for (size_t i = 0; i < a.report.rows.size(); ++i) {
     EXPECT_EQ(a.report.rows[i].summary.fuel_g, b.report.rows[i].summary.fuel_g) << a.report.rows[i].cycle;
   }
+  // The seed does change it: other samples, another path.
+  spec.seed = 1;
+  auto c = optimize::CalibrateStrategy(spec);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_NE(c->values, a.values);
 }
 
 // Another SOC target moves the Eq 12 3-D schedule's layers with it (they stayed at 30–40 %

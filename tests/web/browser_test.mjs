@@ -844,6 +844,7 @@ async function main() {
       await cal.locator('input[name=initial_soc_pct]').fill('35');
       await cal.locator('input[name=max_evaluations]').fill('12');
       await cal.locator('input[name=min_engine_off_s]').fill('1.5');
+      await cal.locator('input[name=seed]').fill('2');
       await cal.locator('input[name=target]').fill('p3-web-aecms');
       await cal.getByRole('button', {name: 'Start calibrate'}).click();
       const calibrated = await waitJob(page, 180000);
@@ -855,6 +856,7 @@ async function main() {
       const stored = await getJson(page, '/api/v1/calibrations/p3-web-aecms/versions/1');
       const offDwell = stored.calibration.torque_split.adaptive_ecms.min_engine_off_s;
       check(offDwell === 1.5, `the form's engine-off dwell is the calibration's (${offDwell})`);
+      check(stored.calibration.source.seed === 2, `the form's seed is the calibration's (${stored.calibration.source.seed})`);
       // The adaptive ECMS's parameters are explained like the cost function's.
       await page.locator('summary', {hasText: 'Every parameter'}).click();
       const kp = await page.locator('[data-testid=params] tr[data-param="torque_split.adaptive_ecms.kp_per_pct"] td').allTextContents();

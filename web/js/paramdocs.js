@@ -18,6 +18,7 @@ export const PARAM_DOCS = {
   'torque_split.strategy': ['How the torque is split between engine and motor each step: the paper\'s cost function or ECMS.', '—', 'Eq 3–9 / Eq 1–2'],
   'torque_split.soc_target_pct': ['The SOC the torque split sustains.', '%', 'Eq 8'],
   'torque_split.motor_torque_candidates': ['How many motor torques between the motor\'s limits are tried each step.', 'count', '§4'],
+  'torque_split.motor_torque_refinements': ['How many times the spacing of those torques is halved around the best engine-on one (0: the evenly spaced set only).', 'count', '§4'],
   'torque_split.min_engine_state_s': ['Shortest time the engine stays on or off, against chattering.', 's', '§4'],
   'torque_split.cost_function.w1_ev_loss': ['Weight of the electric path\'s power loss (W1·PL_EV).', '—', 'Eq 3, Eq 4'],
   'torque_split.cost_function.w2_ic_loss': ['Weight of the engine\'s loss against its best efficiency (W2·PL_IC).', '—', 'Eq 3, Eq 7'],

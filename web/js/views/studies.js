@@ -135,17 +135,19 @@ function formFor(kind, lists) {
         comparisonView(done.result.table.rows, done.result.table.columns));
     } else {
       const strategy = h('select', {name: 'strategy'}, STRATEGIES.map(([v, t]) => h('option', {value: v, selected: v === 'aecms'}, t)));
-      const evals = h('input', {type: 'number', name: 'max_evaluations', value: 600, min: 1, step: 1});
+      const evals = h('input', {type: 'number', name: 'max_evaluations', value: 660, min: 1, step: 1});
       const offDwell = h('input', {type: 'number', name: 'min_engine_off_s', value: 1, min: 0, step: 0.5});
+      const seed = h('input', {type: 'number', name: 'seed', value: 0, min: 0, step: 1});
       const target = h('input', {type: 'text', name: 'target', placeholder: '<vehicle>-<strategy>-calibrated'});
       pieces.push(field('Vehicle', vehicle).row, field('Strategy', strategy).row, sched.row, cyc.row,
         field('Initial SOCs (%)', socs, 'comma-separated').row,
-        field('Evaluations', evals, 'of the scans and searches together; 600 take about a minute').row,
+        field('Evaluations', evals, 'of the scans, searches and polish together; 660 take about 15 s on four cycles from three SOCs').row,
         field('Engine-off dwell (s)', offDwell, 'adaptive ECMS: least time off after a stop, kept through the search (the on-dwell is 5 s)').row,
+        field('Seed', seed, 'of the random start points: the search is path-dependent, so another seed may end closer to the DP').row,
         field('Store as calibration', target, 'its next draft version').row);
       body = () => ({type: 'calibrate', vehicle: vehicle.value, strategy: strategy.value, schedules: sched.values(),
         cycles: cyc.values(), initial_soc_pct: numberList(socs.value), max_evaluations: Number(evals.value),
-        min_engine_off_s: Number(offDwell.value), threads: 2,
+        min_engine_off_s: Number(offDwell.value), seed: Number(seed.value), threads: 2,
         ...(target.value.trim() ? {target: target.value.trim()} : {})});
       show = (done) => {
         const r = done.result;
