@@ -20,7 +20,7 @@ constexpr std::string_view kWhere = "hevcal calibrate";
 constexpr const char* kUsage =
     "hevcal calibrate --vehicle VEHICLE.json [--cycles udds,hwfet,us06,eec2] [--initial-soc-pct 30,35,40] "
     "[--strategy aecms|ecms|cost] [--schedules eq12-2d,eq12-3d,dp-2d] [--soc-target-pct 35] "
-    "[--min-engine-off-s 1] [--motor-torque-refinements 0] [--seed 0] [--max-evaluations 660] [--algorithm cobyla|sbplx|neldermead|bobyqa] [--threads N] [--cycles-dir DIR] "
+    "[--min-engine-off-s 1] [--motor-torque-refinements 0] [--seed 0] [--restarts 2] [--max-evaluations 660] [--algorithm cobyla|sbplx|neldermead|bobyqa] [--threads N] [--cycles-dir DIR] "
     "--out CALIBRATION.json [--report REPORT.json]";
 
 int Fail(const Status& s, std::ostream& err) { return ReportStatus(s, err); }
@@ -35,6 +35,7 @@ std::string FlagFor(const std::string& pointer) {
   if (pointer == "/min_engine_off_s") return "--min-engine-off-s";
   if (pointer == "/motor_torque_refinements") return "--motor-torque-refinements";
   if (pointer == "/seed") return "--seed";
+  if (pointer == "/restarts") return "--restarts";
   if (pointer == "/algorithm") return "--algorithm";
   if (pointer == "/threads") return "--threads";
   if (pointer == "/strategy") return "--strategy";
@@ -58,6 +59,8 @@ Status ApplyFlags(const Args& args, optimize::CalibrateSpec* spec) {
   if (refinements) spec->motor_torque_refinements = static_cast<int>(std::clamp<long long>(*refinements, -1, 1000));
   HEVCAL_ASSIGN_OR_RETURN(auto seed, args.GetInt("seed"));
   if (seed) spec->seed = static_cast<int>(std::clamp<long long>(*seed, -1, 1 << 30));
+  HEVCAL_ASSIGN_OR_RETURN(auto restarts, args.GetInt("restarts"));
+  if (restarts) spec->restarts = static_cast<int>(std::clamp<long long>(*restarts, -1, 1000));
   HEVCAL_ASSIGN_OR_RETURN(auto evals, args.GetInt("max-evaluations"));
   if (evals) spec->max_evaluations = static_cast<int>(std::clamp<long long>(*evals, -1, 10000000));
   if (auto a = args.Get("algorithm")) spec->algorithm = *a;
@@ -86,7 +89,7 @@ int RunCalibrateCommand(const std::vector<std::string>& argv, std::ostream& out,
     return kExitOk;
   }
   auto args = Args::Parse(argv, {"vehicle", "cycles", "initial-soc-pct", "strategy", "schedules", "soc-target-pct",
-                                 "min-engine-off-s", "motor-torque-refinements", "seed", "max-evaluations", "algorithm", "threads", "cycles-dir", "out", "report"});
+                                 "min-engine-off-s", "motor-torque-refinements", "seed", "restarts", "max-evaluations", "algorithm", "threads", "cycles-dir", "out", "report"});
   if (!args.ok()) return Usage(args.status().message(), err);
   if (!args->positional().empty()) return Usage("unexpected argument " + args->positional().front(), err);
   for (const char* required : {"vehicle", "out"}) {

@@ -7,7 +7,7 @@
 //           hwfet, us06, eec2), "initial_soc_pct": [30, 35, 40] (default), "strategy":
 //           "aecms" | "ecms" | "cost" (or the full names; default aecms), "schedules":
 //           ["eq12-2d", "eq12-3d", "dp-2d"] (default; also "dp-3d"), "soc_target_pct": 35,
-//           "min_engine_off_s": 1, "motor_torque_refinements": 0, "seed": 0,
+//           "min_engine_off_s": 1, "motor_torque_refinements": 0, "seed": 0, "restarts": 2,
 //           "max_evaluations": 660, "algorithm": "cobyla", "threads": 1,
 //           "target": "NAME" (default "<vehicle>-<strategy>-calibrated"), "note": "..."}
 // Inputs:  {"vehicle", "cycles": [...], "initial_soc_pct": [...]}
@@ -49,6 +49,7 @@ struct CalibrateRequest : JobRequest {
   double min_engine_off_s = optimize::CalibrateSpec{}.min_engine_off_s;
   std::int64_t motor_torque_refinements = optimize::CalibrateSpec{}.motor_torque_refinements;
   std::int64_t seed = optimize::CalibrateSpec{}.seed;
+  std::int64_t restarts = optimize::CalibrateSpec{}.restarts;
   std::int64_t max_evaluations = 660;
   std::string algorithm = "cobyla";
   std::int64_t threads = 1;
@@ -115,8 +116,10 @@ const StructCodec<CalibrateRequest>& RequestFields() {
         .Member("seed", &CalibrateRequest::seed, codec::IntegerType(0, "expected a count >= 0"), Optional(),
                 "the seed of the random points each candidate's search starts from: the search is path-dependent, "
                 "so another seed may find a better calibration; default 0")
+        .Member("restarts", &CalibrateRequest::restarts, codec::IntegerType(1, "expected a count >= 1"), Optional(),
+                "searches from the seeds seed, seed+1, ..., each with max_evaluations, the best kept; default 2")
         .Member("max_evaluations", &CalibrateRequest::max_evaluations, codec::IntegerType(1, "expected a count >= 1"),
-                Optional(), "evaluations of the scans, searches and final polish over all candidates; default 660")
+                Optional(), "evaluations of the scans, searches and final polish over all candidates, per restart; default 660")
         .Member("algorithm", &CalibrateRequest::algorithm, codec::StringType(), Optional(),
                 "NLopt's local algorithm: cobyla (default), sbplx, neldermead or bobyqa")
         .Member("threads", &CalibrateRequest::threads, codec::IntegerType(1, "expected a count >= 1"), Optional(),
@@ -197,6 +200,7 @@ Result<optimize::CalibrateSpec> SpecOf(const CalibrateRequest& request) {
   spec.min_engine_off_s = request.min_engine_off_s;
   spec.motor_torque_refinements = static_cast<int>(std::min<std::int64_t>(request.motor_torque_refinements, 1000));
   spec.seed = static_cast<int>(std::min<std::int64_t>(request.seed, std::int64_t{1} << 30));
+  spec.restarts = static_cast<int>(std::min<std::int64_t>(request.restarts, 1000));
   // Both bounds against the limits before the narrowing (a 64-bit count from outside).
   if (request.max_evaluations > ActiveLimits().optimizer_evaluations) {
     return ParameterOverLimit("/max_evaluations", "optimizer_evaluations", 1);

@@ -111,6 +111,10 @@ Json CalibrateReportToJson(const CalibrateResult& r, const CalibrateSpec& spec) 
                         {"shifts_per_km", Num(PerKm(shifts, distance_m))},
                         {"paper_shifts_per_km", Num(PerKm(paper_shifts, paper_distance_m))}});
   }
+  Json restarts = Json::array();
+  for (const RestartResult& x : r.restarts) {
+    restarts.push_back({{"seed", x.seed}, {"objective_pct", Num(x.objective)}, {"level", x.level}});
+  }
   const ReportSummary s = SummarizeReport(r.report);
   Json runs = Json::array();
   for (const ComparisonRow& row : r.report.rows) runs.push_back(codec::ComparisonRowToJson(row));
@@ -123,7 +127,8 @@ Json CalibrateReportToJson(const CalibrateResult& r, const CalibrateSpec& spec) 
           {"level", r.level},
           {"search_objective_pct", Num(r.search_objective)},
           {"search_level", r.search_level},
-          {"seed", spec.seed},
+          {"seed", r.seed},
+          {"restarts", std::move(restarts)},
           {"evaluations", r.evaluations},
           {"dp_solves", r.dp_solves},
           {"elapsed_s", Num(r.elapsed_s)},
@@ -154,7 +159,7 @@ Json CalibratedSource(const CalibrateResult& r, const CalibrateSpec& spec, const
           {"cycles", CycleNames(spec)},
           {"initial_soc_pct", SocList(spec)},
           {"soc_target_pct", Pct(spec.soc_target)},
-          {"seed", spec.seed},
+          {"seed", r.seed},
           {"evaluations", r.evaluations},
           {"mean_gap_same_end_soc_pct", Num(s.mean_gap_pct)},
           {"max_gap_same_end_soc_pct", Num(s.max_gap_pct)},

@@ -446,6 +446,11 @@ Status ValidateCalibrateSpec(const CalibrateSpec& spec) {
   if (spec.max_evaluations < minimum || spec.max_evaluations > ActiveLimits().optimizer_evaluations) {
     return ParameterOverLimit("/max_evaluations", "optimizer_evaluations", minimum);
   }
+  if (spec.restarts < 1 || spec.restarts > 16) return Status::FieldError("/restarts", "must be from 1 to 16");
+  if (static_cast<std::int64_t>(spec.restarts) * spec.max_evaluations > ActiveLimits().optimizer_evaluations) {
+    return Status::FieldError("/restarts", "times max_evaluations is over the limit optimizer_evaluations (" +
+                                               std::to_string(ActiveLimits().optimizer_evaluations) + ")");
+  }
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/miss_penalty_pct_per_s", spec.miss_penalty_pct_per_s, 0, 1e6));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/penalty_per_pct", spec.penalty_per_pct, 0, 1e9));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/initial_step", spec.initial_step, 0, 1, false, true));
@@ -541,7 +546,7 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
 
   std::mutex mu;
   int done = 0;
-  const int total = spec.max_evaluations;
+  const int total = spec.restarts * spec.max_evaluations - (spec.restarts - 1) * ncand * scans;
   auto tick = [&] {
     std::lock_guard<std::mutex> lock(mu);
     ++done;
@@ -578,210 +583,254 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
         spec.cancel));
   }
 
-  // The samples: uniform in the candidate's unit cube (log-scaled where flagged), s0 within
-  // ±sample_s0_share of the scan's best; a fixed seed per candidate and spec.seed, so the
-  // same spec draws the same points on any machine. The best of the scan's and the samples' points starts
-  // the search; every sample counts in the final choice.
-  std::vector<std::vector<Outcome>> outcomes(candidates.size());
-  if (samples > 0) {
-    HEVCAL_RETURN_IF_ERROR(ParallelFor(
-        candidates.size(), concurrent,
-        [&](size_t ci) -> Status {
-          Candidate& c = candidates[ci];
-          std::mt19937_64 rng(0x68657663616cULL + ci + static_cast<std::uint64_t>(spec.seed) * 7919ULL);  // "hevcal"
-          Outcome best = c.start_outcome;
-          for (int k = 0; k < samples; ++k) {
-            std::vector<double> values;
-            if (!scan && k == 0) values = c.start_values;  // no scan: the start is the first point
-            for (size_t p = values.size(); p < c.params.size(); ++p) {
-              const double u = Uniform(rng);
-              if (p == 0 && scan) {
-                const double lo = std::max(c.params[p].bounds.lo, c.start_s0 * (1.0 - spec.sample_s0_share));
-                const double hi = std::min(c.params[p].bounds.hi, c.start_s0 * (1.0 + spec.sample_s0_share));
-                values.push_back(lo + u * (hi - lo));
-              } else {
-                values.push_back(FromUnit(c.params[p].bounds, u));
+  // Steps 4 (samples) to 7, once per restart (spec.restarts), each from its own seed and with
+  // the budget of one search; the s0 scan above is shared, and counts in the first. The best
+  // restart by step 6's order is the result.
+  std::vector<std::vector<double>> scan_starts;
+  for (const Candidate& c : candidates) scan_starts.push_back(c.start_values);
+  auto attempt = [&](int restart) -> Result<CalibrateResult> {
+    CalibrateResult att;
+    const int budget = spec.max_evaluations - (restart == 0 ? 0 : ncand * scans);
+    for (size_t ci = 0; ci < candidates.size(); ++ci) candidates[ci].start_values = scan_starts[ci];
+    // The samples: uniform in the candidate's unit cube (log-scaled where flagged), s0 within
+    // ±sample_s0_share of the scan's best; a fixed seed per candidate and spec.seed, so the
+    // same spec draws the same points on any machine. The best of the scan's and the samples' points starts
+    // the search; every sample counts in the final choice.
+    std::vector<std::vector<Outcome>> outcomes(candidates.size());
+    if (samples > 0) {
+      HEVCAL_RETURN_IF_ERROR(ParallelFor(
+          candidates.size(), concurrent,
+          [&](size_t ci) -> Status {
+            Candidate& c = candidates[ci];
+            std::mt19937_64 rng(0x68657663616cULL + ci + static_cast<std::uint64_t>(spec.seed + restart) * 7919ULL);  // "hevcal"
+            Outcome best = c.start_outcome;
+            for (int k = 0; k < samples; ++k) {
+              std::vector<double> values;
+              if (!scan && k == 0) values = c.start_values;  // no scan: the start is the first point
+              for (size_t p = values.size(); p < c.params.size(); ++p) {
+                const double u = Uniform(rng);
+                if (p == 0 && scan) {
+                  const double lo = std::max(c.params[p].bounds.lo, c.start_s0 * (1.0 - spec.sample_s0_share));
+                  const double hi = std::min(c.params[p].bounds.hi, c.start_s0 * (1.0 + spec.sample_s0_share));
+                  values.push_back(lo + u * (hi - lo));
+                } else {
+                  values.push_back(FromUnit(c.params[p].bounds, u));
+                }
               }
+              HEVCAL_ASSIGN_OR_RETURN(Outcome o, runners[ci].Evaluate(values));
+              tick();
+              if (best.values.empty() || Better(o, best)) best = o;
+              outcomes[ci].push_back(std::move(o));
             }
-            HEVCAL_ASSIGN_OR_RETURN(Outcome o, runners[ci].Evaluate(values));
-            tick();
-            if (best.values.empty() || Better(o, best)) best = o;
-            outcomes[ci].push_back(std::move(o));
-          }
-          c.start_values = best.values;
-          return Status::Ok();
-        },
-        spec.cancel));
-  }
+            c.start_values = best.values;
+            return Status::Ok();
+          },
+          spec.cancel));
+    }
 
-  // The searches, in two rounds: every candidate gets a share of the budget, then the best
-  // continued_searches of them continue from their best points with the rest (a smaller
-  // first step), so that the evaluations go where the schedule is promising.
-  std::vector<std::string> search_results(candidates.size(), "NOT_CONTINUED");
-  auto run_round = [&](const std::vector<size_t>& which, const std::vector<std::vector<double>>& starts_unit,
-                       int total, double step) -> Status {
-    LocalSearchSpec ls;
-    ls.algorithm = spec.algorithm;
-    ls.initial_step = step;
-    ls.xtol_rel = spec.xtol_rel;
-    ls.threads = concurrent;
-    ls.cancel = spec.cancel;
-    ls.starts = starts_unit;
-    const int n = static_cast<int>(which.size());
-    for (int i = 0; i < n; ++i) ls.budgets.push_back(std::max(1, total / n + (i < total % n ? 1 : 0)));
-    auto evaluate = [&](int si, const std::vector<double>& x) -> Result<PointValue> {
-      const size_t ci = which[static_cast<size_t>(si)];
-      const Candidate& c = candidates[ci];
-      std::vector<double> values;
-      for (size_t p = 0; p < c.params.size(); ++p) values.push_back(FromUnit(c.params[p].bounds, x[p]));
-      HEVCAL_ASSIGN_OR_RETURN(Outcome o, runners[ci].Evaluate(values));
-      const PointValue v = o.value;
-      outcomes[ci].push_back(std::move(o));
-      tick();
-      return v;
+    // The searches, in two rounds: every candidate gets a share of the budget, then the best
+    // continued_searches of them continue from their best points with the rest (a smaller
+    // first step), so that the evaluations go where the schedule is promising.
+    std::vector<std::string> search_results(candidates.size(), "NOT_CONTINUED");
+    auto run_round = [&](const std::vector<size_t>& which, const std::vector<std::vector<double>>& starts_unit,
+                         int total, double step) -> Status {
+      LocalSearchSpec ls;
+      ls.algorithm = spec.algorithm;
+      ls.initial_step = step;
+      ls.xtol_rel = spec.xtol_rel;
+      ls.threads = concurrent;
+      ls.cancel = spec.cancel;
+      ls.starts = starts_unit;
+      const int n = static_cast<int>(which.size());
+      for (int i = 0; i < n; ++i) ls.budgets.push_back(std::max(1, total / n + (i < total % n ? 1 : 0)));
+      auto evaluate = [&](int si, const std::vector<double>& x) -> Result<PointValue> {
+        const size_t ci = which[static_cast<size_t>(si)];
+        const Candidate& c = candidates[ci];
+        std::vector<double> values;
+        for (size_t p = 0; p < c.params.size(); ++p) values.push_back(FromUnit(c.params[p].bounds, x[p]));
+        HEVCAL_ASSIGN_OR_RETURN(Outcome o, runners[ci].Evaluate(values));
+        const PointValue v = o.value;
+        outcomes[ci].push_back(std::move(o));
+        tick();
+        return v;
+      };
+      auto r = RunLocalSearches(ls, evaluate);
+      if (!r.ok()) {
+        if (r.status().code() == StatusCode::kCancelled) return Status::Cancelled("calibration cancelled");
+        return r.status();
+      }
+      for (size_t i = 0; i < which.size(); ++i) search_results[which[i]] = (*r)[i];
+      return Status::Ok();
     };
-    auto r = RunLocalSearches(ls, evaluate);
-    if (!r.ok()) {
-      if (r.status().code() == StatusCode::kCancelled) return Status::Cancelled("calibration cancelled");
-      return r.status();
+    auto unit = [&](size_t ci, const std::vector<double>& values) {
+      std::vector<double> x;
+      const Candidate& c = candidates[ci];
+      for (size_t p = 0; p < c.params.size(); ++p) x.push_back(ToUnit(c.params[p].bounds, values[p]));
+      return x;
+    };
+    auto best_of = [&](size_t ci) -> const Outcome* {
+      const Outcome* b = nullptr;
+      for (const Outcome& o : outcomes[ci]) {
+        if (b == nullptr || Better(o, *b)) b = &o;
+      }
+      return b;
+    };
+    // The round structure depends on continued_searches, never on the thread count: the same
+    // spec gives the same calibration on any machine.
+    const int continued = spec.continued_searches;  // ≥ 1 (ValidateCalibrateSpec)
+    const bool two_rounds = ncand > continued;
+    const int round1 = two_rounds ? budget_total * 2 / 5 : budget_total;
+    {
+      std::vector<size_t> all;
+      std::vector<std::vector<double>> starts;
+      for (size_t ci = 0; ci < candidates.size(); ++ci) {
+        all.push_back(ci);
+        starts.push_back(unit(ci, candidates[ci].start_values));
+      }
+      HEVCAL_RETURN_IF_ERROR(run_round(all, starts, round1, spec.initial_step));
     }
-    for (size_t i = 0; i < which.size(); ++i) search_results[which[i]] = (*r)[i];
-    return Status::Ok();
-  };
-  auto unit = [&](size_t ci, const std::vector<double>& values) {
-    std::vector<double> x;
-    const Candidate& c = candidates[ci];
-    for (size_t p = 0; p < c.params.size(); ++p) x.push_back(ToUnit(c.params[p].bounds, values[p]));
-    return x;
-  };
-  auto best_of = [&](size_t ci) -> const Outcome* {
-    const Outcome* b = nullptr;
-    for (const Outcome& o : outcomes[ci]) {
-      if (b == nullptr || Better(o, *b)) b = &o;
+    if (two_rounds) {
+      std::vector<size_t> order;
+      for (size_t ci = 0; ci < candidates.size(); ++ci) {
+        if (best_of(ci) != nullptr) order.push_back(ci);
+      }
+      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return Better(*best_of(a), *best_of(b)); });
+      order.resize(std::min(order.size(), static_cast<size_t>(continued)));
+      std::vector<std::vector<double>> starts;
+      for (size_t ci : order) starts.push_back(unit(ci, best_of(ci)->values));
+      HEVCAL_RETURN_IF_ERROR(run_round(order, starts, budget_total - round1, spec.initial_step * 0.5));
     }
-    return b;
+
+    // The best of every candidate, then the best of all.
+    int best_candidate = -1;
+    const Outcome* best = nullptr;
+    for (size_t ci = 0; ci < candidates.size(); ++ci) {
+      const Outcome* cand_best = best_of(ci);
+      CandidateResult cr;
+      cr.schedule = candidates[ci].schedule;
+      cr.evaluations = static_cast<int>(outcomes[ci].size()) + (restart == 0 ? scans : 0);
+      cr.start_s0 = candidates[ci].start_s0;
+      cr.search_result = search_results[ci];
+      if (cand_best != nullptr) {
+        cr.best_objective = cand_best->value.objective;
+        cr.best_constraint = cand_best->value.constraint;
+        cr.feasible = cand_best->feasible;
+        if (best == nullptr || Better(*cand_best, *best)) {
+          best = cand_best;
+          best_candidate = static_cast<int>(ci);
+        }
+      }
+      att.evaluations += cr.evaluations;
+      att.candidates.push_back(std::move(cr));
+    }
+    if (best == nullptr) return Status::Internal("calibrate: no evaluation");
+    const size_t bi = static_cast<size_t>(best_candidate);
+    const Candidate& chosen = candidates[bi];
+
+    // Step 7: the polish of the winner (header): a, coordinate moves; b, the shift logic (its
+    // clock at whole seconds next to it, and the standstill rule switched, with the clock as
+    // found and at those whole seconds). A point is taken by PolishTakes.
+    Outcome final_outcome = *best;
+    att.search_objective = best->value.objective;
+    att.search_level = best->level;
+    // Whether the point was taken (false once the budget is spent).
+    auto try_point = [&](PointRunner* runner, const std::vector<double>& values) -> Result<bool> {
+      if (att.evaluations >= budget) return false;
+      HEVCAL_ASSIGN_OR_RETURN(Outcome o, runner->Evaluate(values));
+      tick();
+      ++att.candidates[bi].evaluations;
+      ++att.evaluations;
+      if (!PolishTakes(o, final_outcome)) return false;
+      final_outcome = std::move(o);
+      return true;
+    };
+    // 7a: one pass of coordinate moves, each parameter in turn from the point so far.
+    for (size_t p = 0; p < chosen.params.size(); ++p) {
+      const SearchBounds& b = chosen.params[p].bounds;
+      const double u = ToUnit(b, final_outcome.values[p]);
+      for (const double target : {u - kCoordinateStep, u + kCoordinateStep, 0.0, 1.0}) {
+        if (target < 0.0 || target > 1.0 || std::abs(target - u) < 1e-9) continue;
+        std::vector<double> values = final_outcome.values;
+        values[p] = FromUnit(b, target);
+        HEVCAL_RETURN_IF_ERROR(try_point(&runners[bi], values).status());
+      }
+    }
+    // 7b: the shift logic.
+    Candidate switched = chosen;
+    ShiftLogicParams& switched_logic = switched.start.calibration.shift_logic;
+    switched_logic.first_gear_at_standstill = !switched_logic.first_gear_at_standstill;
+    PointRunner switched_runner(ctx, switched, threads);
+    const std::vector<double> base = final_outcome.values;
+    PointRunner* final_runner = &runners[bi];
+    const auto clock = std::find_if(chosen.params.begin(), chosen.params.end(),
+                                    [](const StrategyParameter& p) { return p.name == "min_time_in_gear_s"; });
+    const size_t ci_clock = static_cast<size_t>(clock - chosen.params.begin());
+    for (PointRunner* runner : {&runners[bi], &switched_runner}) {
+      std::vector<std::vector<double>> points;
+      if (runner == &switched_runner) points.push_back(base);
+      if (clock != chosen.params.end()) {
+        const double whole = std::ceil(base[ci_clock] - 1e-9);
+        for (const double offset : kShiftClockOffsetsS) {
+          if (whole + offset < clock->bounds.lo) continue;
+          points.push_back(base);
+          points.back()[ci_clock] = whole + offset;
+        }
+      }
+      for (const std::vector<double>& values : points) {
+        HEVCAL_ASSIGN_OR_RETURN(const bool taken, try_point(runner, values));
+        if (taken) final_runner = runner;
+      }
+    }
+    att.candidates[bi].best_objective = final_outcome.value.objective;
+    att.candidates[bi].best_constraint = final_outcome.value.constraint;
+    att.candidates[bi].feasible = final_outcome.feasible;
+
+    HEVCAL_ASSIGN_OR_RETURN(CalibrationPoint point, final_runner->PointAt(final_outcome.values));
+    att.calibration = std::move(point.calibration);
+    att.calibration.name = "calibrated";
+    att.schedule = chosen.schedule;
+    att.generation = point.generation;
+    att.parameters = chosen.params;
+    att.values = final_outcome.values;
+    att.objective = final_outcome.value.objective;
+    att.constraint = final_outcome.value.constraint;
+    att.feasible = final_outcome.feasible;
+    att.level = final_outcome.level;
+    return att;
   };
-  // The round structure depends on continued_searches, never on the thread count: the same
-  // spec gives the same calibration on any machine.
-  const int continued = spec.continued_searches;  // ≥ 1 (ValidateCalibrateSpec)
-  const bool two_rounds = ncand > continued;
-  const int round1 = two_rounds ? budget_total * 2 / 5 : budget_total;
+  std::vector<CalibrateResult> attempts;
+  for (int restart = 0; restart < spec.restarts; ++restart) {
+    HEVCAL_ASSIGN_OR_RETURN(CalibrateResult a, attempt(restart));
+    attempts.push_back(std::move(a));
+  }
+  // The best restart (step 6's order on its final point; the first of equals).
+  size_t winner = 0;
+  auto level_of = [](const CalibrateResult& a) {
+    Outcome o;
+    o.level = a.level;
+    o.value.objective = a.objective;
+    o.value.constraint = a.constraint;
+    return o;
+  };
+  for (size_t k = 1; k < attempts.size(); ++k) {
+    if (Better(level_of(attempts[k]), level_of(attempts[winner]))) winner = k;
+  }
+  int evaluations = 0;
+  for (size_t k = 0; k < attempts.size(); ++k) {
+    evaluations += attempts[k].evaluations;
+    res.restarts.push_back({spec.seed + static_cast<int>(k), attempts[k].objective, attempts[k].level});
+  }
   {
-    std::vector<size_t> all;
-    std::vector<std::vector<double>> starts;
-    for (size_t ci = 0; ci < candidates.size(); ++ci) {
-      all.push_back(ci);
-      starts.push_back(unit(ci, candidates[ci].start_values));
-    }
-    HEVCAL_RETURN_IF_ERROR(run_round(all, starts, round1, spec.initial_step));
+    std::vector<RestartResult> restarts = std::move(res.restarts);
+    const double reference_shifts = res.reference_shifts_per_km;
+    const int dp_solves = res.dp_solves;
+    res = std::move(attempts[winner]);
+    res.restarts = std::move(restarts);
+    res.reference_shifts_per_km = reference_shifts;
+    res.dp_solves = dp_solves;
+    res.evaluations = evaluations;
+    res.seed = spec.seed + static_cast<int>(winner);
   }
-  if (two_rounds) {
-    std::vector<size_t> order;
-    for (size_t ci = 0; ci < candidates.size(); ++ci) {
-      if (best_of(ci) != nullptr) order.push_back(ci);
-    }
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return Better(*best_of(a), *best_of(b)); });
-    order.resize(std::min(order.size(), static_cast<size_t>(continued)));
-    std::vector<std::vector<double>> starts;
-    for (size_t ci : order) starts.push_back(unit(ci, best_of(ci)->values));
-    HEVCAL_RETURN_IF_ERROR(run_round(order, starts, budget_total - round1, spec.initial_step * 0.5));
-  }
-
-  // The best of every candidate, then the best of all.
-  int best_candidate = -1;
-  const Outcome* best = nullptr;
-  for (size_t ci = 0; ci < candidates.size(); ++ci) {
-    const Outcome* cand_best = best_of(ci);
-    CandidateResult cr;
-    cr.schedule = candidates[ci].schedule;
-    cr.evaluations = static_cast<int>(outcomes[ci].size()) + scans;
-    cr.start_s0 = candidates[ci].start_s0;
-    cr.search_result = search_results[ci];
-    if (cand_best != nullptr) {
-      cr.best_objective = cand_best->value.objective;
-      cr.best_constraint = cand_best->value.constraint;
-      cr.feasible = cand_best->feasible;
-      if (best == nullptr || Better(*cand_best, *best)) {
-        best = cand_best;
-        best_candidate = static_cast<int>(ci);
-      }
-    }
-    res.evaluations += cr.evaluations;
-    res.candidates.push_back(std::move(cr));
-  }
-  if (best == nullptr) return Status::Internal("calibrate: no evaluation");
-  const size_t bi = static_cast<size_t>(best_candidate);
-  const Candidate& chosen = candidates[bi];
-
-  // Step 7: the polish of the winner (header): a, coordinate moves; b, the shift logic (its
-  // clock at whole seconds next to it, and the standstill rule switched, with the clock as
-  // found and at those whole seconds). A point is taken by PolishTakes.
-  Outcome final_outcome = *best;
-  res.search_objective = best->value.objective;
-  res.search_level = best->level;
-  // Whether the point was taken (false once the budget is spent).
-  auto try_point = [&](PointRunner* runner, const std::vector<double>& values) -> Result<bool> {
-    if (res.evaluations >= spec.max_evaluations) return false;
-    HEVCAL_ASSIGN_OR_RETURN(Outcome o, runner->Evaluate(values));
-    tick();
-    ++res.candidates[bi].evaluations;
-    ++res.evaluations;
-    if (!PolishTakes(o, final_outcome)) return false;
-    final_outcome = std::move(o);
-    return true;
-  };
-  // 7a: one pass of coordinate moves, each parameter in turn from the point so far.
-  for (size_t p = 0; p < chosen.params.size(); ++p) {
-    const SearchBounds& b = chosen.params[p].bounds;
-    const double u = ToUnit(b, final_outcome.values[p]);
-    for (const double target : {u - kCoordinateStep, u + kCoordinateStep, 0.0, 1.0}) {
-      if (target < 0.0 || target > 1.0 || std::abs(target - u) < 1e-9) continue;
-      std::vector<double> values = final_outcome.values;
-      values[p] = FromUnit(b, target);
-      HEVCAL_RETURN_IF_ERROR(try_point(&runners[bi], values).status());
-    }
-  }
-  // 7b: the shift logic.
-  Candidate switched = chosen;
-  ShiftLogicParams& switched_logic = switched.start.calibration.shift_logic;
-  switched_logic.first_gear_at_standstill = !switched_logic.first_gear_at_standstill;
-  PointRunner switched_runner(ctx, switched, threads);
-  const std::vector<double> base = final_outcome.values;
-  PointRunner* final_runner = &runners[bi];
-  const auto clock = std::find_if(chosen.params.begin(), chosen.params.end(),
-                                  [](const StrategyParameter& p) { return p.name == "min_time_in_gear_s"; });
-  const size_t ci_clock = static_cast<size_t>(clock - chosen.params.begin());
-  for (PointRunner* runner : {&runners[bi], &switched_runner}) {
-    std::vector<std::vector<double>> points;
-    if (runner == &switched_runner) points.push_back(base);
-    if (clock != chosen.params.end()) {
-      const double whole = std::ceil(base[ci_clock] - 1e-9);
-      for (const double offset : kShiftClockOffsetsS) {
-        if (whole + offset < clock->bounds.lo) continue;
-        points.push_back(base);
-        points.back()[ci_clock] = whole + offset;
-      }
-    }
-    for (const std::vector<double>& values : points) {
-      HEVCAL_ASSIGN_OR_RETURN(const bool taken, try_point(runner, values));
-      if (taken) final_runner = runner;
-    }
-  }
-  res.candidates[bi].best_objective = final_outcome.value.objective;
-  res.candidates[bi].best_constraint = final_outcome.value.constraint;
-  res.candidates[bi].feasible = final_outcome.feasible;
-
-  HEVCAL_ASSIGN_OR_RETURN(CalibrationPoint point, final_runner->PointAt(final_outcome.values));
-  res.calibration = std::move(point.calibration);
-  res.calibration.name = "calibrated";
-  res.schedule = chosen.schedule;
-  res.generation = point.generation;
-  res.parameters = chosen.params;
-  res.values = final_outcome.values;
-  res.objective = final_outcome.value.objective;
-  res.constraint = final_outcome.value.constraint;
-  res.feasible = final_outcome.feasible;
-  res.level = final_outcome.level;
   res.targets = ctx.targets;
 
   // The report: every tuning run with the exact DP at its end SOC.

@@ -93,6 +93,13 @@
 // evaluation's runs through RunSweep on the remaining threads; the thread count changes the
 // time, never the result (the same spec writes the same calibration on a 1-core and on a
 // 16-core machine).
+// Restarts (CalibrateSpec::restarts, 2): steps 4 to 7 run once per seed (seed, seed + 1, …),
+// each with max_evaluations (the s0 scan is shared and counts in the first), and the best
+// end by step 6's order is the result; the report lists each restart's objective and level.
+// Because the search is path-dependent (step 4), the best of two is worth its time: on the
+// demo, compact and 10-speed vehicles seed 0 was the better of 0 and 1 (the checked-in
+// calibrations are unchanged), but on the compact seeds 1 and 2 ended 1.2–1.4 % of objective
+// above seed 0, and another vehicle's unlucky seed is as likely.
 // The adaptive ECMS's dwells are kept, not searched: min_engine_on_s (5 s, driveability)
 // and min_engine_off_s (CalibrateSpec::min_engine_off_s, 1 s: on both test vehicles the
 // calibrations found with 1 s are 0.7–0.9 % closer to the DP than with 3 s). So is
@@ -187,10 +194,11 @@ struct CalibrateSpec {
   DpParams dp;                                             // the report's DP (default resolution)
   DpParams reference_dp = CoarseDpParams();                // step 2's references
   std::string algorithm = "cobyla";
-  int max_evaluations = 660;                               // scans, searches and step 7, all candidates
+  int max_evaluations = 660;                               // scans, searches and step 7, all candidates, per restart
   int continued_searches = 2;                              // candidates searched again, ≥ 1
   int samples_per_candidate = 100;                         // random points before the search, ≥ 0
   int seed = 0;                                            // of the samples, ≥ 0 (see step 4)
+  int restarts = 2;                                        // steps 4-7 from seeds seed, seed+1, ...; 1..16
   double sample_s0_share = 0.15;                           // their s0 within ± this share of the scan's
   double miss_penalty_pct_per_s = 0.1;
   double penalty_per_pct = 10.0;                           // non-COBYLA algorithms
@@ -233,6 +241,13 @@ struct RunTarget {
   double paper_trace_miss_s = 0.0;
 };
 
+// One restart's end (CalibrateSpec::restarts).
+struct RestartResult {
+  int seed = 0;
+  double objective = 0.0;
+  int level = 3;
+};
+
 struct CalibrateResult {
   Calibration calibration;                 // name "calibrated"
   std::string schedule;                    // the chosen candidate
@@ -246,7 +261,9 @@ struct CalibrateResult {
   double search_objective = 0.0;           // the searches' best, before step 7
   int search_level = 3;
   double reference_shifts_per_km = 0.0;    // the paper controller's, over the tuning runs
-  std::vector<CandidateResult> candidates;
+  std::vector<CandidateResult> candidates;  // the winning restart's
+  std::vector<RestartResult> restarts;     // every restart's, the winner among them
+  int seed = 0;                            // the winner's: with restarts 1 it writes the same
   std::vector<RunTarget> targets;
   ComparisonTable report;                  // the chosen calibration on every tuning run
   int evaluations = 0;

@@ -82,7 +82,7 @@ TEST_F(CalibrateCompareApiTest, CalibrateStoresTheNextDraftWithTheReportInItsSou
   EXPECT_EQ(result["calibration"]["state"], "draft");
   EXPECT_EQ(result["strategy"], "adaptive_ecms");
   EXPECT_EQ(result["schedule"], "eq12-2d");
-  EXPECT_LE(result["evaluations"].get<int>(), 12);
+  EXPECT_LE(result["evaluations"].get<int>(), 2 * 12);  // two restarts by default
   EXPECT_GE(result["dp_solves"].get<int>(), 2);  // the references and the report's DP
   EXPECT_EQ(result["summary"]["runs"], 1);
   EXPECT_EQ(result["report"]["kind"], "calibrate_report");
@@ -100,8 +100,10 @@ TEST_F(CalibrateCompareApiTest, CalibrateStoresTheNextDraftWithTheReportInItsSou
   EXPECT_EQ(cal["torque_split"]["strategy"], "adaptive_ecms");
   EXPECT_EQ(cal["torque_split"]["adaptive_ecms"]["min_engine_off_s"], 1.5);
   EXPECT_EQ(cal["torque_split"]["motor_torque_refinements"], 3);
-  EXPECT_EQ(cal["source"]["seed"], 2);
-  EXPECT_EQ(result["report"]["seed"], 2);
+  ASSERT_EQ(result["report"]["restarts"].size(), 2u);  // seeds 2 and 3, the winner's in the source
+  EXPECT_EQ(result["report"]["restarts"][0]["seed"], 2);
+  EXPECT_EQ(cal["source"]["seed"], result["report"]["seed"]);
+  EXPECT_TRUE(cal["source"]["seed"] == 2 || cal["source"]["seed"] == 3) << cal["source"];
   EXPECT_EQ(cal["schedule"]["gears"], 8);
   const Json& source = cal["source"];
   EXPECT_EQ(source["kind"], "calibrated");
@@ -139,6 +141,8 @@ TEST_F(CalibrateCompareApiTest, CalibrateAndCompareRequestsAreValidatedAtSubmitE
   EXPECT_EQ(Pointers(with(kShortCalibrate, "motor_torque_refinements", 21)), V{"/motor_torque_refinements"});
   EXPECT_EQ(Pointers(with(kShortCalibrate, "motor_torque_refinements", -1)), V{"/motor_torque_refinements"});
   EXPECT_EQ(Pointers(with(kShortCalibrate, "seed", -1)), V{"/seed"});
+  EXPECT_EQ(Pointers(with(kShortCalibrate, "restarts", 0)), V{"/restarts"});
+  EXPECT_EQ(Pointers(with(kShortCalibrate, "restarts", 17)), V{"/restarts"});
   // Shape errors of several fields come together.
   EXPECT_EQ(Pointers(with(with(kShortCalibrate, "threads", 0), "soc_target_pct", 150)),
             (V{"/soc_target_pct", "/threads"}));

@@ -66,13 +66,16 @@ TEST_F(CalibrateCommands, CalibratesTheCompactVehicleIntoACalibrationEveryToolTa
   EXPECT_EQ(cal["torque_split"]["strategy"], "adaptive_ecms");
   EXPECT_EQ(cal["torque_split"]["adaptive_ecms"]["min_engine_off_s"], 1.5);  // kept, not searched
   EXPECT_EQ(cal["torque_split"]["motor_torque_refinements"], 2);             // the same
-  EXPECT_EQ(cal["source"]["seed"], 3);
+  EXPECT_TRUE(cal["source"]["seed"] == 3 || cal["source"]["seed"] == 4) << cal["source"];  // the winner's
   EXPECT_EQ(cal["source"]["kind"], "calibrated");
   EXPECT_EQ(cal["source"]["cycles"], Json::array({"udds", "hwfet"}));
   const Json report = Json::parse(testing::ReadFile(Path("report.json")));
   EXPECT_EQ(report["kind"], "calibrate_report");
   EXPECT_EQ(report["candidates"].size(), 2u);
-  EXPECT_LE(report["evaluations"].get<int>(), 40);
+  EXPECT_LE(report["evaluations"].get<int>(), 2 * 40);  // two restarts by default, 40 each
+  ASSERT_EQ(report["restarts"].size(), 2u);
+  EXPECT_EQ(report["restarts"][0]["seed"], 3);
+  EXPECT_EQ(report["restarts"][1]["seed"], 4);
   // Step 7's polish never leaves the searches' best worse.
   EXPECT_LE(report["objective_pct"].get<double>(), report["search_objective_pct"].get<double>());
   EXPECT_LE(report["level"].get<int>(), report["search_level"].get<int>());
@@ -172,6 +175,8 @@ TEST_F(CalibrateCommands, BadInputIsOneLineWithExit2) {
   EXPECT_EQ(OneLine(), "hevcal calibrate: --motor-torque-refinements: must be from 0 to 20\n");
   EXPECT_EQ(Calibrate({"--vehicle", compact_, "--seed", "-1", "--out", Path("c.json")}), kExitBadInput);
   EXPECT_EQ(OneLine(), "hevcal calibrate: --seed: must be ≥ 0\n");
+  EXPECT_EQ(Calibrate({"--vehicle", compact_, "--restarts", "0", "--out", Path("c.json")}), kExitBadInput);
+  EXPECT_EQ(OneLine(), "hevcal calibrate: --restarts: must be from 1 to 16\n");
   EXPECT_EQ(Calibrate({"--vehicle", compact_, "--cycles", "nowhere", "--out", Path("c.json")}), kExitBadInput);
   OneLine();
   EXPECT_EQ(Calibrate({"--vehicle", compact_}), kExitBadInput);

@@ -109,8 +109,7 @@ TEST(OnlineStrategy, CalibratedAdaptiveEcmsSustainsChargeOnEverySharedCycle) {
 // The same spec writes the same calibration whatever the thread count: how many candidate
 // schedules continue to the second round is the spec's, not the machine's (it was the
 // thread count, so that a 1-core and a 4-core machine calibrated otherwise than a 2-core
-// one). Three candidates, so that a second round exists. The seed (CalibrateSpec::seed) is
-// the spec's too.
+// one). Three candidates, so that a second round exists.
 TEST(StrategyCalibration, TheThreadCountChangesTheTimeNotTheCalibration) {
   optimize::CalibrateSpec spec = testing::DefaultCalibrateSpec(testing::CompactVehicle());
   spec.cycles = {testing::SharedReadyCycle("nycc"), testing::SharedReadyCycle("sc03")};
@@ -133,11 +132,48 @@ TEST(StrategyCalibration, TheThreadCountChangesTheTimeNotTheCalibration) {
   for (size_t i = 0; i < a.report.rows.size(); ++i) {
     EXPECT_EQ(a.report.rows[i].summary.fuel_g, b.report.rows[i].summary.fuel_g) << a.report.rows[i].cycle;
   }
-  // The seed does change it: other samples, another path.
-  spec.seed = 1;
-  auto c = optimize::CalibrateStrategy(spec);
-  ASSERT_TRUE(c.ok()) << c.status().ToString();
-  EXPECT_NE(c->values, a.values);
+}
+
+// Restarts: the search from seeds seed, seed+1, ..., the best kept by step 6's order. Two
+// restarts write what the better of the two single searches writes, and the seed changes
+// a single search (other samples, another path).
+TEST(StrategyCalibration, RestartsKeepTheBestOfTheSeedsSearches) {
+  optimize::CalibrateSpec spec = testing::DefaultCalibrateSpec(testing::CompactVehicle());
+  spec.cycles = {testing::SharedReadyCycle("nycc"), testing::SharedReadyCycle("sc03")};
+  spec.initial_socs = {0.35};
+  spec.max_evaluations = 60;
+  spec.threads = 2;
+  spec.restarts = 1;
+  std::vector<optimize::CalibrateResult> single;
+  for (int seed : {0, 1}) {
+    spec.seed = seed;
+    auto r = optimize::CalibrateStrategy(spec);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ASSERT_EQ(r->restarts.size(), 1u);
+    EXPECT_EQ(r->seed, seed);
+    single.push_back(std::move(r).value());
+  }
+  EXPECT_NE(single[0].values, single[1].values);
+  spec.seed = 0;
+  spec.restarts = 2;
+  auto both = optimize::CalibrateStrategy(spec);
+  ASSERT_TRUE(both.ok()) << both.status().ToString();
+  ASSERT_EQ(both->restarts.size(), 2u);
+  auto better = [](const optimize::CalibrateResult& a, const optimize::CalibrateResult& b) {  // step 6
+    if (a.level != b.level) return a.level < b.level;
+    if (a.level == 3 && a.constraint != b.constraint) return a.constraint < b.constraint;
+    return a.objective < b.objective;
+  };
+  const bool second = better(single[1], single[0]);
+  const optimize::CalibrateResult& best = single[second ? 1 : 0];
+  EXPECT_EQ(both->seed, second ? 1 : 0);
+  EXPECT_EQ(both->values, best.values);
+  EXPECT_EQ(both->objective, best.objective);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(both->restarts[static_cast<size_t>(k)].objective, single[static_cast<size_t>(k)].objective);
+  }
+  // The shared s0 scan counts once.
+  EXPECT_LT(both->evaluations, single[0].evaluations + single[1].evaluations);
 }
 
 // Another SOC target moves the Eq 12 3-D schedule's layers with it (they stayed at 30–40 %
@@ -229,7 +265,8 @@ TEST(StrategyCalibration, TheDefaultSearchHoldsChargeTraceAndShiftsOnTheDemoVehi
   auto r = optimize::CalibrateStrategy(spec);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_TRUE(r->feasible);
-  EXPECT_LE(r->evaluations, spec.max_evaluations);
+  EXPECT_LE(r->evaluations, spec.restarts * spec.max_evaluations);
+  ASSERT_EQ(r->restarts.size(), static_cast<size_t>(spec.restarts));
   // Step 7's polish: on the demo the searches end at a feedback band of 0.33 %, short of a
   // point their own objective ranks better (4.48 against 4.57 at the band's bound).
   EXPECT_LT(r->objective, r->search_objective - 0.05);

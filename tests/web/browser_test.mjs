@@ -845,6 +845,7 @@ async function main() {
       await cal.locator('input[name=max_evaluations]').fill('12');
       await cal.locator('input[name=min_engine_off_s]').fill('1.5');
       await cal.locator('input[name=seed]').fill('2');
+      await cal.locator('input[name=restarts]').fill('1');
       await cal.locator('input[name=target]').fill('p3-web-aecms');
       await cal.getByRole('button', {name: 'Start calibrate'}).click();
       const calibrated = await waitJob(page, 180000);
@@ -857,6 +858,8 @@ async function main() {
       const offDwell = stored.calibration.torque_split.adaptive_ecms.min_engine_off_s;
       check(offDwell === 1.5, `the form's engine-off dwell is the calibration's (${offDwell})`);
       check(stored.calibration.source.seed === 2, `the form's seed is the calibration's (${stored.calibration.source.seed})`);
+      const evaluations = stored.calibration.source.evaluations;
+      check(evaluations <= 12, `the form's one restart of 12 evaluations (${evaluations} evaluated)`);
       // The adaptive ECMS's parameters are explained like the cost function's.
       await page.locator('summary', {hasText: 'Every parameter'}).click();
       const kp = await page.locator('[data-testid=params] tr[data-param="torque_split.adaptive_ecms.kp_per_pct"] td').allTextContents();

@@ -138,16 +138,18 @@ function formFor(kind, lists) {
       const evals = h('input', {type: 'number', name: 'max_evaluations', value: 660, min: 1, step: 1});
       const offDwell = h('input', {type: 'number', name: 'min_engine_off_s', value: 1, min: 0, step: 0.5});
       const seed = h('input', {type: 'number', name: 'seed', value: 0, min: 0, step: 1});
+      const restarts = h('input', {type: 'number', name: 'restarts', value: 2, min: 1, max: 16, step: 1});
       const target = h('input', {type: 'text', name: 'target', placeholder: '<vehicle>-<strategy>-calibrated'});
       pieces.push(field('Vehicle', vehicle).row, field('Strategy', strategy).row, sched.row, cyc.row,
         field('Initial SOCs (%)', socs, 'comma-separated').row,
-        field('Evaluations', evals, 'of the scans, searches and polish together; 660 take about 15 s on four cycles from three SOCs').row,
+        field('Evaluations', evals, 'of the scans, searches and polish together, per restart; 660 take about 12 s on four cycles from three SOCs').row,
         field('Engine-off dwell (s)', offDwell, 'adaptive ECMS: least time off after a stop, kept through the search (the on-dwell is 5 s)').row,
         field('Seed', seed, 'of the random start points: the search is path-dependent, so another seed may end closer to the DP').row,
+        field('Restarts', restarts, 'searches from the seeds seed, seed + 1, …, each with the evaluations above; the best is kept').row,
         field('Store as calibration', target, 'its next draft version').row);
       body = () => ({type: 'calibrate', vehicle: vehicle.value, strategy: strategy.value, schedules: sched.values(),
         cycles: cyc.values(), initial_soc_pct: numberList(socs.value), max_evaluations: Number(evals.value),
-        min_engine_off_s: Number(offDwell.value), seed: Number(seed.value), threads: 2,
+        min_engine_off_s: Number(offDwell.value), seed: Number(seed.value), restarts: Number(restarts.value), threads: 2,
         ...(target.value.trim() ? {target: target.value.trim()} : {})});
       show = (done) => {
         const r = done.result;
