@@ -593,16 +593,17 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
     const int budget = spec.max_evaluations - (restart == 0 ? 0 : ncand * scans);
     for (size_t ci = 0; ci < candidates.size(); ++ci) candidates[ci].start_values = scan_starts[ci];
     // The samples: uniform in the candidate's unit cube (log-scaled where flagged), s0 within
-    // ±sample_s0_share of the scan's best; a fixed seed per candidate and spec.seed, so the
-    // same spec draws the same points on any machine. The best of the scan's and the samples' points starts
-    // the search; every sample counts in the final choice.
+    // ±sample_s0_share of the scan's best; a fixed seed per candidate and restart (from
+    // spec.seed), so the same spec draws the same points on any machine. The best of the
+    // scan's and the samples' points starts the search; every sample counts in the choice.
     std::vector<std::vector<Outcome>> outcomes(candidates.size());
     if (samples > 0) {
       HEVCAL_RETURN_IF_ERROR(ParallelFor(
           candidates.size(), concurrent,
           [&](size_t ci) -> Status {
             Candidate& c = candidates[ci];
-            std::mt19937_64 rng(0x68657663616cULL + ci + static_cast<std::uint64_t>(spec.seed + restart) * 7919ULL);  // "hevcal"
+            const std::uint64_t seed = static_cast<std::uint64_t>(spec.seed + restart);
+            std::mt19937_64 rng(0x68657663616cULL + ci + seed * 7919ULL);  // "hevcal"
             Outcome best = c.start_outcome;
             for (int k = 0; k < samples; ++k) {
               std::vector<double> values;
@@ -804,33 +805,29 @@ Result<CalibrateResult> CalibrateStrategy(const CalibrateSpec& spec_in) {
     attempts.push_back(std::move(a));
   }
   // The best restart (step 6's order on its final point; the first of equals).
-  size_t winner = 0;
-  auto level_of = [](const CalibrateResult& a) {
+  auto end_of = [](const CalibrateResult& a) {
     Outcome o;
     o.level = a.level;
     o.value.objective = a.objective;
     o.value.constraint = a.constraint;
     return o;
   };
-  for (size_t k = 1; k < attempts.size(); ++k) {
-    if (Better(level_of(attempts[k]), level_of(attempts[winner]))) winner = k;
-  }
+  size_t winner = 0;
   int evaluations = 0;
+  std::vector<RestartResult> restarts;
   for (size_t k = 0; k < attempts.size(); ++k) {
+    if (Better(end_of(attempts[k]), end_of(attempts[winner]))) winner = k;
     evaluations += attempts[k].evaluations;
-    res.restarts.push_back({spec.seed + static_cast<int>(k), attempts[k].objective, attempts[k].level});
+    restarts.push_back({spec.seed + static_cast<int>(k), attempts[k].objective, attempts[k].level});
   }
-  {
-    std::vector<RestartResult> restarts = std::move(res.restarts);
-    const double reference_shifts = res.reference_shifts_per_km;
-    const int dp_solves = res.dp_solves;
-    res = std::move(attempts[winner]);
-    res.restarts = std::move(restarts);
-    res.reference_shifts_per_km = reference_shifts;
-    res.dp_solves = dp_solves;
-    res.evaluations = evaluations;
-    res.seed = spec.seed + static_cast<int>(winner);
-  }
+  const double reference_shifts_per_km = res.reference_shifts_per_km;
+  const int dp_solves = res.dp_solves;
+  res = std::move(attempts[winner]);
+  res.reference_shifts_per_km = reference_shifts_per_km;
+  res.dp_solves = dp_solves;
+  res.evaluations = evaluations;
+  res.restarts = std::move(restarts);
+  res.seed = spec.seed + static_cast<int>(winner);
   res.targets = ctx.targets;
 
   // The report: every tuning run with the exact DP at its end SOC.
