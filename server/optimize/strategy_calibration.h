@@ -104,8 +104,8 @@
 // and min_engine_off_s (CalibrateSpec::min_engine_off_s, 1 s: on both test vehicles the
 // calibrations found with 1 s are 0.7–0.9 % closer to the DP than with 3 s). So is
 // motor_torque_refinements (core/torque_split.h; 0 by default: with 4, seeds 0–2 ended at
-// objectives 4.09, 5.19, 4.61 % on the demo, 3.97, 4.68, 3.98 % on the compact, and every
-// 10-speed search above the paper's shifts).
+// objectives 4.09, 5.19, 4.61 % on the demo, 3.97, 4.68, 3.98 % on the compact, and the
+// 10-speed's searches from seeds 0 and 1 above the paper's shifts).
 //
 // CalibrateStrategy is thread-safe (it only reads its arguments); progress(done, total) is
 // called from the worker threads, one call at a time.
