@@ -160,7 +160,7 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
         // The battery as the kickdown counts on it: what it could sustain over the horizon.
         const double horizon_s = calibration_.shift_logic.kickdown_horizon_s;
         const BatteryPoint bh = horizon_s > h ? pt.Battery(soc, horizon_s) : b;
-        const Powertrain::MaxDelivery motor = d.moving ? pt.MaxMotorOutput(d, bh) : Powertrain::MaxDelivery{};
+        const Powertrain::MaxDelivery motor = pt.MaxMotorOutput(d, bh);  // none at rest
         auto max_out = [&](int gear) {
           if (gear < 1 || gear > gears || !d.moving) return 0.0;
           return Powertrain::WithEngine(motor, pt.AtGear(d, gear)).output_torque_nm;

@@ -436,8 +436,10 @@ Status ValidateCalibrateSpec(const CalibrateSpec& spec) {
   const int scans = spec.strategy == "cost_function" ? 1 : std::max<int>(1, static_cast<int>(spec.s_scan_values.size()));
   const int minimum = static_cast<int>(spec.schedules.size()) * (scans + 1);
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/min_engine_off_s", spec.min_engine_off_s, 0, 3600));
-  if (spec.motor_torque_refinements < 0 || spec.motor_torque_refinements > 20) {
-    return Status::FieldError("/motor_torque_refinements", "must be from 0 to 20");
+  {
+    TorqueSplitParams refined;  // the torque split's rule, at the spec's own field
+    refined.motor_torque_refinements = spec.motor_torque_refinements;
+    HEVCAL_RETURN_IF_ERROR(ValidateTorqueSplitParams(refined));
   }
   if (spec.samples_per_candidate < 0) return Status::FieldError("/samples_per_candidate", "must be ≥ 0");
   if (spec.seed < 0) return Status::FieldError("/seed", "must be ≥ 0");
