@@ -44,7 +44,7 @@ namespace hevcal {
     "estimated memory of one DP run: value function, candidates and boundaries (core/dp.h)")      \
   X(dp_evaluations_millions, 50000, "millions",                                                   \
     "estimated work of one DP run: candidate × SOC-point evaluations of the backward pass")       \
-  X(optimizer_evaluations, 10000, "evaluations", "max_evaluations of one optimize or calibrate job or command") \
+  X(optimizer_evaluations, 10000, "evaluations", "max_evaluations of one optimize job or command; restarts × max_evaluations of a calibrate one") \
   X(job_threads, 64, "threads", "threads one job or command may ask for (DP params, optimize options, calibrate and compare requests)") \
   X(document_bytes, 16777216, "bytes",                                                            \
     "canonical size of one stored document (map, vehicle, cycle, calibration), also one a job stores")
