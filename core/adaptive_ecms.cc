@@ -23,6 +23,9 @@ Status ValidateAdaptiveEcmsParams(const AdaptiveEcmsParams& p) {
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/min_engine_off_s", p.min_engine_off_s, 0, 3600));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/kinetic_energy_share", p.kinetic_energy_share, 0, 1));
   HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/integral_band_pct", p.integral_band_pct, 0, 100, false, true));
+  if (p.shift_gate_margin_gps) {
+    HEVCAL_RETURN_IF_ERROR(CheckScalar("/adaptive_ecms/shift_gate_margin_gps", *p.shift_gate_margin_gps, 0, 100));
+  }
   return Status::Ok();
 }
 

@@ -59,9 +59,29 @@
 // price a start (fuel, wear, noise) without a horizon; together with min_engine_on_s they
 // keep the engine from short on-events (driveability).
 //
+// Shift gate (shift_gate_margin_gps; off when absent). In traction, a shift that the
+// schedule asks for (core/shift_schedule.h 4a–b; protection shifts and shifts outside
+// traction always go) is taken only when the decision the torque split would take in the
+// new gear costs at least the margin less than the one in the current gear, both priced
+// at s0: ṁ_f + s0/Q_LHV · OCV·I. Otherwise the step stays in its gear and the shift clock
+// runs on, so the schedule asks again the next step. The motor sits after the
+// transmission, so the two decisions differ only in the engine's operating point: the
+// gate keeps a gear the schedule would leave when leaving it buys no fuel, which is what
+// makes a DP-derived map busy on the highway (7↔6↔8 on small pedal changes). Why s0 and
+// not s(t): below the target s(t) is high and charging looks cheap, so a gate at s(t)
+// holds the lower gear that can charge harder (on the demo vehicle from 30 %, udds went
+// from 4.5 to 8.0 % from the DP with a gate at s(t), and to 4.5 % with it at s0). A gear
+// outside its engine-speed window at the step's speed, or with no feasible decision, is
+// priced +∞; the current gear at +∞ never holds. Causal: both prices are of the step being
+// decided. (The demo's checked-in calibration from 35 %, with a 0.03 g/s gate and a 2-s
+// clock: eec2 3.79 → 3.44 % from the DP, us06 4.25 → 2.68, shifts per km on eec2 4.78 →
+// 4.15; `hevcal calibrate` does not search it yet.)
+//
 // Value types and pure functions; thread-safe.
 #ifndef HEVCAL_CORE_ADAPTIVE_ECMS_H_
 #define HEVCAL_CORE_ADAPTIVE_ECMS_H_
+
+#include <optional>
 
 #include "core/status.h"
 
@@ -84,6 +104,8 @@ struct AdaptiveEcmsParams {
   double min_engine_off_s = 3.0;       // least time off after a stop, s, ≥ 0 [min_engine_off_s]
   double kinetic_energy_share = 0.5;   // w_kin, 0..1 [kinetic_energy_share]
   double integral_band_pct = 1.0;      // |e| within which E integrates, % SOC, > 0 [integral_band_pct]
+  // The shift gate's margin, g/s, ≥ 0; none: no gate [shift_gate_margin_gps].
+  std::optional<double> shift_gate_margin_gps = std::nullopt;
 };
 
 // Field errors use the JSON names ("/adaptive_ecms/s_max: must be > s_min").

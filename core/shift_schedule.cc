@@ -161,15 +161,25 @@ std::vector<GearSpeedWindow> GearSpeedWindows(const Vehicle& vehicle) {
 
 ShiftLogic::ShiftLogic(const ShiftLookup* lookup, ShiftLogicParams params, std::vector<GearSpeedWindow> windows,
                        int initial_gear)
-    : lookup_(lookup), params_(params), windows_(std::move(windows)), gear_(initial_gear), time_in_gear_s_(kInf) {}
+    : lookup_(lookup), params_(params), windows_(std::move(windows)), gear_(initial_gear),
+      time_in_gear_s_(kInf),
+      held_gear_(initial_gear),
+      held_time_in_gear_s_(kInf) {}
 
 void ShiftLogic::Shift(int gear) {
   gear_ = gear;
   time_in_gear_s_ = 0.0;
 }
 
+void ShiftLogic::Hold() {
+  gear_ = held_gear_;
+  time_in_gear_s_ = held_time_in_gear_s_;
+}
+
 ShiftDecision ShiftLogic::Update(const ShiftInput& in) {
   time_in_gear_s_ += in.dt_s;
+  held_gear_ = gear_;
+  held_time_in_gear_s_ = time_in_gear_s_;
   ShiftDecision d;
   d.from = gear_;
   const int top = lookup_->gears();

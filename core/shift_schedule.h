@@ -181,6 +181,9 @@ class ShiftLogic {
 
   // Advances the clock by in.dt_s and decides the gear of the step.
   ShiftDecision Update(const ShiftInput& in);
+  // Undoes the last Update's shift: the gear is the step before's and its clock runs on as
+  // if no shift had been decided (the adaptive ECMS's shift gate, core/adaptive_ecms.h).
+  void Hold();
   int gear() const { return gear_; }
   double time_in_gear_s() const { return time_in_gear_s_; }
 
@@ -192,6 +195,8 @@ class ShiftLogic {
   std::vector<GearSpeedWindow> windows_;
   int gear_;
   double time_in_gear_s_;
+  int held_gear_;               // the gear and clock of the last Update without its shift
+  double held_time_in_gear_s_;
 };
 
 }  // namespace hevcal

@@ -113,7 +113,10 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
   std::vector<double> driven(n);
   driven[0] = vs[0];
 
-  ShiftLogic logic(lookup_.get(), calibration_.shift_logic, GearSpeedWindows(veh), opt.initial_gear);
+  const std::vector<GearSpeedWindow> windows = GearSpeedWindows(veh);
+  ShiftLogic logic(lookup_.get(), calibration_.shift_logic, windows, opt.initial_gear);
+  const auto* adaptive = std::get_if<AdaptiveEcmsParams>(&calibration_.torque_split.strategy);
+  const bool gate = adaptive != nullptr && adaptive->shift_gate_margin_gps.has_value();
   ControllerState ctrl;
   double soc = opt.initial_soc;
   double v = vs[0];
@@ -179,10 +182,26 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
       in.traction = d.traction;
       in.braking = d.moving && !d.traction && d.accel_mps2 < 0;
       in.reach = reach;
-      const ShiftDecision shift = logic.Update(in);
+      ShiftDecision shift = logic.Update(in);
+      GearPoint g = pt.AtGear(d, shift.gear);
+      // The adaptive ECMS's shift gate (core/adaptive_ecms.h): a schedule shift in traction
+      // that buys no fuel at s0 is held.
+      if (gate && d.traction && d.moving && !shift.forced && shift.gear != shift.from) {
+        const auto in_window = [&](int k) {
+          const GearSpeedWindow& w = windows[static_cast<size_t>(k - 1)];
+          return d.v_mps >= w.min_mps && d.v_mps <= w.max_mps;
+        };
+        if (in_window(shift.from)) {
+          const GearPoint from = pt.AtGear(d, shift.from);
+          if (!in_window(shift.gear) || split_.HoldsShift(d, from, g, b, ctrl)) {
+            logic.Hold();
+            shift.gear = shift.from;
+            g = from;
+          }
+        }
+      }
       const int gear = shift.gear;
 
-      GearPoint g = pt.AtGear(d, gear);
       const SplitDecision dec = split_.Decide(d, g, b, ctrl);
       StepOutcome o;
       if (dec.found) {

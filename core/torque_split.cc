@@ -280,6 +280,19 @@ double TorqueSplit::Cost(const StepDemand& d, const GearPoint& g, const BatteryP
   return WithCost(params_, tables_, powertrain_, d, b, state, [&](const auto& cost) { return cost(d, g, b, m); });
 }
 
+bool TorqueSplit::HoldsShift(const StepDemand& d, const GearPoint& from, const GearPoint& to, const BatteryPoint& b,
+                             const ControllerState& state) const {
+  const auto* a = std::get_if<AdaptiveEcmsParams>(&params_.strategy);
+  if (a == nullptr || !a->shift_gate_margin_gps) return false;
+  const EcmsCost at_s0{a->equivalence_factor / powertrain_.vehicle().engine().lhv_j_per_g(), 1.0};
+  auto price = [&](const GearPoint& g) {
+    const SplitDecision dec = Decide(d, g, b, state);
+    return dec.found ? at_s0(d, g, b, dec.mech) : kInf;
+  };
+  const double keep = price(from);
+  return std::isfinite(keep) && keep <= price(to) + *a->shift_gate_margin_gps;
+}
+
 double TorqueSplit::SocReferenceAt(const StepDemand& d) const {
   if (const auto* a = std::get_if<AdaptiveEcmsParams>(&params_.strategy)) {
     return AdaptiveReference(*a, params_, powertrain_, d);

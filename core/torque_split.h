@@ -171,6 +171,12 @@ class TorqueSplit {
   double Cost(const StepDemand& d, const GearPoint& g, const BatteryPoint& b, const ControllerState& state,
               const MechanicalPoint& m) const;
 
+  // The adaptive ECMS's shift gate (core/adaptive_ecms.h): whether the step's shift from
+  // `from` to `to` is held, given the gear points of both. False for the other strategies
+  // and without a margin.
+  bool HoldsShift(const StepDemand& d, const GearPoint& from, const GearPoint& to, const BatteryPoint& b,
+                  const ControllerState& state) const;
+
   const TorqueSplitParams& params() const { return params_; }
   const LossTables& tables() const { return tables_; }
   const Powertrain& powertrain() const { return powertrain_; }

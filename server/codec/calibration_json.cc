@@ -44,6 +44,7 @@ void ReadAdaptiveEcms(ObjectReader& r, AdaptiveEcmsParams* p) {
   p->min_engine_off_s = r.NumberOr("min_engine_off_s", p->min_engine_off_s);
   p->kinetic_energy_share = r.NumberOr("kinetic_energy_share", p->kinetic_energy_share);
   p->integral_band_pct = r.NumberOr("integral_band_pct", p->integral_band_pct);
+  if (auto v = r.OptNumber("shift_gate_margin_gps")) p->shift_gate_margin_gps = *v;
 }
 
 // The strategies' JSON names and objects, in StrategyParams order.
@@ -52,7 +53,7 @@ constexpr const char* kStrategyObjects[] = {"cost_function", "ecms", "adaptive_e
 }  // namespace
 
 Json AdaptiveEcmsParamsToJson(const AdaptiveEcmsParams& a) {
-  return {{"equivalence_factor", a.equivalence_factor},
+  Json j = {{"equivalence_factor", a.equivalence_factor},
           {"kp_per_pct", a.kp_per_pct},
           {"kp_outside_band_per_pct", a.kp_outside_band_per_pct},
           {"feedback_band_pct", a.feedback_band_pct},
@@ -66,6 +67,9 @@ Json AdaptiveEcmsParamsToJson(const AdaptiveEcmsParams& a) {
           {"min_engine_off_s", a.min_engine_off_s},
           {"kinetic_energy_share", a.kinetic_energy_share},
           {"integral_band_pct", a.integral_band_pct}};
+  // Written only when on, so that documents and exports without the gate stay as they were.
+  if (a.shift_gate_margin_gps) j["shift_gate_margin_gps"] = *a.shift_gate_margin_gps;
+  return j;
 }
 
 Json TorqueSplitParamsToJson(const TorqueSplitParams& p) {

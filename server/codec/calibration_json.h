@@ -15,10 +15,11 @@
 //                      "ki_per_pct_s": 0.0005, "s_min": 0, "s_max": 10,
 //                      "start_threshold_gps": 0.1, "stop_threshold_gps": 0.05,
 //                      "min_engine_on_s": 5, "min_engine_off_s": 3,
-//                      "kinetic_energy_share": 0.5, "integral_band_pct": 1}}
+//                      "kinetic_energy_share": 0.5, "integral_band_pct": 1,
+//                      "shift_gate_margin_gps": 0.03}}       (optional: no gate without it)
 //                                                                (core/adaptive_ecms.h)
 // Only the object of the chosen strategy may be given. Writing emits every field of the
-// chosen strategy. Documents written before "adaptive_ecms" existed read unchanged; an
+// chosen strategy (shift_gate_margin_gps only when there is a gate). Documents written before "adaptive_ecms" existed read unchanged; an
 // "adaptive_ecms" object without "min_engine_off_s" takes "min_engine_state_s" for it (the
 // off-dwell it had before the field existed).
 //

@@ -113,6 +113,22 @@ TEST(CalibrationJson, RoundTripsTheAdaptiveEcms) {
   EXPECT_DOUBLE_EQ(b.min_engine_off_s, 1.5);
   EXPECT_DOUBLE_EQ(b.kinetic_energy_share, 0.4);
   EXPECT_DOUBLE_EQ(b.integral_band_pct, 2.5);
+  EXPECT_FALSE(b.shift_gate_margin_gps.has_value());  // no gate: not written, not read
+  // The shift gate's margin is written only when there is a gate, and read back.
+  a.shift_gate_margin_gps = 0.03;
+  c.torque_split.strategy = a;
+  const Json gated = CalibrationToJson(c);
+  EXPECT_EQ(gated["torque_split"]["adaptive_ecms"].size(), 15u);
+  auto gated_back = CalibrationDocumentFromJson(Json::parse(gated.dump()));
+  ASSERT_TRUE(gated_back.ok()) << gated_back.status().ToString();
+  const auto& g = std::get<AdaptiveEcmsParams>(gated_back->calibration.torque_split.strategy);
+  ASSERT_TRUE(g.shift_gate_margin_gps.has_value());
+  EXPECT_DOUBLE_EQ(*g.shift_gate_margin_gps, 0.03);
+  EXPECT_EQ(TorqueSplitParamsFromJson(
+                Json::parse(R"({"strategy": "adaptive_ecms", "adaptive_ecms": {"shift_gate_margin_gps": -1}})"))
+                .status()
+                .Pointer(),
+            "/adaptive_ecms/shift_gate_margin_gps");
   // Omitted fields take the defaults; another strategy's object is refused; bad values
   // point into the object.
   auto defaults = TorqueSplitParamsFromJson(Json::parse(R"({"strategy": "adaptive_ecms"})"));

@@ -140,6 +140,11 @@ TEST(AdaptiveEcms, RejectsBadParametersWithTheirJsonNames) {
   p.kinetic_energy_share = 1.5;
   EXPECT_EQ(ValidateAdaptiveEcmsParams(p).Pointer(), "/adaptive_ecms/kinetic_energy_share");
   p = {};
+  p.shift_gate_margin_gps = -0.01;
+  EXPECT_EQ(ValidateAdaptiveEcmsParams(p).Pointer(), "/adaptive_ecms/shift_gate_margin_gps");
+  p.shift_gate_margin_gps = 0.0;
+  EXPECT_TRUE(ValidateAdaptiveEcmsParams(p).ok());
+  p = {};
   p.min_engine_on_s = -1.0;
   EXPECT_EQ(ValidateAdaptiveEcmsParams(p).Pointer(), "/adaptive_ecms/min_engine_on_s");
   TorqueSplitParams ts;
@@ -199,6 +204,54 @@ TEST(AdaptiveEcms, BelowTheReferenceTheEngineChargesMore) {
   EXPECT_LT(low.mech.battery_power_w, 0.0);  // charging
   EXPECT_LT(low.mech.battery_power_w, high.mech.battery_power_w);
   EXPECT_GT(split.EquivalenceFactorAt(d, on, 0.45), split.EquivalenceFactorAt(d, on, 0.55));
+}
+
+// The shift gate holds a shift when the decision in the new gear, priced at s0 (not at
+// s(t)), is not cheaper by the margin; never without a margin or for another strategy.
+TEST(AdaptiveEcms, TheShiftGateHoldsAShiftThatBuysLessThanTheMarginAtS0) {
+  AdaptiveEcmsParams a;
+  a.kp_per_pct = 3.0;  // s(t) far from s0 below the target
+  a.kinetic_energy_share = 0.0;
+  const TorqueSplit ungated = Split(a);
+  a.shift_gate_margin_gps = 0.02;
+  const TorqueSplit gated = Split(a);
+  const Powertrain& pt = gated.powertrain();
+  const double lhv = pt.vehicle().engine().lhv_j_per_g();
+  int held = 0;
+  int taken = 0;
+  for (double soc : {0.45, 0.5, 0.55}) {
+    const BatteryPoint b = pt.Battery(soc, 1.0);
+    for (double v0 : {6.0, 10.0, 16.0}) {
+      for (double dv : {0.2, 0.8, 1.6}) {
+        const StepDemand d = pt.Demand(v0, v0 + dv, 1.0);
+        for (int from = 1; from <= 3; ++from) {
+          const int to = from + 1;
+          const GearPoint gf = pt.AtGear(d, from);
+          const GearPoint gt = pt.AtGear(d, to);
+          ControllerState on;
+          on.engine_on = true;
+          auto price = [&](const GearPoint& g) {
+            const SplitDecision x = gated.Decide(d, g, b, on);
+            if (!x.found) return kInf;
+            const double i = Powertrain::CurrentForPower(b, x.mech.battery_power_w);
+            return x.mech.fuel_gps + a.equivalence_factor / lhv * b.ocv_v * i;
+          };
+          const double keep = price(gf);
+          const bool expected = std::isfinite(keep) && keep <= price(gt) + 0.02;
+          EXPECT_EQ(gated.HoldsShift(d, gf, gt, b, on), expected) << soc << " " << v0 << " " << dv << " " << from;
+          EXPECT_FALSE(ungated.HoldsShift(d, gf, gt, b, on));
+          (expected ? held : taken)++;
+        }
+      }
+    }
+  }
+  EXPECT_GT(held, 0);
+  EXPECT_GT(taken, 0);
+  TorqueSplitParams ep;
+  ep.strategy = EcmsParams{};
+  const TorqueSplit ecms = std::move(TorqueSplit::Create(ToyPowertrain(), ep)).value();
+  const StepDemand d = pt.Demand(10.0, 10.5, 1.0);
+  EXPECT_FALSE(ecms.HoldsShift(d, pt.AtGear(d, 2), pt.AtGear(d, 3), pt.Battery(0.5, 1.0), ControllerState{}));
 }
 
 TEST(AdaptiveEcms, EngineRunsAtLeastMinOnTimeAfterAStart) {

@@ -102,6 +102,30 @@ TEST(ShiftLogic, ReportsEachDecision) {
   EXPECT_DOUBLE_EQ(logic.time_in_gear_s(), 1.0);
 }
 
+// Hold (the adaptive ECMS's shift gate) undoes the step's shift and lets the clock run on,
+// so that the schedule asks again at the next step.
+TEST(ShiftLogic, HoldKeepsTheGearAndRunsTheClockOn) {
+  const ShiftLookup lookup = Lookup();
+  ShiftLogic logic(&lookup, ShiftLogicParams{2.0, 10.0, 0.0, false}, Wide(), 1);
+  ShiftDecision d = Step(logic, 20.0, 0.3, 0.35, true, 1.0);
+  ASSERT_EQ(d.gear, 2);
+  logic.Hold();
+  EXPECT_EQ(logic.gear(), 1);
+  EXPECT_TRUE(std::isinf(logic.time_in_gear_s()));  // the clock as it was: never shifted
+  d = Step(logic, 20.0, 0.3, 0.35, true, 1.0);      // asked again at once
+  EXPECT_EQ(d.from, 1);
+  EXPECT_EQ(d.gear, 2);
+  Step(logic, 20.0, 0.3, 0.35, true, 1.0);
+  Step(logic, 20.0, 0.3, 0.35, true, 1.0);          // 2 s in 2nd: 3rd
+  ASSERT_EQ(logic.gear(), 3);
+  logic.Hold();
+  EXPECT_EQ(logic.gear(), 2);
+  EXPECT_DOUBLE_EQ(logic.time_in_gear_s(), 2.0);
+  logic.Hold();                                     // twice is once
+  EXPECT_EQ(logic.gear(), 2);
+  EXPECT_DOUBLE_EQ(logic.time_in_gear_s(), 2.0);
+}
+
 TEST(ShiftLogic, ForcesOneGearOnOverSpeedInAnyModeAndOnUnderSpeedOnlyInTraction) {
   const ShiftLookup lookup = Lookup();
   // 1st ends at 8 m/s, 2nd runs 3..16, 3rd 6..24, 4th 9..32.

@@ -29,14 +29,22 @@ SimulationResult RunOrThrow(const std::shared_ptr<const Vehicle>& vehicle, const
   return std::move(r).value();
 }
 
+// A calibration with the adaptive ECMS's shift gate (core/adaptive_ecms.h) at 0.03 g/s
+// and a 2-s shift clock.
+Calibration Gated(Calibration c) {
+  std::get<AdaptiveEcmsParams>(c.torque_split.strategy).shift_gate_margin_gps = 0.03;
+  c.shift_logic.min_time_in_gear_s = 2.0;
+  return c;
+}
+
 // The decision at t uses nothing after t: the trajectory of a cycle cut at t is the whole
-// run's, bit for bit, up to t.
+// run's, bit for bit, up to t (with the shift gate too).
 TEST(OnlineStrategy, IsCausal) {
   for (const testing::StrategyVehicle& v : testing::StrategyVehicles()) {
     Calibration defaults;
     defaults.schedule = GenerateSchedule(*v.vehicle, GenerationParams{}, false).value();
     defaults.torque_split.strategy = AdaptiveEcmsParams{};
-    for (const Calibration& c : {defaults, testing::CalibratedCalibration(v)}) {
+    for (const Calibration& c : {defaults, testing::CalibratedCalibration(v), Gated(testing::CalibratedCalibration(v))}) {
       for (const char* name : {"udds", "us06"}) {
         const DriveCycle full = testing::SharedCycle(name);
         const SimulationResult whole = RunOrThrow(v.vehicle, c, full, 0.33);
@@ -110,6 +118,32 @@ TEST(OnlineStrategy, CalibratedAdaptiveEcmsSustainsChargeOnEverySharedCycle) {
 // schedules continue to the second round is the spec's, not the machine's (it was the
 // thread count, so that a 1-core and a 4-core machine calibrated otherwise than a 2-core
 // one). Three candidates, so that a second round exists.
+// The shift gate on the demo's calibration with a 2-s clock, from 35 %: it holds the
+// schedule's shifts that buy no fuel at s0, so the car shifts far less on eec2 and hwfet
+// (584 → 292 shifts on eec2, 72 → 34 on hwfet), drives the trace as well and burns at most
+// 2 % more (SOC-corrected fuel energy, Eq 15: +0.3 % on eec2, +1.2 % on hwfet); a margin no shift can beat holds every schedule
+// shift in traction, leaving fewer still.
+TEST(OnlineStrategy, TheShiftGateHoldsShiftsThatBuyNoFuel) {
+  const testing::StrategyVehicle demo = testing::StrategyVehicles().front();
+  Calibration clock = testing::CalibratedCalibration(demo);
+  clock.shift_logic.min_time_in_gear_s = 2.0;
+  const Calibration gated = Gated(testing::CalibratedCalibration(demo));
+  Calibration closed = gated;
+  std::get<AdaptiveEcmsParams>(closed.torque_split.strategy).shift_gate_margin_gps = 100.0;
+  for (const char* name : {"eec2", "hwfet"}) {
+    const DriveCycle cycle = testing::SharedReadyCycle(name).cycle;
+    const RunSummary free = RunOrThrow(demo.vehicle, clock, cycle, 0.35).summary;
+    const RunSummary held = RunOrThrow(demo.vehicle, gated, cycle, 0.35).summary;
+    const RunSummary shut = RunOrThrow(demo.vehicle, closed, cycle, 0.35).summary;
+    EXPECT_LT(held.shifts, 0.6 * free.shifts) << name;
+    EXPECT_LT(shut.shifts, held.shifts) << name;
+    EXPECT_LE(held.trace_miss_time_s, free.trace_miss_time_s) << name;
+    EXPECT_LT(held.ec_fuel_corrected_wh_per_km, 1.02 * free.ec_fuel_corrected_wh_per_km) << name;
+    std::printf("%s: shifts %d / %d / %d, corrected fuel %.1f / %.1f Wh/km\n", name, free.shifts, held.shifts,
+                shut.shifts, free.ec_fuel_corrected_wh_per_km, held.ec_fuel_corrected_wh_per_km);
+  }
+}
+
 TEST(StrategyCalibration, TheThreadCountChangesTheTimeNotTheCalibration) {
   optimize::CalibrateSpec spec = testing::DefaultCalibrateSpec(testing::CompactVehicle());
   spec.cycles = {testing::SharedReadyCycle("nycc"), testing::SharedReadyCycle("sc03")};

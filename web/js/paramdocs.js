@@ -47,6 +47,7 @@ export const PARAM_DOCS = {
   'torque_split.adaptive_ecms.min_engine_off_s': ['Least time the engine stays off after a stop.', 's', 'on/off dwell'],
   'torque_split.adaptive_ecms.kinetic_energy_share': ['w_kin: share of the kinetic energy expected back through regeneration; the SOC reference is lowered by it at speed.', '—', 'SOC_ref = SOC_target − w_kin·½·m·v²/(Q·V)'],
   'torque_split.adaptive_ecms.integral_band_pct': ['The integral runs only while the SOC error is within this band (anti-windup).', '% SOC', '∫e anti-windup'],
+  'torque_split.adaptive_ecms.shift_gate_margin_gps': ['Shift gate (absent: none): in traction a schedule shift is taken only when the decision in the new gear costs this much less equivalent fuel at s0 than in the current gear; otherwise the gear is held.', 'g/s', 'ṁ_f + s0/Q_LHV·OCV·I, both gears'],
   'generation.shaping.enabled': ['Driveability shaping of the generated lines after Eq 12 (off: the unshaped schedule; the raw Eq-12 map is kept either way).', '—', '§3 shift lines, shaping'],
   'generation.shaping.monotone_in_app': ['Upshift and downshift lines never fall as the pedal rises: more pedal, later upshift.', '—', 'shaping'],
   'generation.shaping.ordered_pairs': ['Each pair\'s line lies at or below the next pair\'s (UP_k ≤ UP_k+1, DN_k ≤ DN_k+1).', '—', 'shaping'],
