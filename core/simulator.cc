@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace hevcal {
 namespace {
@@ -185,7 +186,8 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
       ShiftDecision shift = logic.Update(in);
       GearPoint g = pt.AtGear(d, shift.gear);
       // The adaptive ECMS's shift gate (core/adaptive_ecms.h): a schedule shift in traction
-      // that buys no fuel at s0 is held.
+      // that buys no fuel at s0 is held. The gate decides the split in the gear it keeps.
+      std::optional<SplitDecision> gated;
       if (gate && d.traction && d.moving && !shift.forced && shift.gear != shift.from) {
         const auto in_window = [&](int k) {
           const GearSpeedWindow& w = windows[static_cast<size_t>(k - 1)];
@@ -193,16 +195,19 @@ Result<SimulationResult> Simulator::Run(const DriveCycle& cycle, const Simulatio
         };
         if (in_window(shift.from)) {
           const GearPoint from = pt.AtGear(d, shift.from);
-          if (!in_window(shift.gear) || split_.HoldsShift(d, from, g, b, ctrl)) {
+          SplitDecision in_gate;
+          const bool priced = in_window(shift.gear);
+          if (!priced || split_.HoldsShift(d, from, g, b, ctrl, &in_gate)) {
             logic.Hold();
             shift.gear = shift.from;
             g = from;
           }
+          if (priced) gated = in_gate;
         }
       }
       const int gear = shift.gear;
 
-      const SplitDecision dec = split_.Decide(d, g, b, ctrl);
+      const SplitDecision dec = gated ? *gated : split_.Decide(d, g, b, ctrl);
       StepOutcome o;
       if (dec.found) {
         o = pt.Complete(d, g, b, dec.mech);

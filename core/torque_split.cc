@@ -281,16 +281,17 @@ double TorqueSplit::Cost(const StepDemand& d, const GearPoint& g, const BatteryP
 }
 
 bool TorqueSplit::HoldsShift(const StepDemand& d, const GearPoint& from, const GearPoint& to, const BatteryPoint& b,
-                             const ControllerState& state) const {
+                             const ControllerState& state, SplitDecision* decision) const {
   const auto* a = std::get_if<AdaptiveEcmsParams>(&params_.strategy);
   if (a == nullptr || !a->shift_gate_margin_gps) return false;
   const EcmsCost at_s0{a->equivalence_factor / powertrain_.vehicle().engine().lhv_j_per_g(), 1.0};
-  auto price = [&](const GearPoint& g) {
-    const SplitDecision dec = Decide(d, g, b, state);
-    return dec.found ? at_s0(d, g, b, dec.mech) : kInf;
-  };
-  const double keep = price(from);
-  return std::isfinite(keep) && keep <= price(to) + *a->shift_gate_margin_gps;
+  const SplitDecision in_from = Decide(d, from, b, state);
+  const SplitDecision in_to = Decide(d, to, b, state);
+  const double keep = in_from.found ? at_s0(d, from, b, in_from.mech) : kInf;
+  const double leave = in_to.found ? at_s0(d, to, b, in_to.mech) : kInf;
+  const bool held = std::isfinite(keep) && keep <= leave + *a->shift_gate_margin_gps;
+  if (decision != nullptr) *decision = held ? in_from : in_to;
+  return held;
 }
 
 double TorqueSplit::SocReferenceAt(const StepDemand& d) const {

@@ -173,9 +173,10 @@ class TorqueSplit {
 
   // The adaptive ECMS's shift gate (core/adaptive_ecms.h): whether the step's shift from
   // `from` to `to` is held, given the gear points of both. False for the other strategies
-  // and without a margin.
+  // and without a margin. With a gate, `decision` (when given) receives Decide's result in
+  // the gear the step runs in (`from` when held, `to` otherwise), which the gate computed.
   bool HoldsShift(const StepDemand& d, const GearPoint& from, const GearPoint& to, const BatteryPoint& b,
-                  const ControllerState& state) const;
+                  const ControllerState& state, SplitDecision* decision = nullptr) const;
 
   const TorqueSplitParams& params() const { return params_; }
   const LossTables& tables() const { return tables_; }

@@ -238,7 +238,13 @@ TEST(AdaptiveEcms, TheShiftGateHoldsAShiftThatBuysLessThanTheMarginAtS0) {
           };
           const double keep = price(gf);
           const bool expected = std::isfinite(keep) && keep <= price(gt) + 0.02;
-          EXPECT_EQ(gated.HoldsShift(d, gf, gt, b, on), expected) << soc << " " << v0 << " " << dv << " " << from;
+          SplitDecision kept;
+          EXPECT_EQ(gated.HoldsShift(d, gf, gt, b, on, &kept), expected) << soc << " " << v0 << " " << dv << " " << from;
+          // The decision handed back is Decide's in the gear the step runs in.
+          const SplitDecision direct = gated.Decide(d, expected ? gf : gt, b, on);
+          EXPECT_EQ(kept.found, direct.found);
+          EXPECT_EQ(kept.mech.motor_torque_nm, direct.mech.motor_torque_nm);
+          EXPECT_EQ(kept.mech.engine_on, direct.mech.engine_on);
           EXPECT_FALSE(ungated.HoldsShift(d, gf, gt, b, on));
           (expected ? held : taken)++;
         }
